@@ -1,0 +1,1 @@
+"""Agents for park_env: the expert, baselines and learned policies."""

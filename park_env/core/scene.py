@@ -1,0 +1,204 @@
+"""The parallel-parking scene of the benchmark contract, built from its parameters alone.
+
+World frame: x along the kerb in the direction of traffic, y towards the street; the origin is
+the rear-axle midpoint of the ego vehicle in its goal pose, heading 0. Obstacles are the parked
+car behind the slot, the parked car ahead of it (both rectangles with their kerb-side edge on the
+line ``y = −W/2``), the kerb line ``y = −(W/2 + kerb_gap)`` and the far side of the street
+``y = street_width``. The ego starts stopped at ``(start_x, lateral_offset)``, heading 0.
+
+:class:`SceneParams` holds the parameters as given (``None`` means the vehicle-dependent
+default); :func:`build_scene` resolves the defaults and returns a :class:`Scene` with every
+value filled in and the obstacles as arrays, ready for :mod:`park_env.core.geometry`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, fields
+from typing import Any
+
+import numpy as np
+
+from park_env.core.geometry import FloatArray, footprint_clearance, footprint_collides
+from park_env.core.vehicle import VehicleParams, require_finite, require_positive
+
+# Vehicle-relative defaults, chosen so that the default scene parks in one continuous manoeuvre.
+DEFAULT_SLOT_LENGTHS = 1.6  # × vehicle length
+DEFAULT_LANE_GAP = 0.5  # × vehicle width: lateral gap between the ego and the parked cars
+DEFAULT_STREET_GAP = 1.0  # × vehicle width: gap between the ego and the far side of the street
+
+
+@dataclass(frozen=True)
+class SceneParams:
+    """Scene parameters of the contract; ``None`` takes the vehicle-dependent default."""
+
+    slot_length: float | None = None
+    goal_rear_gap: float | None = None
+    kerb_gap: float | None = None
+    parked_width: float | None = None
+    parked_length: float | None = None
+    street_width: float | None = None
+    lateral_offset: float | None = None
+    start_x: float | None = None
+
+    @classmethod
+    def from_dict(cls, values: dict[str, Any]) -> SceneParams:
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(values) - known)
+        if unknown:
+            raise ValueError(f"unknown scene parameter(s) {unknown}; known: {sorted(known)}")
+        return cls(**values)
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A fully resolved scene (metres, radians)."""
+
+    slot_length: float
+    goal_rear_gap: float
+    kerb_gap: float
+    parked_width: float
+    parked_length: float
+    street_width: float
+    lateral_offset: float
+    start_x: float
+    vehicle: VehicleParams
+
+    # -- derived geometry -------------------------------------------------------------------
+    @property
+    def kerb_y(self) -> float:
+        return -(self.vehicle.width / 2 + self.kerb_gap)
+
+    @property
+    def far_y(self) -> float:
+        return self.street_width
+
+    @property
+    def rear_car_front_x(self) -> float:
+        """x of the front face of the parked car behind the slot."""
+        return -self.vehicle.rear_overhang - self.goal_rear_gap
+
+    @property
+    def front_gap(self) -> float:
+        """Gap between the ego's front bumper and the car ahead, in the goal pose."""
+        return self.slot_length - self.vehicle.length - self.goal_rear_gap
+
+    @property
+    def corner(self) -> tuple[float, float]:
+        """C = (Cx, Cy): the street-side rear corner of the parked car ahead."""
+        cx = self.rear_car_front_x + self.slot_length
+        cy = self.parked_width - self.vehicle.width / 2
+        return cx, cy
+
+    @property
+    def boxes(self) -> FloatArray:
+        """The two parked cars as ``(xmin, xmax, ymin, ymax)``, behind then ahead."""
+        y0 = -self.vehicle.width / 2
+        y1 = y0 + self.parked_width
+        x_behind = self.rear_car_front_x
+        x_ahead = x_behind + self.slot_length
+        return np.array(
+            [
+                [x_behind - self.parked_length, x_behind, y0, y1],
+                [x_ahead, x_ahead + self.parked_length, y0, y1],
+            ]
+        )
+
+    @property
+    def start_pose(self) -> tuple[float, float, float]:
+        return (self.start_x, self.lateral_offset, 0.0)
+
+    @property
+    def goal_pose(self) -> tuple[float, float, float]:
+        return (0.0, 0.0, 0.0)
+
+    # -- exact checks -----------------------------------------------------------------------
+    def collides(self, poses: Any) -> Any:
+        """Whether the ego footprint at each pose ``(..., 3)`` overlaps an obstacle."""
+        v = self.vehicle
+        return footprint_collides(
+            poses, self.boxes, self.kerb_y, self.far_y, v.length, v.width, v.rear_overhang
+        )
+
+    def clearance(self, poses: Any) -> Any:
+        """Distance from the ego footprint at each pose to the nearest obstacle (0: overlap)."""
+        v = self.vehicle
+        return footprint_clearance(
+            poses, self.boxes, self.kerb_y, self.far_y, v.length, v.width, v.rear_overhang
+        )
+
+    def path_collides(self, poses: Any) -> bool:
+        """Whether a sampled path (``(M, 3)`` poses) hits an obstacle anywhere."""
+        return bool(np.any(self.collides(poses)))
+
+    def to_dict(self) -> dict[str, float]:
+        d = asdict(self)
+        d.pop("vehicle")
+        return d
+
+
+def default_scene_params(vehicle: VehicleParams) -> dict[str, float]:
+    """The defaults :func:`build_scene` uses for ``vehicle`` where a parameter is ``None``."""
+    parked_width = vehicle.width
+    lateral_offset = parked_width + DEFAULT_LANE_GAP * vehicle.width
+    return {
+        "slot_length": DEFAULT_SLOT_LENGTHS * vehicle.length,
+        "kerb_gap": 0.1 * vehicle.width,
+        "parked_width": parked_width,
+        "parked_length": vehicle.length,
+        "lateral_offset": lateral_offset,
+        "street_width": lateral_offset + vehicle.width / 2 + DEFAULT_STREET_GAP * vehicle.width,
+    }
+
+
+def build_scene(vehicle: VehicleParams, params: SceneParams | None = None) -> Scene:
+    """Resolve defaults, validate, and return the scene.
+
+    Raises ``ValueError`` naming the parameter for a non-positive or non-finite length, and for
+    a start pose that overlaps an obstacle. A slot shorter than the vehicle is a valid scene
+    (the planner reports it infeasible).
+    """
+    params = params or SceneParams()
+    defaults = default_scene_params(vehicle)
+    values: dict[str, float] = {}
+    for name in ("slot_length", "kerb_gap", "parked_width", "parked_length", "street_width"):
+        given = getattr(params, name)
+        value = defaults[name] if given is None else given
+        require_positive(name, value)
+        values[name] = float(value)
+    lateral_offset = defaults["lateral_offset"] if params.lateral_offset is None else params.lateral_offset
+    require_positive("lateral_offset", lateral_offset)
+    values["lateral_offset"] = float(lateral_offset)
+
+    free = values["slot_length"] - vehicle.length
+    rear_gap = params.goal_rear_gap
+    if rear_gap is None:
+        rear_gap = max(0.0, min(0.1 * vehicle.length, free / 2))
+    require_finite("goal_rear_gap", rear_gap)
+    if rear_gap < 0:
+        raise ValueError(f"goal_rear_gap must be >= 0, got {rear_gap!r}")
+    values["goal_rear_gap"] = float(rear_gap)
+
+    start_x = params.start_x
+    if start_x is None:
+        start_x = -rear_gap  # rear bumper abreast the front face of the car behind
+    require_finite("start_x", start_x)
+    values["start_x"] = float(start_x)
+
+    if values["street_width"] <= values["lateral_offset"]:
+        raise ValueError(
+            f"street_width ({values['street_width']!r}) must exceed lateral_offset "
+            f"({values['lateral_offset']!r})"
+        )
+    scene = Scene(vehicle=vehicle, **values)
+    if scene.collides(np.array(scene.start_pose)):
+        raise ValueError(
+            f"the start pose (start_x={scene.start_x!r}, lateral_offset={scene.lateral_offset!r}) "
+            f"overlaps an obstacle (street_width={scene.street_width!r}, "
+            f"parked_width={scene.parked_width!r})"
+        )
+    return scene
+
+
+def scene_from_dict(vehicle: VehicleParams, values: dict[str, Any]) -> Scene:
+    """Rebuild a scene from a plan file's or log's ``scene`` object."""
+    return build_scene(vehicle, SceneParams.from_dict(values))
