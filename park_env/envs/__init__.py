@@ -1,0 +1,1 @@
+"""Gymnasium environments of park_env: configuration, suites, metrics and rendering."""

@@ -1,0 +1,352 @@
+"""Configuration of the parking environments: frozen, validated dataclasses.
+
+:class:`EnvConfig` is what ``gym.make(id, config={...})`` builds: a flat dict of overrides (as in
+highway-env) goes through :meth:`EnvConfig.from_overrides`, which accepts nested dicts for the
+``reward`` and ``success`` groups. Every field is type-checked on construction: an unknown key
+or a bad value raises ``ValueError`` naming it; nothing is coerced except an ``int`` given for a
+``float`` field.
+
+Action mapping (longitudinal mode ``"speed"``): the action is ``a = (a_speed, a_steer)`` in
+``[-1, 1]²``.
+
+* ``a_speed × max_speed`` is the target speed of the rear-axle midpoint, m/s (negative: reverse).
+* ``a_steer × vehicle.max_steer_rate`` is the commanded steering rate at the road wheels, rad/s.
+
+``max_speed`` defaults to the vehicle's ``cruise_speed``; :meth:`EnvConfig.command_from_action`
+implements the mapping.
+
+Fields left ``None`` take a vehicle- or suite-dependent default; :meth:`EnvConfig.resolved`
+fills them in (use ``config.resolved().to_dict()`` for run records).
+"""
+
+from __future__ import annotations
+
+import math
+import types
+import typing
+from dataclasses import asdict, dataclass, field, fields, replace
+from typing import Any, Literal, Union
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from park_env.core.geometry import FloatArray
+from park_env.core.vehicle import VehicleParams, vehicle_preset
+
+LONGITUDINAL_MODES = ("speed",)
+
+
+# -- type checking of dataclass fields ---------------------------------------------------------
+def _type_error(owner: str, name: str, value: Any, expected: str) -> ValueError:
+    return ValueError(f"{owner}.{name} must be {expected}, got {value!r} ({type(value).__name__})")
+
+
+def _checked(owner: str, name: str, value: Any, hint: Any) -> Any:
+    """``value`` checked against the type ``hint`` (an int for a float becomes a float)."""
+    origin = typing.get_origin(hint)
+    if origin in (Union, types.UnionType):
+        args = typing.get_args(hint)
+        if value is None and type(None) in args:
+            return None
+        (inner,) = [a for a in args if a is not type(None)]
+        return _checked(owner, name, value, inner)
+    if origin is Literal:
+        choices = typing.get_args(hint)
+        if value not in choices:
+            raise ValueError(f"{owner}.{name} must be one of {list(choices)}, got {value!r}")
+        return value
+    if hint is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise _type_error(owner, name, value, "a number")
+        if not math.isfinite(value):
+            raise ValueError(f"{owner}.{name} must be finite, got {value!r}")
+        return float(value)
+    if hint is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise _type_error(owner, name, value, "an integer")
+        return value
+    if hint is bool:
+        if not isinstance(value, bool):
+            raise _type_error(owner, name, value, "a bool")
+        return value
+    if hint is str:
+        if not isinstance(value, str):
+            raise _type_error(owner, name, value, "a string")
+        return value
+    if isinstance(hint, type):
+        if not isinstance(value, hint):
+            raise _type_error(owner, name, value, f"a {hint.__name__}")
+        return value
+    raise TypeError(f"unsupported field type {hint!r} for {owner}.{name}")  # a bug here, not input
+
+
+def _check_fields(obj: Any) -> None:
+    """Type-check every field of the frozen dataclass ``obj`` in place."""
+    owner = type(obj).__name__
+    hints = typing.get_type_hints(type(obj))
+    for f in fields(obj):
+        value = _checked(owner, f.name, getattr(obj, f.name), hints[f.name])
+        object.__setattr__(obj, f.name, value)
+
+
+def _require(owner: str, name: str, value: float, ok: bool, what: str) -> None:
+    if not ok:
+        raise ValueError(f"{owner}.{name} must be {what}, got {value!r}")
+
+
+def _from_dict(cls: type, values: Any, base: Any, where: str) -> Any:
+    """``base`` with the entries of the dict ``values`` replaced (unknown keys rejected)."""
+    if isinstance(values, cls):
+        return values
+    if not isinstance(values, dict):
+        raise ValueError(f"{where} must be a dict or a {cls.__name__}, got {values!r}")
+    known = {f.name for f in fields(cls)}
+    unknown = sorted(set(values) - known)
+    if unknown:
+        raise ValueError(f"unknown key(s) {unknown} in {where}; known: {sorted(known)}")
+    return replace(base, **values)
+
+
+# -- parameter groups ----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RewardWeights:
+    """Weights of the reward terms; all ≥ 0 (penalties are subtracted by the env).
+
+    * ``progress``: reward per metre of decrease of the env's distance-to-goal measure.
+    * ``goal_bonus``: reward, once, on success.
+    * ``collision_penalty``: reward subtracted, once, on a collision.
+    * ``time_penalty``: reward subtracted per second of simulated time.
+    * ``curvature_change``: reward subtracted per m⁻¹ of change of the steering curvature
+      κ = tan(steer)/wheelbase, i.e. Σ|Δκ| over a step: the steering effort, which over a moving
+      step is |dκ/ds|·ds (curvature rate times distance) and while stopped is dry steering.
+    * ``reference_shaping``: reward subtracted per metre of lateral distance to the expert's
+      reference path per second (tracking env only; others ignore it).
+    """
+
+    progress: float = 1.0
+    goal_bonus: float = 10.0
+    collision_penalty: float = 10.0
+    time_penalty: float = 0.05
+    curvature_change: float = 0.1
+    reference_shaping: float = 1.0
+
+    def __post_init__(self) -> None:
+        _check_fields(self)
+        for f in fields(self):
+            value = getattr(self, f.name)
+            _require("RewardWeights", f.name, value, value >= 0, ">= 0")
+
+    def to_dict(self) -> dict[str, float]:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class SuccessTolerance:
+    """When the goal counts as reached (the contract's defaults); errors in the goal frame.
+
+    * ``longitudinal``: m, |x error| of the rear-axle midpoint along the goal heading.
+    * ``lateral``: m, |y error| across it.
+    * ``heading``: rad, |heading error| (wrapped to [−π, π]); default 2° = 0.0349 rad.
+    * ``stopped_speed``: m/s; the vehicle is *stopped* (at rest) when |speed| < this. The same
+      threshold defines rest for the ``stops`` and ``dry_steer`` metrics.
+    """
+
+    longitudinal: float = 0.10
+    lateral: float = 0.05
+    heading: float = math.radians(2.0)
+    stopped_speed: float = 0.01
+
+    def __post_init__(self) -> None:
+        _check_fields(self)
+        for f in fields(self):
+            value = getattr(self, f.name)
+            _require("SuccessTolerance", f.name, value, value > 0, "> 0")
+        _require("SuccessTolerance", "heading", self.heading, self.heading < math.pi, "< pi rad")
+
+    def to_dict(self) -> dict[str, float]:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Everything an env is configured with (SI units; frequencies in Hz).
+
+    * ``vehicle``: preset name (``romeo-3r``, ``romeo-4r``, ``car``).
+    * ``suite``: scene suite name (see :mod:`park_env.suites`).
+    * ``policy_frequency``: Hz, actions per simulated second; one env step lasts
+      ``1 / policy_frequency`` s.
+    * ``substeps``: kinematic integration steps per policy step.
+    * ``max_episode_steps``: episode limit in *policy* steps (truncation); ``None`` derives it
+      from the suite's time limit for the vehicle, ``ceil(time_limit × policy_frequency)``.
+    * ``longitudinal``: the longitudinal action mode; ``"speed"`` (a target-speed command).
+    * ``max_speed``: m/s, target speed at ``a_speed = ±1``; ``None``: the vehicle's cruise speed.
+    * ``sensor_range``: m, the range sensors' maximum range; ``None``: 2 vehicle lengths.
+    * ``sensor_rays``: number of range-sensor rays around the footprint.
+    * ``residual_bound``: residual env: the residual action in [−1, 1] is scaled by this and
+      added to the expert's normalised action, so it is the residual's authority as a fraction
+      of the action half-range (the action range is [−1, 1]); in (0, 2].
+    * ``preview_points``: tracking env: reference points ahead in the observation.
+    * ``preview_spacing``: m, arc length between preview points; ``None``: 0.1 vehicle length.
+    * ``terminate_on_collision``: end the episode at the first collision.
+    * ``reward``: :class:`RewardWeights`.
+    * ``success``: :class:`SuccessTolerance`; ``None``: the suite's tolerance.
+    * ``render_width``, ``render_height``: px, size of rendered frames.
+    """
+
+    vehicle: str = "romeo-4r"
+    suite: str = "standard"
+    policy_frequency: float = 10.0
+    substeps: int = 5
+    max_episode_steps: int | None = None
+    longitudinal: Literal["speed"] = "speed"
+    max_speed: float | None = None
+    sensor_range: float | None = None
+    sensor_rays: int = 16
+    residual_bound: float = 0.25
+    preview_points: int = 8
+    preview_spacing: float | None = None
+    terminate_on_collision: bool = True
+    reward: RewardWeights = field(default_factory=RewardWeights)
+    success: SuccessTolerance | None = None
+    render_width: int = 600
+    render_height: int = 300
+
+    def __post_init__(self) -> None:
+        _check_fields(self)
+        vehicle_preset(self.vehicle)  # raises naming an unknown preset
+        from park_env.suites import get_suite  # suites import this module
+
+        get_suite(self.suite)  # raises naming an unknown suite
+        positive = (
+            "policy_frequency",
+            "substeps",
+            "max_episode_steps",
+            "max_speed",
+            "sensor_range",
+            "sensor_rays",
+            "preview_points",
+            "preview_spacing",
+            "render_width",
+            "render_height",
+        )
+        for name in positive:
+            value = getattr(self, name)
+            if value is not None:
+                _require("EnvConfig", name, value, value > 0, "> 0")
+        _require(
+            "EnvConfig",
+            "residual_bound",
+            self.residual_bound,
+            0 < self.residual_bound <= 2,
+            "in (0, 2]",
+        )
+
+    # -- building ---------------------------------------------------------------------------
+    @classmethod
+    def from_overrides(
+        cls, base: EnvConfig | None = None, overrides: dict[str, Any] | None = None
+    ) -> EnvConfig:
+        """``base`` (default: ``EnvConfig()``) with the flat ``overrides`` applied.
+
+        ``reward`` and ``success`` may be nested dicts, merged into the base's values (for
+        ``success`` on ``None``: into the suite's tolerance).
+        """
+        base = cls() if base is None else base
+        if overrides is not None and not isinstance(overrides, dict):
+            raise ValueError(f"config overrides must be a dict, got {overrides!r}")
+        overrides = dict(overrides or {})
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(overrides) - known)
+        if unknown:
+            raise ValueError(f"unknown config key(s) {unknown}; known: {sorted(known)}")
+        if "reward" in overrides:
+            overrides["reward"] = _from_dict(
+                RewardWeights, overrides["reward"], base.reward, "config['reward']"
+            )
+        if isinstance(overrides.get("success"), dict):
+            suite_name = overrides.get("suite", base.suite)
+            if base.success is not None:
+                success_base = base.success
+            elif isinstance(suite_name, str):
+                from park_env.suites import get_suite
+
+                success_base = get_suite(suite_name).success
+            else:
+                success_base = SuccessTolerance()  # the bad suite value is reported below
+            overrides["success"] = _from_dict(
+                SuccessTolerance, overrides["success"], success_base, "config['success']"
+            )
+        return replace(base, **overrides)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain-dict form; ``EnvConfig.from_overrides(None, c.to_dict()) == c``."""
+        return asdict(self)
+
+    # -- derived values ---------------------------------------------------------------------
+    @property
+    def vehicle_params(self) -> VehicleParams:
+        return vehicle_preset(self.vehicle)
+
+    @property
+    def dt(self) -> float:
+        """s, duration of one policy step."""
+        return 1.0 / self.policy_frequency
+
+    @property
+    def sim_dt(self) -> float:
+        """s, duration of one integration substep."""
+        return self.dt / self.substeps
+
+    def resolved(self) -> EnvConfig:
+        """A copy with every ``None`` replaced by the value it stands for."""
+        from park_env.suites import get_suite
+
+        suite = get_suite(self.suite)
+        v = self.vehicle_params
+        steps = self.max_episode_steps
+        if steps is None:
+            steps = math.ceil(suite.time_limit(v) * self.policy_frequency)
+        return replace(
+            self,
+            max_episode_steps=steps,
+            max_speed=v.cruise_speed if self.max_speed is None else self.max_speed,
+            sensor_range=2.0 * v.length if self.sensor_range is None else self.sensor_range,
+            preview_spacing=(
+                0.1 * v.length if self.preview_spacing is None else self.preview_spacing
+            ),
+            success=suite.success if self.success is None else self.success,
+        )
+
+    def command_from_action(self, action: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """(target speed m/s, steering-rate command rad/s) for actions ``(..., 2)`` in [−1, 1]."""
+        a = np.asarray(action, dtype=float)
+        if a.shape[-1:] != (2,):
+            raise ValueError(f"action must have shape (..., 2), got {a.shape}")
+        if not np.all(np.abs(a) <= 1.0):
+            raise ValueError(f"action must lie in [-1, 1], got {action!r}")
+        v = self.vehicle_params
+        max_speed = v.cruise_speed if self.max_speed is None else self.max_speed
+        return a[..., 0] * max_speed, a[..., 1] * v.max_steer_rate
+
+
+def highway_env_config(config: EnvConfig) -> dict[str, Any]:
+    """The one place that speaks highway-env's config dialect (for its viewer and classes).
+
+    Frequencies: highway-env's ``simulation_frequency`` is our policy frequency × substeps;
+    ``duration`` is the episode limit in seconds; ``scaling`` is px per metre for its viewer.
+    """
+    c = config.resolved()
+    assert c.max_episode_steps is not None  # resolved() fills it
+    v = c.vehicle_params
+    span = 4.0 * v.length  # show about four vehicle lengths across the frame
+    return {
+        "policy_frequency": c.policy_frequency,
+        "simulation_frequency": c.policy_frequency * c.substeps,
+        "duration": c.max_episode_steps / c.policy_frequency,
+        "screen_width": c.render_width,
+        "screen_height": c.render_height,
+        "scaling": c.render_width / span,
+        "centering_position": [0.5, 0.5],
+        "offscreen_rendering": True,
+        "real_time_rendering": False,
+    }

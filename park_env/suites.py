@@ -1,0 +1,423 @@
+"""Scene suites: seeded distributions over the scene contract's parameters, per vehicle preset.
+
+A :class:`Suite` couples a :class:`SceneDistribution` (ranges in units of the vehicle's length
+L and width W, so one suite serves every preset) with a :class:`DisturbanceDistribution` (the
+plant's deviations from the planner's model) and the success tolerance.
+:func:`sample_episode` draws one :class:`EpisodeSpec` from a passed ``numpy.random.Generator``
+and from nothing else. Every range is sampled uniformly, one draw per range even when it is a
+single value, so the number of draws per episode is fixed.
+
+Suites
+------
+=====================  ===========================================================================
+``nominal``            the default scene of :func:`park_env.core.scene.build_scene`, no disturbance
+``standard``           slot 1.5–1.9 L, lane gap 0.3–0.7 W, street gap 0.8–1.3 W, start shift
+                       −0.5…0 L, parked cars 0.9–1.1 W × 0.8–1.2 L, kerb gap 0.08–0.12 W
+``tight``              slot = one-shot limit + 0.01–0.05 L, other parameters at their defaults,
+                       start shift −0.25…0 L
+``disturbed``          ``standard`` scenes; steering lag 0.1–0.3 s, speed lag 0.1–0.3 s, plant
+                       wheelbase 0.92–1.08 × the planner's, start-pose noise std
+                       (0.02 L, 0.02 W, 1°)
+=====================  ===========================================================================
+
+All suites use the contract's success tolerance (:class:`SuccessTolerance` defaults) and the time
+limit ``time_budget × L / cruise_speed + 4 × max_steer / max_steer_rate`` (driving plus two full
+lock-to-lock steering sweeps at rest).
+
+The *one-shot limit* (:func:`one_shot_limit`) is the shortest slot for which
+:func:`park_env.core.planner.plan_parking` finds a feasible one-shot manoeuvre at the default
+values of every other parameter, found by bisection and cached per vehicle.
+
+Seeds
+-----
+``TRAIN_SEEDS``, ``VALIDATION_SEEDS`` and ``EVAL_SEEDS`` are disjoint ranges of
+``reset(seed=...)`` values: train with :func:`train_seed`, select checkpoints with
+:func:`validation_seed`, report with :func:`eval_seed`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field, fields
+from functools import cache
+from typing import Any, Literal
+
+import numpy as np
+
+from park_env.core.scene import (
+    DEFAULT_LANE_GAP,
+    DEFAULT_SLOT_LENGTHS,
+    DEFAULT_STREET_GAP,
+    Scene,
+    SceneParams,
+    build_scene,
+)
+from park_env.core.vehicle import VehicleParams, vehicle_preset
+from park_env.envs.config import SuccessTolerance
+
+Interval = tuple[float, float]
+
+# -- seeds -------------------------------------------------------------------------------------
+TRAIN_SEEDS = range(0, 1_000_000_000)
+VALIDATION_SEEDS = range(1_000_000_000, 1_000_100_000)
+EVAL_SEEDS = range(2_000_000_000, 2_000_100_000)
+
+
+def _seed(seeds: range, i: int, what: str) -> int:
+    if isinstance(i, bool) or not isinstance(i, (int, np.integer)):
+        raise ValueError(f"{what} index must be an integer, got {i!r}")
+    if not 0 <= i < len(seeds):
+        raise ValueError(f"{what} index must be in [0, {len(seeds)}), got {i!r}")
+    return seeds[int(i)]
+
+
+def train_seed(i: int) -> int:
+    """The ``i``-th training seed."""
+    return _seed(TRAIN_SEEDS, i, "train seed")
+
+
+def validation_seed(i: int) -> int:
+    """The ``i``-th validation seed (checkpoint selection during training)."""
+    return _seed(VALIDATION_SEEDS, i, "validation seed")
+
+
+def eval_seed(i: int) -> int:
+    """The ``i``-th evaluation seed (reported results)."""
+    return _seed(EVAL_SEEDS, i, "eval seed")
+
+
+# -- distributions -----------------------------------------------------------------------------
+def _check_interval(owner: str, name: str, value: Any, low_bound: float | None = None) -> None:
+    ok = (
+        isinstance(value, tuple)
+        and len(value) == 2
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+        and all(math.isfinite(v) for v in value)
+    )
+    if not ok:
+        raise ValueError(f"{owner}.{name} must be a (low, high) pair of numbers, got {value!r}")
+    if value[0] > value[1]:
+        raise ValueError(f"{owner}.{name} must have low <= high, got {value!r}")
+    if low_bound is not None and value[0] < low_bound:
+        raise ValueError(f"{owner}.{name} must be >= {low_bound}, got {value!r}")
+
+
+def _uniform(rng: np.random.Generator, interval: Interval) -> float:
+    return float(rng.uniform(interval[0], interval[1]))
+
+
+@dataclass(frozen=True)
+class SceneDistribution:
+    """Uniform ranges for the scene parameters, in vehicle lengths L or widths W.
+
+    * ``slot_length`` (× L): added to ``slot_base``, which is 0 (``"zero"``) or the planner's
+      one-shot limit (``"one_shot_limit"``).
+    * ``lane_gap`` (× W): gap between the ego on its driving line and the parked cars' street
+      side, so ``lateral_offset = parked_width + lane_gap·W``.
+    * ``street_gap`` (× W): gap between the ego's street side on the driving line and the far
+      side, so ``street_width = lateral_offset + W/2 + street_gap·W``.
+    * ``start_shift`` (× L): ``start_x`` relative to the contract's default start
+      (``−goal_rear_gap``: the ego's rear bumper abreast the car behind); negative = further back.
+    * ``kerb_gap`` (× W), ``parked_width`` (× W), ``parked_length`` (× L).
+
+    ``goal_rear_gap`` always takes the contract's default.
+    """
+
+    slot_length: Interval = (DEFAULT_SLOT_LENGTHS, DEFAULT_SLOT_LENGTHS)
+    slot_base: Literal["zero", "one_shot_limit"] = "zero"
+    lane_gap: Interval = (DEFAULT_LANE_GAP, DEFAULT_LANE_GAP)
+    street_gap: Interval = (DEFAULT_STREET_GAP, DEFAULT_STREET_GAP)
+    start_shift: Interval = (0.0, 0.0)
+    kerb_gap: Interval = (0.1, 0.1)
+    parked_width: Interval = (1.0, 1.0)
+    parked_length: Interval = (1.0, 1.0)
+
+    def __post_init__(self) -> None:
+        if self.slot_base not in ("zero", "one_shot_limit"):
+            raise ValueError(
+                f"SceneDistribution.slot_base must be 'zero' or 'one_shot_limit', "
+                f"got {self.slot_base!r}"
+            )
+        for f in fields(self):
+            if f.name == "slot_base":
+                continue
+            bound = None if f.name == "start_shift" else 0.0
+            _check_interval("SceneDistribution", f.name, getattr(self, f.name), bound)
+        positive = ["street_gap", "kerb_gap", "parked_width", "parked_length"]
+        if self.slot_base == "zero":  # an absolute slot length; above the limit it is an offset
+            positive.append("slot_length")
+        for name in positive:
+            if getattr(self, name)[0] <= 0:
+                raise ValueError(f"SceneDistribution.{name} must be > 0, got {getattr(self, name)}")
+
+    def sample(self, rng: np.random.Generator, vehicle: VehicleParams) -> SceneParams:
+        """Scene parameters for ``vehicle``; draws exactly eight numbers from ``rng``."""
+        L, W = vehicle.length, vehicle.width
+        base = one_shot_limit(vehicle) if self.slot_base == "one_shot_limit" else 0.0
+        slot_length = base + _uniform(rng, self.slot_length) * L
+        parked_width = _uniform(rng, self.parked_width) * W
+        parked_length = _uniform(rng, self.parked_length) * L
+        lateral_offset = parked_width + _uniform(rng, self.lane_gap) * W
+        street_width = lateral_offset + W / 2 + _uniform(rng, self.street_gap) * W
+        kerb_gap = _uniform(rng, self.kerb_gap) * W
+        start_shift = _uniform(rng, self.start_shift) * L
+        # The contract's default goal_rear_gap, hence the default start_x, depends on the slot.
+        rear_gap = max(0.0, min(0.1 * L, (slot_length - L) / 2))
+        return SceneParams(
+            slot_length=slot_length,
+            kerb_gap=kerb_gap,
+            parked_width=parked_width,
+            parked_length=parked_length,
+            street_width=street_width,
+            lateral_offset=lateral_offset,
+            start_x=-rear_gap + start_shift,
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class Disturbance:
+    """How the plant of one episode deviates from the planner's model.
+
+    * ``steer_lag``: s, first-order time constant of the steering response (0: none).
+    * ``speed_lag``: s, first-order time constant of the speed response (0: none).
+    * ``wheelbase_scale``: plant wheelbase / planner (preset) wheelbase.
+    * ``pose_noise_std``: (m, m, rad), standard deviation of the start-pose noise in x, y and
+      heading that :func:`sample_episode` drew :attr:`EpisodeSpec.start_pose` with.
+    """
+
+    steer_lag: float = 0.0
+    speed_lag: float = 0.0
+    wheelbase_scale: float = 1.0
+    pose_noise_std: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        for name in ("steer_lag", "speed_lag", "wheelbase_scale"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError(f"Disturbance.{name} must be a number, got {value!r}")
+            if not math.isfinite(value) or value < 0:
+                raise ValueError(f"Disturbance.{name} must be finite and >= 0, got {value!r}")
+        if self.wheelbase_scale <= 0:
+            raise ValueError(f"Disturbance.wheelbase_scale must be > 0, got {self.wheelbase_scale}")
+        std = self.pose_noise_std
+        if not (
+            isinstance(std, tuple)
+            and len(std) == 3
+            and all(isinstance(s, (int, float)) and not isinstance(s, bool) for s in std)
+            and all(math.isfinite(s) and s >= 0 for s in std)
+        ):
+            raise ValueError(
+                f"Disturbance.pose_noise_std must be three finite numbers >= 0, got {std!r}"
+            )
+
+    @property
+    def is_nominal(self) -> bool:
+        return self == Disturbance()
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class DisturbanceDistribution:
+    """Uniform ranges for the disturbance; ``pose_noise_std`` is (× L, × W, rad)."""
+
+    steer_lag: Interval = (0.0, 0.0)
+    speed_lag: Interval = (0.0, 0.0)
+    wheelbase_scale: Interval = (1.0, 1.0)
+    pose_noise_std: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        for name in ("steer_lag", "speed_lag", "wheelbase_scale"):
+            _check_interval("DisturbanceDistribution", name, getattr(self, name), 0.0)
+        if self.wheelbase_scale[0] <= 0:
+            raise ValueError(
+                f"DisturbanceDistribution.wheelbase_scale must be > 0, got {self.wheelbase_scale}"
+            )
+        Disturbance(pose_noise_std=self.pose_noise_std)  # validates the triple
+
+    def sample(self, rng: np.random.Generator, vehicle: VehicleParams) -> Disturbance:
+        """A disturbance for ``vehicle``; draws exactly three numbers from ``rng``."""
+        sx, sy, sh = self.pose_noise_std
+        return Disturbance(
+            steer_lag=_uniform(rng, self.steer_lag),
+            speed_lag=_uniform(rng, self.speed_lag),
+            wheelbase_scale=_uniform(rng, self.wheelbase_scale),
+            pose_noise_std=(sx * vehicle.length, sy * vehicle.width, sh),
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class Suite:
+    """A named benchmark suite.
+
+    ``time_budget`` (vehicle lengths) sets the episode time limit, see :meth:`time_limit`.
+    """
+
+    name: str
+    description: str
+    scene: SceneDistribution = field(default_factory=SceneDistribution)
+    disturbance: DisturbanceDistribution = field(default_factory=DisturbanceDistribution)
+    success: SuccessTolerance = field(default_factory=SuccessTolerance)
+    time_budget: float = 12.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"Suite.name must be a non-empty string, got {self.name!r}")
+        budget = self.time_budget
+        if isinstance(budget, bool) or not isinstance(budget, (int, float)) or not budget > 0:
+            raise ValueError(f"Suite.time_budget must be a number > 0, got {budget!r}")
+
+    def time_limit(self, vehicle: VehicleParams) -> float:
+        """s: ``time_budget`` vehicle lengths at cruise speed plus two lock-to-lock sweeps."""
+        drive = self.time_budget * vehicle.length / vehicle.cruise_speed
+        steer = 4.0 * vehicle.max_steer / vehicle.max_steer_rate
+        return drive + steer
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+STANDARD_SCENES = SceneDistribution(
+    slot_length=(1.5, 1.9),
+    lane_gap=(0.3, 0.7),
+    street_gap=(0.8, 1.3),
+    start_shift=(-0.5, 0.0),
+    kerb_gap=(0.08, 0.12),
+    parked_width=(0.9, 1.1),
+    parked_length=(0.8, 1.2),
+)
+
+SUITES: dict[str, Suite] = {
+    s.name: s
+    for s in (
+        Suite("nominal", "the default scene of the contract, no disturbance"),
+        Suite("standard", "randomised scenes with room to spare, no disturbance", STANDARD_SCENES),
+        Suite(
+            "tight",
+            "slots just above the planner's one-shot limit, no disturbance",
+            SceneDistribution(
+                slot_length=(0.01, 0.05), slot_base="one_shot_limit", start_shift=(-0.25, 0.0)
+            ),
+        ),
+        Suite(
+            "disturbed",
+            "standard scenes; steering and speed lag, wheelbase mismatch, start-pose noise",
+            STANDARD_SCENES,
+            DisturbanceDistribution(
+                steer_lag=(0.1, 0.3),
+                speed_lag=(0.1, 0.3),
+                wheelbase_scale=(0.92, 1.08),
+                pose_noise_std=(0.02, 0.02, math.radians(1.0)),
+            ),
+        ),
+    )
+}
+
+
+def get_suite(name: str) -> Suite:
+    """The suite called ``name``."""
+    try:
+        return SUITES[name]
+    except (KeyError, TypeError):
+        raise ValueError(f"unknown suite {name!r}; choose one of {sorted(SUITES)}") from None
+
+
+# -- the planner's one-shot limit --------------------------------------------------------------
+ONE_SHOT_TOLERANCE = 1e-3  # m, bisection stops when the bracket is this narrow
+
+
+def _feasible(vehicle: VehicleParams, slot_length: float) -> bool:
+    from park_env.core.planner import plan_parking  # the planner is heavy; load it on demand
+
+    return bool(plan_parking(build_scene(vehicle, SceneParams(slot_length=slot_length))).feasible)
+
+
+@cache
+def one_shot_limit(vehicle: VehicleParams) -> float:
+    """m, the shortest slot with a feasible one-shot plan, all else at the defaults (cached).
+
+    Returns the feasible end of the final bisection bracket, so a slot of this length is
+    feasible; the true limit lies within ``ONE_SHOT_TOLERANCE`` below it.
+    """
+    low = vehicle.length  # no slot this short holds the vehicle with a gap
+    high = DEFAULT_SLOT_LENGTHS * vehicle.length
+    while not _feasible(vehicle, high):
+        high *= 1.25
+        if high > 4.0 * vehicle.length:
+            raise ValueError(f"no feasible slot up to 4 vehicle lengths for {vehicle.name!r}")
+    if _feasible(vehicle, low):
+        raise ValueError(f"the planner accepts a slot of the vehicle's length for {vehicle.name!r}")
+    while high - low > ONE_SHOT_TOLERANCE:
+        mid = 0.5 * (low + high)
+        if _feasible(vehicle, mid):
+            high = mid
+        else:
+            low = mid
+    return high
+
+
+# -- episodes ----------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class EpisodeSpec:
+    """One sampled episode.
+
+    * ``scene``: the scene, built with the preset vehicle (the planner's model).
+    * ``disturbance``: the plant's deviations.
+    * ``start_pose``: (m, m, rad), where the ego starts stopped: the scene's start pose plus the
+      drawn noise (equal to ``scene.start_pose`` without noise). Collision-free.
+    """
+
+    scene: Scene
+    disturbance: Disturbance
+    start_pose: tuple[float, float, float]
+
+    @property
+    def plant_vehicle(self) -> VehicleParams:
+        """The vehicle the simulation runs: the preset with the disturbed wheelbase."""
+        v = self.scene.vehicle
+        if self.disturbance.wheelbase_scale == 1.0:
+            return v
+        return v.with_changes(wheelbase=v.wheelbase * self.disturbance.wheelbase_scale)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "scene": self.scene.to_dict(),
+            "vehicle": self.scene.vehicle.name,
+            "disturbance": self.disturbance.to_dict(),
+            "start_pose": list(self.start_pose),
+        }
+
+
+MAX_POSE_DRAWS = 100  # a collision-free noisy start pose is expected on the first draw
+
+
+def sample_episode(
+    rng: np.random.Generator, vehicle: VehicleParams | str, suite: Suite | str
+) -> EpisodeSpec:
+    """Draw an episode of ``suite`` for ``vehicle``, using only ``rng``.
+
+    The start-pose noise is redrawn while the noisy pose overlaps an obstacle.
+    """
+    if not isinstance(rng, np.random.Generator):
+        raise ValueError(f"rng must be a numpy.random.Generator, got {rng!r}")
+    v = vehicle_preset(vehicle) if isinstance(vehicle, str) else vehicle
+    s = get_suite(suite) if isinstance(suite, str) else suite
+    scene = build_scene(v, s.scene.sample(rng, v))
+    disturbance = s.disturbance.sample(rng, v)
+    start = np.array(scene.start_pose)
+    std = np.array(disturbance.pose_noise_std)
+    for _ in range(MAX_POSE_DRAWS):
+        pose = start + std * rng.standard_normal(3)
+        if not scene.collides(pose):
+            x, y, heading = (float(p) for p in pose)
+            return EpisodeSpec(scene, disturbance, (x, y, heading))
+    raise ValueError(
+        f"no collision-free start pose in {MAX_POSE_DRAWS} draws with noise std {tuple(std)}"
+    )
