@@ -29,7 +29,9 @@ def footprint_corners(
     rear-left (counter-clockwise)."""
     p = np.asarray(poses, dtype=float)
     c, s = np.cos(p[..., 2]), np.sin(p[..., 2])
-    along = np.array([-rear_overhang, length - rear_overhang, length - rear_overhang, -rear_overhang])
+    along = np.array(
+        [-rear_overhang, length - rear_overhang, length - rear_overhang, -rear_overhang]
+    )
     side = np.array([-width / 2, -width / 2, width / 2, width / 2])
     cx = p[..., 0, None] + along * c[..., None] - side * s[..., None]
     cy = p[..., 1, None] + along * s[..., None] + side * c[..., None]
@@ -114,7 +116,9 @@ def footprint_clearance(
     b = np.asarray(boxes, dtype=float)
     corners = footprint_corners(p, length, width, rear_overhang)  # (..., 4, 2)
     # Footprint corners against every box: (..., K, 4).
-    d_a = _point_box_distance(corners[..., None, :, 0], corners[..., None, :, 1], b[..., :, None, :])
+    d_a = _point_box_distance(
+        corners[..., None, :, 0], corners[..., None, :, 1], b[..., :, None, :]
+    )
     # Box corners in the footprint frame, against the footprint box: (..., K, 4).
     bxs = np.stack([b[..., 0], b[..., 1], b[..., 1], b[..., 0]], axis=-1)
     bys = np.stack([b[..., 2], b[..., 2], b[..., 3], b[..., 3]], axis=-1)

@@ -165,7 +165,9 @@ def build_scene(vehicle: VehicleParams, params: SceneParams | None = None) -> Sc
         value = defaults[name] if given is None else given
         require_positive(name, value)
         values[name] = float(value)
-    lateral_offset = defaults["lateral_offset"] if params.lateral_offset is None else params.lateral_offset
+    lateral_offset = (
+        defaults["lateral_offset"] if params.lateral_offset is None else params.lateral_offset
+    )
     require_positive("lateral_offset", lateral_offset)
     values["lateral_offset"] = float(lateral_offset)
 

@@ -1,0 +1,89 @@
+"""Uniform cubic B-splines (the seed's β-spline with β1 = β2 = 0, eq. 9–10).
+
+Segment i of the curve, u ∈ [0, 1), is Q_i(u) = Σ_{r=−2..1} b_r(u) V_{i+r} with
+
+    b−2 = (1 − u)³/6,  b−1 = (3u³ − 6u² + 4)/6,  b0 = (−3u³ + 3u² + 3u + 1)/6,  b1 = u³/6.
+
+End conditions (section 3.6). The seed's phantom-vertex formula (19) is garbled in the text we
+have, so we use a construction whose properties follow directly from the basis: if three
+consecutive vertices are collinear and equally spaced, V_{j−1} = P − δt, V_j = P, V_{j+1} = P + δt,
+then at the knot of V_j the curve is at (V_{j−1} + 4V_j + V_{j+1})/6 = P, its derivative is
+(V_{j+1} − V_{j−1})/2 = δt (tangent to t) and its second derivative is V_{j−1} − 2V_j + V_{j+1} = 0
+(zero curvature). :func:`end_vertices` builds such a triple at each end of the control polygon.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from park_env.core.geometry import FloatArray
+
+# Rows: coefficients of u³, u², u, 1 for the weights of V_{i−2}, V_{i−1}, V_i, V_{i+1}.
+BASIS = (
+    np.array(
+        [
+            [-1.0, 3.0, -3.0, 1.0],
+            [3.0, -6.0, 0.0, 4.0],
+            [-3.0, 3.0, 3.0, 1.0],
+            [1.0, 0.0, 0.0, 0.0],
+        ]
+    ).T
+    / 6.0
+)
+
+
+def basis_weights(u: FloatArray, derivative: int = 0) -> FloatArray:
+    """Weights of the four vertices of a segment at parameters ``u``: shape ``(len(u), 4)``."""
+    u = np.asarray(u, dtype=float)
+    if derivative == 0:
+        powers = np.stack([u**3, u**2, u, np.ones_like(u)], axis=-1)
+    elif derivative == 1:
+        powers = np.stack([3 * u**2, 2 * u, np.ones_like(u), np.zeros_like(u)], axis=-1)
+    elif derivative == 2:
+        powers = np.stack([6 * u, 2 * np.ones_like(u), np.zeros_like(u), np.zeros_like(u)], axis=-1)
+    else:
+        raise ValueError(f"derivative must be 0, 1 or 2, got {derivative!r}")
+    return powers @ BASIS
+
+
+def evaluate(
+    vertices: FloatArray, samples_per_segment: int
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Points, first and second derivatives (w.r.t. u) along the whole curve.
+
+    ``vertices`` is ``(M, 2)`` with M ≥ 4; the curve has M − 3 segments, sampled at
+    ``samples_per_segment`` values of u each, plus the curve's end point (u = 1 of the last
+    segment). Returns three ``(S, 2)`` arrays.
+    """
+    v = np.asarray(vertices, dtype=float)
+    if v.ndim != 2 or v.shape[1] != 2 or len(v) < 4:
+        raise ValueError(f"vertices must have shape (M >= 4, 2), got {v.shape}")
+    if samples_per_segment < 1:
+        raise ValueError(f"samples_per_segment must be >= 1, got {samples_per_segment!r}")
+    n_seg = len(v) - 3
+    # (n_seg, 4, 2): the four vertices of each segment.
+    windows = np.stack([v[i : i + n_seg] for i in range(4)], axis=1)
+    u = np.arange(samples_per_segment) / samples_per_segment
+    out = []
+    for d in range(3):
+        w = basis_weights(u, d)  # (S, 4)
+        seg = np.einsum("sk,nkc->nsc", w, windows).reshape(-1, 2)
+        last = basis_weights(np.array([1.0]), d) @ windows[-1]
+        out.append(np.vstack([seg, last]))
+    return out[0], out[1], out[2]
+
+
+def signed_curvature(d1: FloatArray, d2: FloatArray) -> FloatArray:
+    """Geometric curvature (x′y″ − y′x″)/|p′|³ of a parametric curve, positive turning left."""
+    cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+    speed = np.hypot(d1[:, 0], d1[:, 1])
+    return np.asarray(cross / speed**3)
+
+
+def end_vertices(point: FloatArray, tangent: FloatArray, spacing: float) -> FloatArray:
+    """The collinear, equally spaced triple (P − δt, P, P + δt) that pins the curve's end
+    at P, tangent to ``tangent``, with zero curvature (see the module docstring)."""
+    t = np.asarray(tangent, dtype=float)
+    t = t / np.hypot(t[0], t[1])
+    p = np.asarray(point, dtype=float)
+    return np.stack([p - spacing * t, p, p + spacing * t])
