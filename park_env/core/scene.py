@@ -22,7 +22,7 @@ from park_env.core.geometry import FloatArray, footprint_clearance, footprint_co
 from park_env.core.vehicle import VehicleParams, require_finite, require_positive
 
 # Vehicle-relative defaults, chosen so that the default scene parks in one continuous manoeuvre.
-DEFAULT_SLOT_LENGTHS = 1.6  # × vehicle length
+DEFAULT_SLOT_LENGTHS = 2.0  # × vehicle length
 DEFAULT_LANE_GAP = 0.5  # × vehicle width: lateral gap between the ego and the parked cars
 DEFAULT_STREET_GAP = 1.0  # × vehicle width: gap between the ego and the far side of the street
 
