@@ -1,0 +1,400 @@
+"""The benchmark's episode metrics as batched array code, with one implementation used two ways.
+
+* :class:`MetricsAccumulator` holds state arrays of shape ``(N,)`` for N parallel episodes; the
+  env calls :meth:`~MetricsAccumulator.reset` with the initial sample of an episode and
+  :meth:`~MetricsAccumulator.update` after every control step, and reads the metrics of an
+  episode when it ends.
+* :func:`metrics_from_log` recomputes the same numbers from a trajectory log by replaying its
+  rows through a one-episode accumulator; collisions are re-checked on the scene geometry at
+  ≤ 2 cm spacing and the rate-limit flag is recomputed from the logged steering rate.
+
+Definitions (every metric and unit: ``docs/metrics.md``). Samples are the control-step states;
+a *step* joins two consecutive samples.
+
+* At rest: |speed| < ``SuccessTolerance.stopped_speed`` (0.01 m/s by default).
+* A step is a *rest step* when both its samples are at rest, a *moving step* when neither is and
+  the speed keeps its sign, otherwise a transition (starting, stopping, reversing).
+* ``stops``: rests before the end: each restart (rest → moving after the vehicle has moved) and
+  each reversal between two moving samples (a gear change that skipped the rest threshold).
+* ``dry_steer``: Σ |Δsteer| over rest steps, rad.
+* ``max_curv_rate``: max over moving steps of |Δκ| / Δs, m⁻², with κ = tan(steer) / wheelbase and
+  Δs the chord length between the samples' rear-axle points.
+* ``steer_rate_sat``: Σ dt over moving steps at the rate limit / Σ dt over moving steps. A step is
+  at the limit when the applied steering rate averaged over the step, |Δsteer|/dt, is within
+  ``STEER_RATE_LIMIT_RTOL`` of ``max_steer_rate`` (:func:`at_steer_rate_limit`).
+* ``track_err_max``, ``track_err_rms``: max and time-weighted RMS of the lateral tracking error
+  passed with each step (the sample after the step, weight dt), m; NaN without a reference.
+
+Undefined values are NaN: ``max_curv_rate`` and ``steer_rate_sat`` without a moving step, track
+errors without a reference. Aggregate with ``nanmean``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from park_env.core.geometry import BoolArray, FloatArray
+from park_env.core.scene import Scene
+from park_env.envs.config import SuccessTolerance
+
+STEER_RATE_LIMIT_RTOL = 1e-3  # a step within 0.1 % of the rate limit counts as at the limit
+COLLISION_SPACING = 0.02  # m, the contract's spacing for re-checking a path
+
+METRIC_NAMES = (
+    "success",
+    "collision",
+    "time",
+    "path_length",
+    "stops",
+    "dry_steer",
+    "max_curv_rate",
+    "steer_rate_sat",
+    "track_err_max",
+    "track_err_rms",
+    "final_err_long",
+    "final_err_lat",
+    "final_err_heading",
+)
+
+LOG_COLUMNS = ("t", "x", "y", "heading", "speed", "steer", "steer_rate")
+
+
+# -- pure helpers, shared with the envs ----------------------------------------------------------
+def wrap_angle(angle: ArrayLike) -> FloatArray:
+    """Angle wrapped to [−π, π)."""
+    a = np.asarray(angle, dtype=float)
+    return np.asarray((a + np.pi) % (2 * np.pi) - np.pi)
+
+
+def goal_errors(poses: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Signed (longitudinal m, lateral m, heading rad) error of poses ``(..., 3)``.
+
+    The goal is the contract's origin pose (0, 0, 0), so the goal frame is the world frame.
+    """
+    p = np.asarray(poses, dtype=float)
+    return p[..., 0], p[..., 1], wrap_angle(p[..., 2])
+
+
+def goal_reached(poses: ArrayLike, speed: ArrayLike, tolerance: SuccessTolerance) -> BoolArray:
+    """Whether each pose is within ``tolerance`` of the goal and its vehicle is at rest."""
+    long, lat, heading = goal_errors(poses)
+    return np.asarray(
+        (np.abs(long) <= tolerance.longitudinal)
+        & (np.abs(lat) <= tolerance.lateral)
+        & (np.abs(heading) <= tolerance.heading)
+        & (np.abs(np.asarray(speed, dtype=float)) < tolerance.stopped_speed)
+    )
+
+
+def at_steer_rate_limit(steer_rate: ArrayLike, max_steer_rate: ArrayLike) -> BoolArray:
+    """Whether the step-averaged steering rate (rad/s) is at the rate limit (rad/s)."""
+    rate = np.abs(np.asarray(steer_rate, dtype=float))
+    return np.asarray(rate >= (1.0 - STEER_RATE_LIMIT_RTOL) * np.asarray(max_steer_rate))
+
+
+def distance_to_path(points: ArrayLike, path_xy: ArrayLike) -> FloatArray:
+    """Distance (m) from points ``(..., 2)`` to the polyline ``path_xy`` ``(..., M, 2)``.
+
+    The polyline broadcasts against the points' leading dimensions (one shared reference, or
+    one per batch element).
+    """
+    p = np.asarray(points, dtype=float)[..., None, :]  # (..., 1, 2)
+    q = np.asarray(path_xy, dtype=float)
+    if q.shape[-2] < 1:
+        raise ValueError("path_xy must hold at least one point")
+    if q.shape[-2] == 1:
+        return np.asarray(np.hypot(*np.moveaxis(p[..., 0, :] - q[..., 0, :], -1, 0)))
+    a, b = q[..., :-1, :], q[..., 1:, :]
+    ab = b - a
+    length2 = np.sum(ab * ab, axis=-1)
+    along = np.sum((p - a) * ab, axis=-1) / np.where(length2 > 0, length2, 1.0)
+    along = np.clip(along, 0.0, 1.0)  # the nearest point of each segment, not of its line
+    nearest = a + along[..., None] * ab
+    return np.asarray(np.min(np.linalg.norm(p - nearest, axis=-1), axis=-1))
+
+
+def step_collisions(
+    scene: Scene, poses: ArrayLike, spacing: float = COLLISION_SPACING
+) -> BoolArray:
+    """Per sample of a path ``(T, 3)``: whether the footprint hits an obstacle on the way to it.
+
+    Entry 0 checks the first pose; entry k > 0 checks the poses interpolated (linearly in x, y
+    and unwrapped heading) at ≤ ``spacing`` from sample k − 1 (excluded) to sample k.
+    """
+    p = np.array(poses, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 3 or len(p) == 0:
+        raise ValueError(f"poses must have shape (T, 3) with T >= 1, got {p.shape}")
+    p[:, 2] = np.unwrap(p[:, 2])
+    out = np.zeros(len(p), dtype=bool)
+    out[0] = bool(scene.collides(p[0]))
+    if len(p) == 1:
+        return out
+    chord = np.hypot(np.diff(p[:, 0]), np.diff(p[:, 1]))
+    counts = np.maximum(1, np.ceil(chord / spacing).astype(int))
+    segment = np.repeat(np.arange(len(p) - 1), counts)
+    first = np.repeat(np.cumsum(counts) - counts, counts)
+    fraction = (np.arange(len(segment)) - first + 1) / counts[segment]
+    dense = p[segment] + fraction[:, None] * (p[segment + 1] - p[segment])
+    hits = np.bincount(segment, weights=scene.collides(dense), minlength=len(p) - 1)
+    out[1:] = hits > 0
+    return out
+
+
+# -- the accumulator -----------------------------------------------------------------------------
+def _batch(name: str, value: ArrayLike, shape: tuple[int, ...], dtype: Any = float) -> Any:
+    arr = np.asarray(value, dtype=dtype)
+    try:
+        return np.broadcast_to(arr, shape)
+    except ValueError:
+        raise ValueError(
+            f"{name} of shape {arr.shape} does not fit the batch shape {shape}"
+        ) from None
+
+
+class MetricsAccumulator:
+    """Running metrics of ``num_envs`` episodes, updated once per control step.
+
+    ``wheelbase`` (m) and ``max_steer_rate`` (rad/s) are those of the vehicle preset (the
+    planner's model), scalars or ``(N,)`` arrays. ``tolerance`` defines success and rest.
+    """
+
+    def __init__(
+        self,
+        num_envs: int,
+        wheelbase: ArrayLike,
+        max_steer_rate: ArrayLike,
+        tolerance: SuccessTolerance | None = None,
+    ) -> None:
+        if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
+            raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
+        n = (num_envs,)
+        self.num_envs = num_envs
+        self.wheelbase = np.array(_batch("wheelbase", wheelbase, n))
+        self.max_steer_rate = np.array(_batch("max_steer_rate", max_steer_rate, n))
+        for name, arr in (("wheelbase", self.wheelbase), ("max_steer_rate", self.max_steer_rate)):
+            if not np.all(np.isfinite(arr) & (arr > 0)):
+                raise ValueError(f"{name} must be finite and > 0, got {arr!r}")
+        self.tolerance = tolerance or SuccessTolerance()
+        self.pose = np.zeros((*n, 3))
+        self.speed = np.zeros(n)
+        self.steer = np.zeros(n)
+        self.curvature = np.zeros(n)
+        self.t = np.zeros(n)
+        self.path_length = np.zeros(n)
+        self.stops = np.zeros(n, dtype=int)
+        self.dry_steer = np.zeros(n)
+        self.max_curv_rate = np.full(n, np.nan)
+        self.moving_time = np.zeros(n)
+        self.saturated_time = np.zeros(n)
+        self.track_max = np.full(n, np.nan)
+        self.track_sq = np.zeros(n)
+        self.track_time = np.zeros(n)
+        self.collided = np.zeros(n, dtype=bool)
+        self.has_moved = np.zeros(n, dtype=bool)
+        self.goal_since = np.full(n, np.nan)  # s: start of the current stay in the goal
+
+    def reset(
+        self,
+        index: Any,
+        pose: ArrayLike,
+        speed: ArrayLike = 0.0,
+        steer: ArrayLike = 0.0,
+        collided: ArrayLike = False,
+    ) -> None:
+        """Start the episodes at ``index`` (an int, index array or mask) at their first sample."""
+        idx = np.arange(self.num_envs)[index]
+        shape = idx.shape
+        pose_a = _batch("pose", pose, (*shape, 3))
+        speed_a = _batch("speed", speed, shape)
+        self.pose[idx] = pose_a
+        self.speed[idx] = speed_a
+        self.steer[idx] = _batch("steer", steer, shape)
+        self.curvature[idx] = np.tan(self.steer[idx]) / self.wheelbase[idx]
+        self.t[idx] = 0.0
+        self.path_length[idx] = 0.0
+        self.stops[idx] = 0
+        self.dry_steer[idx] = 0.0
+        self.max_curv_rate[idx] = np.nan
+        self.moving_time[idx] = 0.0
+        self.saturated_time[idx] = 0.0
+        self.track_max[idx] = np.nan
+        self.track_sq[idx] = 0.0
+        self.track_time[idx] = 0.0
+        self.collided[idx] = _batch("collided", collided, shape, bool)
+        self.has_moved[idx] = np.abs(speed_a) >= self.tolerance.stopped_speed
+        in_goal = goal_reached(pose_a, speed_a, self.tolerance)
+        self.goal_since[idx] = np.where(in_goal, 0.0, np.nan)
+
+    def update(
+        self,
+        pose: ArrayLike,
+        speed: ArrayLike,
+        steer: ArrayLike,
+        steer_rate: ArrayLike,
+        at_rate_limit: ArrayLike | None,
+        collided: ArrayLike,
+        dt: ArrayLike,
+        track_err: ArrayLike | None = None,
+    ) -> None:
+        """Add one control step of every episode, given the sample at its end.
+
+        ``steer_rate`` (rad/s) is the applied rate averaged over the step; ``at_rate_limit``
+        ``None`` derives the flag from it with :func:`at_steer_rate_limit` (pass it explicitly
+        only if computed the same way, or logs will not reproduce ``steer_rate_sat``).
+        ``collided``: the footprint hit an obstacle during the step. ``dt`` in s.
+        ``track_err`` (m): lateral distance to the reference; NaN entries or ``None``: no reference.
+        """
+        n = (self.num_envs,)
+        pose_a = _batch("pose", pose, (*n, 3))
+        v1 = _batch("speed", speed, n)
+        steer_a = _batch("steer", steer, n)
+        dt_a = _batch("dt", dt, n)
+        if not np.all(dt_a > 0):
+            raise ValueError(f"dt must be > 0, got {dt!r}")
+        if at_rate_limit is None:
+            limit = at_steer_rate_limit(_batch("steer_rate", steer_rate, n), self.max_steer_rate)
+        else:
+            limit = _batch("at_rate_limit", at_rate_limit, n, bool)
+
+        rest_speed = self.tolerance.stopped_speed
+        v0 = self.speed
+        rest0, rest1 = np.abs(v0) < rest_speed, np.abs(v1) < rest_speed
+        rest_step = rest0 & rest1
+        reversal = ~rest0 & ~rest1 & (np.sign(v0) != np.sign(v1))
+        moving_step = ~rest0 & ~rest1 & ~reversal
+        self.stops += (rest0 & ~rest1 & self.has_moved) | reversal
+        self.has_moved |= ~rest1
+
+        ds = np.hypot(pose_a[:, 0] - self.pose[:, 0], pose_a[:, 1] - self.pose[:, 1])
+        self.path_length += ds
+        self.dry_steer += np.where(rest_step, np.abs(steer_a - self.steer), 0.0)
+        kappa = np.tan(steer_a) / self.wheelbase
+        curving = moving_step & (ds > 0)
+        rate = np.abs(kappa - self.curvature) / np.where(curving, ds, 1.0)
+        self.max_curv_rate = np.where(
+            curving, np.fmax(self.max_curv_rate, rate), self.max_curv_rate
+        )
+        self.moving_time += np.where(moving_step, dt_a, 0.0)
+        self.saturated_time += np.where(moving_step & limit, dt_a, 0.0)
+        self.collided |= _batch("collided", collided, n, bool)
+        self.t += dt_a
+
+        if track_err is not None:
+            err = np.abs(_batch("track_err", track_err, n))
+            valid = np.isfinite(err)
+            self.track_max = np.where(valid, np.fmax(self.track_max, err), self.track_max)
+            self.track_sq += np.where(valid, err**2 * dt_a, 0.0)
+            self.track_time += np.where(valid, dt_a, 0.0)
+
+        in_goal = goal_reached(pose_a, v1, self.tolerance)
+        self.goal_since = np.where(
+            in_goal, np.where(np.isnan(self.goal_since), self.t, self.goal_since), np.nan
+        )
+        self.pose[:] = pose_a
+        self.speed[:] = v1
+        self.steer[:] = steer_a
+        self.curvature[:] = kappa
+
+    def metrics(self) -> dict[str, np.ndarray]:
+        """Every metric of every episode so far: ``(N,)`` arrays keyed by :data:`METRIC_NAMES`."""
+        success = ~np.isnan(self.goal_since) & ~self.collided
+        long, lat, heading = goal_errors(self.pose)
+        moving = self.moving_time > 0
+        tracked = self.track_time > 0
+        with np.errstate(invalid="ignore", divide="ignore"):
+            sat = np.where(moving, self.saturated_time / self.moving_time, np.nan)
+            rms = np.where(tracked, np.sqrt(self.track_sq / self.track_time), np.nan)
+        return {
+            "success": success,
+            "collision": self.collided.copy(),
+            "time": np.where(success, self.goal_since, self.t),
+            "path_length": self.path_length.copy(),
+            "stops": self.stops.copy(),
+            "dry_steer": self.dry_steer.copy(),
+            "max_curv_rate": self.max_curv_rate.copy(),
+            "steer_rate_sat": sat,
+            "track_err_max": self.track_max.copy(),
+            "track_err_rms": rms,
+            "final_err_long": np.abs(long),
+            "final_err_lat": np.abs(lat),
+            "final_err_heading": np.abs(heading),
+        }
+
+    def episode_metrics(self, index: int) -> dict[str, float]:
+        """The metrics of episode ``index`` as plain Python values (bool, int, float)."""
+        out: dict[str, float] = {}
+        for name, values in self.metrics().items():
+            out[name] = values[index].item()
+        return out
+
+
+# -- recomputation from a log ------------------------------------------------------------------
+def metrics_from_log(
+    arrays: Mapping[str, ArrayLike],
+    scene: Scene,
+    *,
+    tolerance: SuccessTolerance | None = None,
+    reference_xy: ArrayLike | None = None,
+    wheelbase: float | None = None,
+    max_steer_rate: float | None = None,
+) -> dict[str, float]:
+    """The metrics of one logged episode.
+
+    ``arrays`` holds the columns :data:`LOG_COLUMNS` (row 0: the initial state; row k: the state
+    after control step k; ``steer_rate`` of row k: the rate applied over step k, row 0 unused),
+    and optionally ``track_err``. ``scene`` rebuilds the obstacles (and carries the vehicle,
+    whose wheelbase and steering-rate limit are the defaults). With ``reference_xy`` ``(M, 2)``
+    the tracking error is recomputed as :func:`distance_to_path`; else a ``track_err`` column is
+    used if present.
+    """
+    missing = [c for c in LOG_COLUMNS if c not in arrays]
+    if missing:
+        raise ValueError(f"log is missing column(s) {missing}; required: {list(LOG_COLUMNS)}")
+    cols = {c: np.asarray(arrays[c], dtype=float) for c in LOG_COLUMNS}
+    rows = len(cols["t"])
+    for name, col in cols.items():
+        if col.shape != (rows,):
+            raise ValueError(f"log column {name!r} has shape {col.shape}, expected ({rows},)")
+        if not np.all(np.isfinite(col)):
+            raise ValueError(f"log column {name!r} has non-finite values")
+    if rows < 1:
+        raise ValueError("log has no rows")
+    dts = np.diff(cols["t"])
+    if not np.all(dts > 0):
+        raise ValueError("log column 't' must be strictly increasing")
+
+    poses = np.stack([cols["x"], cols["y"], cols["heading"]], axis=-1)
+    collided = step_collisions(scene, poses)
+    if reference_xy is not None:
+        track: FloatArray | None = distance_to_path(poses[:, :2], reference_xy)
+    elif "track_err" in arrays:
+        track = np.asarray(arrays["track_err"], dtype=float)
+        if track.shape != (rows,):
+            raise ValueError(f"log column 'track_err' has shape {track.shape}, expected ({rows},)")
+    else:
+        track = None
+
+    v = scene.vehicle
+    acc = MetricsAccumulator(
+        1,
+        v.wheelbase if wheelbase is None else wheelbase,
+        v.max_steer_rate if max_steer_rate is None else max_steer_rate,
+        tolerance,
+    )
+    acc.reset(0, poses[0], cols["speed"][0], cols["steer"][0], collided[0])
+    for k in range(1, rows):
+        acc.update(
+            poses[k : k + 1],
+            cols["speed"][k],
+            cols["steer"][k],
+            cols["steer_rate"][k],
+            None,
+            collided[k],
+            dts[k - 1],
+            None if track is None else track[k],
+        )
+    return acc.episode_metrics(0)
