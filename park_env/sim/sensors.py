@@ -132,7 +132,8 @@ def _slab(
     """Parameter interval of the ray inside ``low ≤ coordinate ≤ high`` (one axis)."""
     parallel = direction == 0.0
     safe = np.where(parallel, 1.0, direction)
-    t1, t2 = (low - origin) / safe, (high - origin) / safe
+    with np.errstate(over="ignore"):  # a near-parallel ray: ±inf is the right answer
+        t1, t2 = (low - origin) / safe, (high - origin) / safe
     inside = (low <= origin) & (origin <= high)
     enter = np.where(parallel, np.where(inside, -np.inf, np.inf), np.minimum(t1, t2))
     leave = np.where(parallel, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2))
@@ -146,7 +147,9 @@ def _half_plane_hit(
     inside = origin <= line if below else origin >= line
     towards = direction < 0 if below else direction > 0
     safe = np.where(towards, direction, 1.0)
-    return np.where(inside, 0.0, np.where(towards, (line - origin) / safe, np.inf))
+    with np.errstate(over="ignore"):
+        t = (line - origin) / safe
+    return np.where(inside, 0.0, np.where(towards, t, np.inf))
 
 
 def ranges(
