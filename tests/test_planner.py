@@ -1,4 +1,4 @@
-"""Properties of every plan: verified, admissible, exact at the ends, outcome as the bounds imply."""
+"""Properties of every plan: verified, admissible, exact at the ends, outcome as bounds imply."""
 
 import math
 
