@@ -53,10 +53,11 @@ def check_plan(plan):
     stops = np.flatnonzero(~moving)
     if plan.continuous:
         # Continuous along each constant-direction piece: no jump at one place, and a bounded
-        # slope (|dκ/ds| of a spline with spacing δ is of order κ/δ, seed eq. 20).
+        # slope (|dκ/ds| of a spline is of order κ over its vertex spacing, seed eq. 20).
         same_dir = p.direction[1:] == p.direction[:-1]
         jumps = np.abs(np.diff(p.curvature))[same_dir]
-        slope_bound = 10 * v.max_curvature / plan.delta
+        edges = np.hypot(*np.diff(plan.vertices, axis=0).T)
+        slope_bound = 10 * v.max_curvature / np.min(edges)
         assert np.all(jumps <= 1e-9 + slope_bound * ds[same_dir])
         for i in stops:  # the only stop is the gear change, at zero curvature
             assert p.curvature[i] == pytest.approx(0, abs=1e-9)

@@ -85,9 +85,10 @@ def footprint_collides(
 ) -> BoolArray:
     """Whether each footprint overlaps any box, crosses the kerb line or the far line."""
     hit_box = boxes_overlap(poses, boxes, length, width, rear_overhang).any(axis=-1)
-    corners_y = footprint_corners(poses, length, width, rear_overhang)[..., 1]
-    below_kerb = corners_y.min(axis=-1) < np.asarray(kerb_y)
-    beyond_far = corners_y.max(axis=-1) > np.asarray(far_y)
+    _, fy, c, s = _footprint_frame(poses, length, rear_overhang)
+    half_height = length / 2 * np.abs(s) + width / 2 * np.abs(c)  # half extent along y
+    below_kerb = fy - half_height < np.asarray(kerb_y)
+    beyond_far = fy + half_height > np.asarray(far_y)
     return np.asarray(hit_box | below_kerb | beyond_far)
 
 

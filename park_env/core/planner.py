@@ -46,6 +46,7 @@ SPLINE_SAMPLE_SPACING = 0.018  # m, target spacing of spline samples (the contra
 # the first arc vertex at 2δ overshoot about 2 ×), see docs/planner.md.
 END_SPACING = 0.6
 END_ARC_START = 1.6
+SCREEN_SAMPLES = 6  # parameters per segment for the quick curvature screen
 
 
 @dataclass(frozen=True)
@@ -109,13 +110,12 @@ class Plan:
         return [(float(p.x[i]), float(p.y[i])) for i in idx]
 
 
-def parking_spline(manoeuvre: TwoArc, delta: float) -> tuple[PathSamples, FloatArray]:
-    """The reverse β-spline P2 → P0 for ``manoeuvre`` with vertex spacing ≈ ``delta``.
+def spline_vertices(manoeuvre: TwoArc, delta: float) -> FloatArray:
+    """Control vertices of the reverse β-spline P2 → P0 with spacing ≈ ``delta``.
 
     Vertices sit on L2 then L1 at arc-length positions σ (from P2) spaced as evenly as the arc
-    lengths allow, with P1 a vertex; the second and second-to-last are replaced by points on the
-    tangent lines at P2 and P0, so each end is a collinear triple (spaced
-    ``END_SPACING · delta``).
+    lengths allow, with P1 a vertex; each end is a collinear triple on the tangent line
+    (spaced ``END_SPACING · delta``), the first arc vertex ``END_ARC_START · delta`` from it.
     """
     r1, r2, theta1 = manoeuvre.r1, manoeuvre.r2, manoeuvre.theta1
     s2, s1 = r2 * theta1, r1 * theta1
@@ -128,7 +128,8 @@ def parking_spline(manoeuvre: TwoArc, delta: float) -> tuple[PathSamples, FloatA
         n = max(1, round((b - a) / delta))
         return [a + (b - a) * k / n for k in range(1, n + 1)]
 
-    if head < s2 < total - head:
+    # P1 is a vertex unless that would leave a gap much shorter than δ beside it.
+    if head + delta / 2 <= s2 <= total - head - delta / 2:
         sigmas = [head, *spread(head, s2), *spread(s2, total - head)]
     else:
         sigmas = [head, *spread(head, total - head)]
@@ -145,8 +146,18 @@ def parking_spline(manoeuvre: TwoArc, delta: float) -> tuple[PathSamples, FloatA
     end_spacing = END_SPACING * delta
     start = end_vertices(np.array([manoeuvre.lp, manoeuvre.delta_y]), travel, end_spacing)
     goal = end_vertices(np.zeros(2), travel, end_spacing)
-    vertices = np.vstack([start, np.array(inner).reshape(-1, 2), goal])
+    return np.vstack([start, np.array(inner).reshape(-1, 2), goal])
 
+
+def spline_peak_curvature(vertices: FloatArray) -> float:
+    """max |κ| of the spline at a few parameters per segment: a lower bound of the true peak,
+    enough to reject a spline before sampling it finely."""
+    _, d1, d2 = evaluate(vertices, SCREEN_SAMPLES)
+    return float(np.max(np.abs(signed_curvature(d1, d2))))
+
+
+def sample_reverse_spline(vertices: FloatArray) -> PathSamples:
+    """The spline through ``vertices`` sampled at ≤ SPLINE_SAMPLE_SPACING, driven in reverse."""
     longest_edge = float(np.max(np.hypot(*np.diff(vertices, axis=0).T)))
     per_segment = max(2, math.ceil(longest_edge / SPLINE_SAMPLE_SPACING))
     pts, d1, d2 = evaluate(vertices, per_segment)
@@ -155,8 +166,13 @@ def parking_spline(manoeuvre: TwoArc, delta: float) -> tuple[PathSamples, FloatA
     heading = np.arctan2(-d1[:, 1], -d1[:, 0])
     curvature = -signed_curvature(d1, d2)
     s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
-    path = PathSamples(pts[:, 0], pts[:, 1], heading, curvature, s, np.full_like(s, -1.0))
-    return path, vertices
+    return PathSamples(pts[:, 0], pts[:, 1], heading, curvature, s, np.full_like(s, -1.0))
+
+
+def parking_spline(manoeuvre: TwoArc, delta: float) -> tuple[PathSamples, FloatArray]:
+    """The reverse β-spline P2 → P0 for ``manoeuvre`` and its control vertices."""
+    vertices = spline_vertices(manoeuvre, delta)
+    return sample_reverse_spline(vertices), vertices
 
 
 def _approach(scene: Scene, lp: float) -> PathSamples:
@@ -245,8 +261,9 @@ def plan_parking(scene: Scene, config: PlannerConfig | None = None) -> Plan:
         speed: float,
         reason: str,
     ) -> Plan:
-        path = concatenate(_approach(scene, c.manoeuvre.lp), manoeuvre_path)
-        problem = timed("exact_check", _path_problem, scene, path)
+        approach = _approach(scene, c.manoeuvre.lp)
+        problem = timed("exact_check", _path_problem, scene, approach)
+        path = concatenate(approach, manoeuvre_path)
         if problem is not None:  # the approach straight itself is blocked
             return Plan(
                 scene,
@@ -276,7 +293,15 @@ def plan_parking(scene: Scene, config: PlannerConfig | None = None) -> Plan:
     for c in candidates:
         if c.choice.outcome is Outcome.DISCONTINUOUS or c.choice.delta is None:
             break  # candidates are sorted: no later one is continuous
-        spline, vertices = timed("spline", parking_spline, c.manoeuvre, c.choice.delta)
+        vertices = timed("spline", spline_vertices, c.manoeuvre, c.choice.delta)
+        peak = timed("spline", spline_peak_curvature, vertices)
+        if peak > scene.vehicle.max_curvature + CURVATURE_TOLERANCE:
+            rejections.append(
+                f"R1={c.forms.r1:.3f} spline (delta={c.choice.delta:.3f}): |curvature| reaches "
+                f"{peak:.4f} > 1/Rmin = {scene.vehicle.max_curvature:.4f} m^-1"
+            )
+            continue
+        spline = timed("spline", sample_reverse_spline, vertices)
         spline_problem = timed("exact_check", _path_problem, scene, spline)
         if spline_problem is None:
             return finish(

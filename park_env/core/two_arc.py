@@ -20,7 +20,8 @@ H the far side of the street:
   ``R2 ≥ R2min = (l² + W²/4 − (H − Δy)²) / (2 (H − Δy) − W)``, and no bound where the
   numerator is negative (the seed's absolute value would invent one)
 * lateral (L2, C must stay inside the inner edge of the turn, |C − O2| ≤ R2 − W/2 with
-  O2 = (Lp, Δy − R2)): ``R2 ≤ R2T``; θT is θ1 at R2 = R2T, so R2T = Δy / (1 − cos θT) − R1.
+  O2 = (Lp, Δy − R2)): ``R2 ≤ R2T``, the larger root of a quadratic (:func:`r2_tangent`);
+  θT is θ1 at R2 = R2T, so R2T = Δy / (1 − cos θT) − R1.
 
 With (6) R1, R2 ≥ Rmin, the admissible forward displacements for a given R1 are
 [Lp_min, Lp_max] (7–8, which take R1 = Rmin). These are sufficient-looking conditions from a
@@ -33,7 +34,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from park_env.core.geometry import FloatArray
 from park_env.core.path import PathSamples, arc, concatenate
@@ -119,25 +119,26 @@ def lateral_margin(scene: Scene, r1: float, r2: FloatArray | float) -> FloatArra
     return np.asarray((r2 - scene.vehicle.width / 2) - np.hypot(cx - ox, cy - oy))
 
 
-R2T_GRID = np.geomspace(1.0, 200.0, 40)  # × the smallest admissible R2, scanned for R2T
+def r2_tangent(scene: Scene, r1: float) -> float:
+    """R2T: the largest R2 at which C touches the inner edge of L2, or NaN if it never does.
 
-
-def r2_tangent(scene: Scene, r1: float, r2_low: float) -> float:
-    """R2T: the largest R2 ≥ ``r2_low`` with a non-negative lateral margin, or NaN if none.
-
-    The margin is negative for very large R2 (the path passes outside C); we scan a geometric
-    grid upwards from ``r2_low`` for the last admissible radius and refine the crossing.
+    With O2 = (Lp, Δy − R2), the margin's sign is that of 2 Cx Lp − (A + B R2), where
+    A = Cx² + 2Δy R1 − Δy² + (Cy − Δy)² − W²/4 and B = 2 Cy + W; squaring 2 Cx Lp = A + B R2
+    with Lp² = 2Δy (R1 + R2) − Δy² gives a quadratic in R2 whose larger root is R2T. The margin
+    is non-negative between the two roots.
     """
-    grid = r2_low * R2T_GRID
-    ok = np.flatnonzero(lateral_margin(scene, r1, grid) >= 0)
-    if len(ok) == 0:
+    cx, cy = scene.corner
+    dy, w = scene.lateral_offset, scene.vehicle.width
+    a = cx**2 + 2 * dy * r1 - dy**2 + (cy - dy) ** 2 - w**2 / 4
+    b = 2 * cy + w
+    qa = b**2
+    qb = 2 * a * b - 8 * cx**2 * dy
+    qc = a**2 - 4 * cx**2 * (2 * dy * r1 - dy**2)
+    disc = qb**2 - 4 * qa * qc
+    if disc < 0 or cx <= 0:
         return math.nan
-    last = int(ok[-1])
-    if last == len(grid) - 1:
-        return float(grid[-1])
-    return float(
-        brentq(lambda r: float(lateral_margin(scene, r1, r)), grid[last], grid[last + 1], xtol=1e-9)
-    )
+    root = (-qb + math.sqrt(disc)) / (2 * qa)
+    return root if a + b * root >= 0 else math.nan
 
 
 @dataclass(frozen=True)
@@ -173,7 +174,7 @@ def closed_forms(scene: Scene, r1: float) -> ClosedForms:
     low = max(r_min, rmin2)
     if not math.isfinite(low):
         return ClosedForms(r_min, r1, rmax1, rmin2, low, math.nan, math.nan, math.nan, math.nan)
-    rt = r2_tangent(scene, r1, low)
+    rt = r2_tangent(scene, r1)
     theta_t = math.acos(1 - dy / (r1 + rt)) if math.isfinite(rt) else math.nan
     lp_lo = lp_from_radius(dy, r1 + low)
     lp_hi = lp_from_radius(dy, r1 + rt) if math.isfinite(rt) else math.nan
