@@ -1,0 +1,151 @@
+"""The ``park-bench`` command line.
+
+Subcommands are registered in :func:`build_parser`, one ``add_<name>_parser`` and one
+``cmd_<name>`` function each; ``cmd_<name>(args) -> int`` returns the exit code.
+
+``park-bench plan`` plans a one-shot parallel-parking manoeuvre for one scene and writes the
+plan file of the benchmark contract (``--json PATH``, ``-`` for stdout) and, with ``--plot``, a
+figure. A one-line summary goes to stderr. Exit codes: 0 for a plan (also an infeasible one,
+which is written with ``feasible: false``), 1 when an output file cannot be written, 2 for bad
+input (the message names the bad value).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+from park_env.core.plan_file import plan_to_dict, write_plan
+from park_env.core.planner import Plan, PlannerConfig, plan_parking
+from park_env.core.scene import SceneParams, build_scene
+from park_env.core.selector import SELECTORS
+from park_env.core.vehicle import PRESETS, VehicleParams, vehicle_preset
+
+PROG = "park-bench"
+EXIT_OK, EXIT_OUTPUT_ERROR, EXIT_BAD_INPUT = 0, 1, 2
+
+# Scene options of ``plan``: flag → SceneParams field (metres).
+SCENE_OPTIONS = {
+    "--slot-length": "slot_length",
+    "--street-width": "street_width",
+    "--lateral-offset": "lateral_offset",
+    "--start-x": "start_x",
+    "--goal-rear-gap": "goal_rear_gap",
+    "--kerb-gap": "kerb_gap",
+    "--parked-width": "parked_width",
+    "--parked-length": "parked_length",
+}
+
+
+def _error(message: str) -> None:
+    print(f"{PROG}: error: {message}", file=sys.stderr)
+
+
+def add_plan_parser(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "plan",
+        help="plan a one-shot parking manoeuvre and write the plan file",
+        description="Plan a one-shot continuous-curvature parallel-parking manoeuvre for one "
+        "scene. Scene options default to the contract's vehicle-dependent defaults.",
+    )
+    p.add_argument("--vehicle", required=True, choices=sorted(PRESETS), help="vehicle preset")
+    for flag, field in SCENE_OPTIONS.items():
+        p.add_argument(flag, dest=field, type=float, default=None, metavar="M", help=f"{field} (m)")
+    p.add_argument(
+        "--speed",
+        type=float,
+        default=None,
+        metavar="M/S",
+        help="cruise speed v_ini, overriding the preset's; must be above its min_speed",
+    )
+    p.add_argument(
+        "--selector", choices=sorted(SELECTORS), default="fuzzy", help="how Lp is chosen"
+    )
+    p.add_argument("--json", metavar="PATH", help="write the plan file here ('-': stdout)")
+    p.add_argument("--plot", metavar="PNG", help="write a figure of the plan here")
+    p.set_defaults(func=cmd_plan)
+
+
+def _vehicle(args: argparse.Namespace) -> VehicleParams:
+    vehicle = vehicle_preset(args.vehicle)
+    if args.speed is None:
+        return vehicle
+    try:
+        return vehicle.with_changes(cruise_speed=args.speed)
+    except ValueError as e:
+        raise ValueError(
+            f"--speed {args.speed!r} is not a valid cruise speed for {vehicle.name} "
+            f"(min_speed {vehicle.min_speed} m/s): {e}"
+        ) from None
+
+
+def plan_summary_line(plan: Plan) -> str:
+    """One human-readable line about a plan."""
+    v = plan.scene.vehicle
+    head = f"{v.name}, slot {plan.scene.slot_length:.3f} m"
+    if not plan.feasible:
+        return f"{head}: infeasible: {plan.reason}"
+    assert plan.manoeuvre is not None and plan.path is not None and plan.outcome is not None
+    m = plan.manoeuvre
+    delta = f" delta={plan.delta:.3f} m" if plan.delta is not None else ""
+    return (
+        f"{head}: {plan.outcome.value} at {plan.speed:.3f} m/s; R1={m.r1:.3f} R2={m.r2:.3f} "
+        f"Lp={m.lp:.3f} m{delta}; path {plan.path.length:.2f} m, {len(plan.path)} samples, "
+        f"{len(plan.stop_points)} stop(s) before the goal"
+    )
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    try:
+        vehicle = _vehicle(args)
+        params = SceneParams(**{field: getattr(args, field) for field in SCENE_OPTIONS.values()})
+        scene = build_scene(vehicle, params)
+        plan = plan_parking(scene, PlannerConfig(selector=args.selector))
+    except ValueError as e:
+        _error(str(e))
+        return EXIT_BAD_INPUT
+    try:
+        if args.json == "-":
+            sys.stdout.write(json.dumps(plan_to_dict(plan), indent=1) + "\n")
+        elif args.json:
+            write_plan(plan, args.json)
+        if args.plot:
+            from park_env.plotting import save_plan_figure  # matplotlib only when asked for
+
+            save_plan_figure(plan, args.plot)
+    except OSError as e:
+        _error(f"cannot write output: {e}")
+        return EXIT_OUTPUT_ERROR
+    print(plan_summary_line(plan), file=sys.stderr)
+    return EXIT_OK
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog=PROG,
+        description="park_env: continuous-curvature parallel-parking benchmark tools",
+    )
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    add_plan_parser(subparsers)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``park-bench`` with ``argv`` (default: ``sys.argv[1:]``); returns the exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:  # argparse exits 2 on bad usage, 0 after --help
+        return e.code if isinstance(e.code, int) else EXIT_BAD_INPUT
+    if args.command is None:
+        parser.print_usage(sys.stderr)
+        _error("a command is required")
+        return EXIT_BAD_INPUT
+    code: int = args.func(args)
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,233 @@
+"""Figures of the planner (matplotlib, Agg canvas): plans in the style of the seed's Fig. 13 and
+the slot-length sweep.
+
+Only the command line and the scripts import this module; :mod:`park_env.core` never does.
+Figures are drawn on a :class:`matplotlib.figure.Figure` with an Agg canvas, so no interactive
+backend and no global pyplot state is involved.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Polygon, Rectangle
+
+from park_env.core.delta import Outcome
+from park_env.core.geometry import footprint_corners
+from park_env.core.path import PathSamples
+from park_env.core.planner import Plan
+from park_env.core.scene import Scene
+
+OUTCOME_COLOURS = {
+    "infeasible": "#d9d9d9",
+    Outcome.DISCONTINUOUS.value: "#e6550d",
+    Outcome.REDUCED_SPEED.value: "#fdae6b",
+    Outcome.CONTINUOUS.value: "#31a354",
+}
+FOOTPRINTS_ALONG_PATH = 7  # vehicle outlines drawn along the manoeuvre
+
+
+def _new_figure(width: float, height: float) -> Figure:
+    fig = Figure(figsize=(width, height), layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _footprint_patch(scene: Scene, pose: Sequence[float], **style: Any) -> Polygon:
+    v = scene.vehicle
+    corners = footprint_corners(np.asarray(pose, dtype=float), v.length, v.width, v.rear_overhang)
+    return Polygon(corners, closed=True, **style)
+
+
+def draw_scene(ax: Axes, scene: Scene, x_range: tuple[float, float]) -> None:
+    """Parked cars, kerb, far side of the street, driving line and the corner C."""
+    x0, x1 = x_range
+    for xmin, xmax, ymin, ymax in scene.boxes:
+        ax.add_patch(
+            Rectangle(
+                (xmin, ymin), xmax - xmin, ymax - ymin, facecolor="#bdbdbd", edgecolor="black"
+            )
+        )
+    band = 0.15 * scene.vehicle.width
+    ax.add_patch(
+        Rectangle((x0, scene.kerb_y - band), x1 - x0, band, facecolor="#969696", hatch="//")
+    )
+    ax.add_patch(Rectangle((x0, scene.far_y), x1 - x0, band, facecolor="#969696", hatch="//"))
+    ax.axhline(scene.kerb_y, color="black", lw=1.0)
+    ax.axhline(scene.far_y, color="black", lw=1.0)
+    ax.axhline(scene.lateral_offset, color="grey", lw=0.8, ls=":", label="driving line")
+    cx, cy = scene.corner
+    ax.plot([cx], [cy], "k^", ms=5)
+    ax.annotate("C", (cx, cy), textcoords="offset points", xytext=(3, 3), fontsize=8)
+
+
+def _manoeuvre_start(plan: Plan) -> float:
+    """Arc length along ``plan.path`` of the reversing point P2 (end of the approach)."""
+    assert plan.manoeuvre is not None
+    return abs(plan.manoeuvre.lp - plan.scene.start_x)
+
+
+def draw_plan_layout(ax: Axes, plan: Plan) -> None:
+    """Panel (a): the scene, the two-arc path, the β-spline and its control polygon, and vehicle
+    outlines along the path."""
+    scene = plan.scene
+    v = scene.vehicle
+    xs = [scene.boxes[0, 0], scene.boxes[1, 1], scene.start_x + v.length]
+    if plan.path is not None:
+        xs += [float(plan.path.x.max()) + v.length]
+    x_range = (min(xs) - 0.1 * v.length, max(xs) + 0.1 * v.length)
+    draw_scene(ax, scene, x_range)
+    ax.add_patch(
+        _footprint_patch(scene, scene.start_pose, fill=False, ec="tab:blue", lw=1.2, label="start")
+    )
+    ax.add_patch(
+        _footprint_patch(scene, scene.goal_pose, fill=False, ec="tab:green", ls="--", label="goal")
+    )
+    if plan.path is not None and plan.two_arc_path is not None:
+        two_arc = plan.two_arc_path
+        ax.plot(two_arc.x, two_arc.y, "k--", lw=1.0, label="two-arc path")
+        if plan.continuous:
+            ax.plot(plan.path.x, plan.path.y, color="tab:red", lw=1.6, label="β-spline path")
+        else:
+            ax.plot(plan.path.x, plan.path.y, color="tab:red", lw=1.6, label="planned path")
+        if plan.vertices is not None:
+            vx, vy = plan.vertices[:, 0], plan.vertices[:, 1]
+            ax.plot(vx, vy, "o-", color="tab:purple", lw=0.8, ms=3.5, label="control polygon")
+        start = _manoeuvre_start(plan)
+        path = plan.path
+        at = np.searchsorted(path.s, np.linspace(start, path.s[-1], FOOTPRINTS_ALONG_PATH))
+        for i in np.clip(at, 0, len(path) - 1):
+            pose = (path.x[i], path.y[i], path.heading[i])
+            ax.add_patch(_footprint_patch(scene, pose, fill=False, ec="tab:red", lw=0.6, alpha=0.6))
+        for k, (sx, sy) in enumerate(plan.stop_points):
+            ax.plot([sx], [sy], "kX", ms=7, label="stop" if k == 0 else None)
+    ax.set_xlim(*x_range)
+    pad = 0.25 * v.width
+    ax.set_ylim(scene.kerb_y - pad, scene.far_y + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=7, ncols=4)
+
+
+def draw_curvature(ax: Axes, plan: Plan) -> None:
+    """Panel (b): curvature against arc length for the two-arc and the planned path."""
+    r_min = plan.scene.vehicle.min_radius
+    if plan.path is None or plan.two_arc_path is None:
+        ax.text(0.5, 0.5, "no plan", ha="center", va="center", transform=ax.transAxes)
+        return
+    start = _manoeuvre_start(plan)
+    two_arc: PathSamples = plan.two_arc_path
+    ax.plot(two_arc.s + start, two_arc.curvature, "k--", lw=1.0, label="two-arc")
+    label = "β-spline" if plan.continuous else "planned (stop and steer)"
+    ax.plot(plan.path.s, plan.path.curvature, color="tab:red", lw=1.4, label=label)
+    for sign in (1, -1):
+        ax.axhline(
+            sign / r_min, color="grey", ls=":", lw=1.0, label="±1/Rmin" if sign > 0 else None
+        )
+    ax.axvline(start, color="tab:blue", lw=0.6, ls="-.", label="reversing point P2")
+    ax.set_xlabel("arc length s from the start (m)")
+    ax.set_ylabel("curvature ρ (1/m)")
+    ax.legend(loc="lower left", fontsize=7, ncols=2)
+    ax.grid(alpha=0.3)
+
+
+def plan_title(plan: Plan) -> str:
+    v = plan.scene.vehicle
+    if not plan.feasible:
+        return f"{v.name}: infeasible ({plan.reason[:90]})"
+    assert plan.manoeuvre is not None and plan.outcome is not None and plan.speed is not None
+    m = plan.manoeuvre
+    delta = f", δf={plan.delta:.3f} m" if plan.delta is not None else ""
+    return (
+        f"{v.name}, slot {plan.scene.slot_length:.3f} m: {plan.outcome.value}, "
+        f"v={plan.speed:.3f} m/s{delta}; R1={m.r1:.3f} m, R2={m.r2:.3f} m, Lp={m.lp:.3f} m"
+    )
+
+
+def plan_figure(plan: Plan, title: str | None = None) -> Figure:
+    """The two-panel figure of one plan: (a) layout, (b) curvature."""
+    fig = _new_figure(9.0, 7.0)
+    ax_a, ax_b = fig.subplots(2, 1, height_ratios=[1.3, 1.0])
+    draw_plan_layout(ax_a, plan)
+    ax_a.set_title("(a) path, β-spline control polygon and vehicle footprints", fontsize=9)
+    draw_curvature(ax_b, plan)
+    ax_b.set_title("(b) curvature against arc length", fontsize=9)
+    fig.suptitle(title or plan_title(plan), fontsize=10)
+    return fig
+
+
+def save_plan_figure(plan: Plan, path: str | Path, title: str | None = None) -> None:
+    plan_figure(plan, title).savefig(path, dpi=120)
+
+
+def save_sweep_figure(
+    rows: Sequence[dict[str, Any]],
+    limits: Sequence[dict[str, Any]],
+    path: str | Path,
+) -> None:
+    """Outcome strips over slot length for each preset, street gap and selector, and the planned
+    speed as a fraction of v_ini.
+
+    ``rows``: one per (vehicle, street_gap_W, selector, slot_L) with ``outcome`` (or
+    ``"infeasible"``) and ``speed_ratio``. ``limits``: one per (vehicle, street_gap_W) with
+    ``geometric_min_L`` (the eq. 7 minimum, in vehicle lengths).
+    """
+    vehicles = list(dict.fromkeys(r["vehicle"] for r in rows))
+    gaps = sorted({r["street_gap_W"] for r in rows})
+    selectors = list(dict.fromkeys(r["selector"] for r in rows))
+    fig = _new_figure(4.2 * len(vehicles), 6.5)
+    axes = fig.subplots(2, len(vehicles), squeeze=False, sharex=True)
+    for col, name in enumerate(vehicles):
+        ax_o, ax_v = axes[0, col], axes[1, col]
+        labels = []
+        lane = 0
+        for gap in gaps:
+            for selector in selectors:
+                sel = [
+                    r
+                    for r in rows
+                    if r["vehicle"] == name
+                    and r["street_gap_W"] == gap
+                    and r["selector"] == selector
+                ]
+                sel.sort(key=lambda r: r["slot_L"])
+                xs = np.array([r["slot_L"] for r in sel])
+                step = float(np.median(np.diff(xs))) if len(xs) > 1 else 0.02
+                for r in sel:
+                    ax_o.add_patch(
+                        Rectangle(
+                            (r["slot_L"] - step / 2, lane - 0.4),
+                            step,
+                            0.8,
+                            color=OUTCOME_COLOURS[r["outcome"]],
+                            lw=0,
+                        )
+                    )
+                labels.append(f"{gap:g} W, {selector}")
+                if selector == selectors[0]:
+                    ratio = np.array([r["speed_ratio"] for r in sel], dtype=float)
+                    ax_v.plot(xs, ratio, drawstyle="steps-mid", label=f"street gap {gap:g} W")
+                lane += 1
+        for lim in limits:
+            if lim["vehicle"] == name:
+                ax_o.axvline(lim["geometric_min_L"], color="black", ls="--", lw=0.8)
+                ax_v.axvline(lim["geometric_min_L"], color="black", ls="--", lw=0.8)
+        ax_o.set_yticks(range(len(labels)), labels, fontsize=7)
+        ax_o.set_ylim(-0.6, len(labels) - 0.4)
+        ax_o.set_title(f"{name}: outcome (dashed: eq. 7 minimum)", fontsize=9)
+        ax_v.set_ylim(-0.05, 1.05)
+        ax_v.set_xlabel("slot length (vehicle lengths)")
+        ax_v.set_ylabel(f"planned speed / v_ini ({selectors[0]})")
+        ax_v.grid(alpha=0.3)
+        ax_v.legend(fontsize=7, loc="lower right")
+        ax_o.set_xlim(min(r["slot_L"] for r in rows) - 0.02, max(r["slot_L"] for r in rows) + 0.02)
+    handles = [Rectangle((0, 0), 1, 1, color=c) for c in OUTCOME_COLOURS.values()]
+    fig.legend(handles, list(OUTCOME_COLOURS), loc="outside upper center", ncols=4, fontsize=8)
+    fig.savefig(path, dpi=110)
