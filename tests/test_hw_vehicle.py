@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 import pytest
@@ -193,7 +192,6 @@ def test_predicts_along_its_arc() -> None:
 
 
 def test_renders_with_highway_env_graphics() -> None:
-    os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
     import pygame
     from highway_env.road.graphics import WorldSurface
     from highway_env.vehicle.graphics import VehicleGraphics

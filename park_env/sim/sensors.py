@@ -131,12 +131,14 @@ def _slab(
 ) -> tuple[FloatArray, FloatArray]:
     """Parameter interval of the ray inside ``low ≤ coordinate ≤ high`` (one axis)."""
     parallel = direction == 0.0
-    safe = np.where(parallel, 1.0, direction)
     with np.errstate(over="ignore"):  # a near-parallel ray: ±inf is the right answer
-        t1, t2 = (low - origin) / safe, (high - origin) / safe
-    inside = (low <= origin) & (origin <= high)
-    enter = np.where(parallel, np.where(inside, -np.inf, np.inf), np.minimum(t1, t2))
-    leave = np.where(parallel, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2))
+        inverse = 1.0 / np.where(parallel, 1.0, direction)
+        t1, t2 = (low - origin) * inverse, (high - origin) * inverse
+    enter, leave = np.minimum(t1, t2), np.maximum(t1, t2)
+    if np.any(parallel):  # common: sensors along the axes at heading 0
+        inside = (low <= origin) & (origin <= high)
+        enter = np.where(parallel, np.where(inside, -np.inf, np.inf), enter)
+        leave = np.where(parallel, np.where(inside, np.inf, -np.inf), leave)
     return enter, leave
 
 
