@@ -9,24 +9,31 @@ single value, so the number of draws per episode is fixed.
 
 Suites
 ------
-=====================  ===========================================================================
-``nominal``            the default scene of :func:`park_env.core.scene.build_scene`, no disturbance
-``standard``           slot 1.5–1.9 L, lane gap 0.3–0.7 W, street gap 0.8–1.3 W, start shift
-                       −0.5…0 L, parked cars 0.9–1.1 W × 0.8–1.2 L, kerb gap 0.08–0.12 W
-``tight``              slot = one-shot limit + 0.01–0.05 L, other parameters at their defaults,
-                       start shift −0.25…0 L
-``disturbed``          ``standard`` scenes; steering lag 0.1–0.3 s, speed lag 0.1–0.3 s, plant
-                       wheelbase 0.92–1.08 × the planner's, start-pose noise std
-                       (0.02 L, 0.02 W, 1°)
-=====================  ===========================================================================
+Slot lengths are set relative to the planner's *one-shot limit* (:func:`one_shot_limit`), which
+differs much between presets (the shortest slot the expert parks in one manoeuvre is about
+1.4 L for ROMEO-3R and 1.7 L for ROMEO-4R), so a suite is equally hard for every preset.
 
-All suites use the contract's success tolerance (:class:`SuccessTolerance` defaults) and the time
-limit ``time_budget × L / cruise_speed + 4 × max_steer / max_steer_rate`` (driving plus two full
-lock-to-lock steering sweeps at rest).
+=============  ===================================================================================
+``nominal``    the contract's default scene (:func:`park_env.core.scene.build_scene` defaults),
+               no disturbance, no randomness
+``standard``   slot = limit + 0.05–0.40 L, lane gap 0.3–0.7 W, street gap 0.8–1.3 W, start shift
+               −0.5…0 L, parked cars 0.9–1.1 W × 0.8–1.2 L, kerb gap 0.08–0.12 W
+``tight``      slot = limit + 0.01–0.05 L, other parameters at their defaults, start shift
+               −0.25…0 L
+``disturbed``  ``standard`` scenes; steering lag 0.1–0.3 s, speed lag 0.1–0.3 s, plant wheelbase
+               0.92–1.08 × the planner's, start-pose noise std (0.02 L, 0.02 W, 1°)
+=============  ===================================================================================
 
-The *one-shot limit* (:func:`one_shot_limit`) is the shortest slot for which
-:func:`park_env.core.planner.plan_parking` finds a feasible one-shot manoeuvre at the default
-values of every other parameter, found by bisection and cached per vehicle.
+Every suite requires an expert plan: :func:`sample_episode` redraws a scene until
+:func:`park_env.core.planner.plan_parking` finds a feasible one (so scenes follow the ranges
+conditioned on feasibility) and returns the plan with the episode. All suites use the contract's
+success tolerance (:class:`SuccessTolerance` defaults) and the time limit
+``time_budget × L / cruise_speed + 4 × max_steer / max_steer_rate`` (driving plus two full
+lock-to-lock steering sweeps at rest), with ``time_budget = 12`` vehicle lengths.
+
+The one-shot limit is the shortest slot for which the planner finds a feasible one-shot
+manoeuvre at the default values of every other parameter, found by bisection to 1 mm and cached
+per vehicle.
 
 Seeds
 -----
@@ -40,7 +47,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, field, fields
 from functools import cache
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
@@ -54,6 +61,9 @@ from park_env.core.scene import (
 )
 from park_env.core.vehicle import VehicleParams, vehicle_preset
 from park_env.envs.config import SuccessTolerance
+
+if TYPE_CHECKING:
+    from park_env.core.planner import Plan
 
 Interval = tuple[float, float]
 
@@ -150,8 +160,17 @@ class SceneDistribution:
             if getattr(self, name)[0] <= 0:
                 raise ValueError(f"SceneDistribution.{name} must be > 0, got {getattr(self, name)}")
 
+    @property
+    def is_fixed(self) -> bool:
+        """Whether every range is a single value (the distribution is one scene)."""
+        return all(
+            getattr(self, f.name)[0] == getattr(self, f.name)[1]
+            for f in fields(self)
+            if f.name != "slot_base"
+        )
+
     def sample(self, rng: np.random.Generator, vehicle: VehicleParams) -> SceneParams:
-        """Scene parameters for ``vehicle``; draws exactly eight numbers from ``rng``."""
+        """Scene parameters for ``vehicle``; draws exactly seven numbers from ``rng``."""
         L, W = vehicle.length, vehicle.width
         base = one_shot_limit(vehicle) if self.slot_base == "one_shot_limit" else 0.0
         slot_length = base + _uniform(rng, self.slot_length) * L
@@ -285,7 +304,8 @@ class Suite:
 
 
 STANDARD_SCENES = SceneDistribution(
-    slot_length=(1.5, 1.9),
+    slot_length=(0.05, 0.40),
+    slot_base="one_shot_limit",
     lane_gap=(0.3, 0.7),
     street_gap=(0.8, 1.3),
     start_shift=(-0.5, 0.0),
@@ -297,7 +317,7 @@ STANDARD_SCENES = SceneDistribution(
 SUITES: dict[str, Suite] = {
     s.name: s
     for s in (
-        Suite("nominal", "the default scene of the contract, no disturbance"),
+        Suite("nominal", "the contract's default scene, no disturbance"),
         Suite("standard", "randomised scenes with room to spare, no disturbance", STANDARD_SCENES),
         Suite(
             "tight",
@@ -372,11 +392,13 @@ class EpisodeSpec:
     * ``disturbance``: the plant's deviations.
     * ``start_pose``: (m, m, rad), where the ego starts stopped: the scene's start pose plus the
       drawn noise (equal to ``scene.start_pose`` without noise). Collision-free.
+    * ``plan``: the expert's feasible plan of the scene (from ``scene.start_pose``).
     """
 
     scene: Scene
     disturbance: Disturbance
     start_pose: tuple[float, float, float]
+    plan: Plan = field(compare=False, repr=False)
 
     @property
     def plant_vehicle(self) -> VehicleParams:
@@ -395,6 +417,7 @@ class EpisodeSpec:
         }
 
 
+MAX_SCENE_DRAWS = 20  # suites are tuned so that nearly every scene has a plan
 MAX_POSE_DRAWS = 100  # a collision-free noisy start pose is expected on the first draw
 
 
@@ -403,13 +426,26 @@ def sample_episode(
 ) -> EpisodeSpec:
     """Draw an episode of ``suite`` for ``vehicle``, using only ``rng``.
 
-    The start-pose noise is redrawn while the noisy pose overlaps an obstacle.
+    Scenes are redrawn while the planner finds no feasible plan, the start-pose noise while
+    the noisy pose overlaps an obstacle; ``ValueError`` if either keeps failing.
     """
+    from park_env.core.planner import plan_parking  # the planner is heavy; load it on demand
+
     if not isinstance(rng, np.random.Generator):
         raise ValueError(f"rng must be a numpy.random.Generator, got {rng!r}")
     v = vehicle_preset(vehicle) if isinstance(vehicle, str) else vehicle
     s = get_suite(suite) if isinstance(suite, str) else suite
-    scene = build_scene(v, s.scene.sample(rng, v))
+    draws = 1 if s.scene.is_fixed else MAX_SCENE_DRAWS
+    for _ in range(draws):
+        scene = build_scene(v, s.scene.sample(rng, v))
+        plan = plan_parking(scene)
+        if plan.feasible:
+            break
+    else:
+        raise ValueError(
+            f"suite {s.name!r}: no scene with a feasible plan for {v.name!r} in {draws} draw(s); "
+            f"last: {scene.to_dict()} ({plan.reason})"
+        )
     disturbance = s.disturbance.sample(rng, v)
     start = np.array(scene.start_pose)
     std = np.array(disturbance.pose_noise_std)
@@ -417,7 +453,7 @@ def sample_episode(
         pose = start + std * rng.standard_normal(3)
         if not scene.collides(pose):
             x, y, heading = (float(p) for p in pose)
-            return EpisodeSpec(scene, disturbance, (x, y, heading))
+            return EpisodeSpec(scene, disturbance, (x, y, heading), plan)
     raise ValueError(
         f"no collision-free start pose in {MAX_POSE_DRAWS} draws with noise std {tuple(std)}"
     )
