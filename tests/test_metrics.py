@@ -324,3 +324,69 @@ def test_accumulator_rejects_bad_input():
         acc.update(np.zeros((3, 3)), 0.0, 0.0, 0.0, None, False, DT)
     with pytest.raises(ValueError, match="dt"):
         acc.update(np.zeros((2, 3)), 0.0, 0.0, 0.0, None, False, 0.0)
+
+
+def replay_plan(plan):
+    """The expert's path as a log: plan speed on the pieces, at rest at the start, the end, at
+    each direction change, and while the steering turns between coincident samples."""
+    path, v = plan.path, plan.speed
+    wheelbase, rate_max = VEHICLE.wheelbase, VEHICLE.max_steer_rate
+    steer = np.arctan(path.curvature * wheelbase)
+    ds = np.diff(path.s)
+    dsteer = np.diff(steer)
+    at_rest = np.zeros(len(path.s), dtype=bool)
+    at_rest[[0, -1]] = True
+    coincident = np.flatnonzero(ds == 0)
+    at_rest[coincident] = at_rest[coincident + 1] = True
+    dt = np.where(ds > 0, ds / v, np.maximum(np.abs(dsteer) / rate_max, 0.1))
+    speed = np.where(at_rest, 0.0, v * path.direction)
+    return (
+        {
+            "t": np.concatenate([[0.0], np.cumsum(dt)]),
+            "x": path.x,
+            "y": path.y,
+            "heading": path.heading,
+            "speed": speed,
+            "steer": steer,
+            "steer_rate": np.concatenate([[0.0], dsteer / dt]),
+        },
+        coincident,
+        steer,
+    )
+
+
+@pytest.mark.parametrize("suite", ["nominal", "tight"])
+def test_expert_plan_replayed_as_a_log(suite):
+    from park_env.suites import sample_episode
+
+    spec = sample_episode(np.random.default_rng(0), VEHICLE, suite)
+    plan = spec.plan
+    log, coincident, steer = replay_plan(plan)
+    m = metrics_from_log(log, spec.scene)
+    assert m["success"] is True and m["collision"] is False
+    assert m["time"] == pytest.approx(log["t"][-1])
+    assert m["path_length"] == pytest.approx(plan.path.length, rel=1e-3)
+    assert m["final_err_long"] < 1e-9 and m["final_err_heading"] < 1e-9
+    # One stop per coincident pair of samples: the reversal at P2, and P1 without continuity.
+    assert m["stops"] == len(coincident) == (1 if plan.continuous else 2)
+    turned_at_rest = np.sum(np.abs(steer[coincident + 1] - steer[coincident]))
+    assert m["dry_steer"] == pytest.approx(turned_at_rest)
+    assert (m["dry_steer"] == 0) == plan.continuous
+    assert np.isfinite(m["max_curv_rate"]) and 0 <= m["steer_rate_sat"] <= 1
+    # The accumulator fed step by step (collisions on the ≤ 2 cm samples) agrees.
+    acc = MetricsAccumulator(1, VEHICLE.wheelbase, VEHICLE.max_steer_rate)
+    poses = np.stack([log["x"], log["y"], log["heading"]], axis=-1)
+    acc.reset(0, poses[0], 0.0, log["steer"][0])
+    hits = spec.scene.collides(poses)
+    for k in range(1, len(poses)):
+        dt = log["t"][k] - log["t"][k - 1]
+        acc.update(
+            poses[k][None],
+            log["speed"][k],
+            log["steer"][k],
+            log["steer_rate"][k],
+            None,
+            hits[k],
+            dt,
+        )
+    assert_same(acc.episode_metrics(0), m)
