@@ -181,7 +181,7 @@ class EnvConfig:
     * ``longitudinal``: the longitudinal action mode; ``"speed"`` (a target-speed command).
     * ``max_speed``: m/s, target speed at ``a_speed = ±1``; ``None``: the vehicle's cruise speed.
     * ``sensor_range``: m, the range sensors' maximum range; ``None``: 2 vehicle lengths.
-    * ``sensor_rays``: number of range-sensor rays around the footprint.
+    * the range sensors are the ten of :func:`park_env.sim.sensors.default_layout`.
     * ``residual_bound``: residual env: the residual action in [−1, 1] is scaled by this and
       added to the expert's normalised action, so it is the residual's authority as a fraction
       of the action half-range (the action range is [−1, 1]); in (0, 2].
@@ -201,7 +201,6 @@ class EnvConfig:
     longitudinal: Literal["speed"] = "speed"
     max_speed: float | None = None
     sensor_range: float | None = None
-    sensor_rays: int = 16
     residual_bound: float = 0.25
     preview_points: int = 8
     preview_spacing: float | None = None
@@ -223,7 +222,6 @@ class EnvConfig:
             "max_episode_steps",
             "max_speed",
             "sensor_range",
-            "sensor_rays",
             "preview_points",
             "preview_spacing",
             "render_width",

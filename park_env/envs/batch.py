@@ -1,0 +1,392 @@
+"""The parking task as array code on a batch of N scenes: the one implementation of the step.
+
+Every env is built on these functions: the single envs are a batch of one, the vector env a
+batch of many. Nothing here imports gymnasium.
+
+* :class:`TaskParams` — frozen parameters shared by the batch (vehicle preset, actuator, time
+  step, reward weights, tolerances, sensor layout).
+* :class:`BatchState` — the changing state: vehicle states, per-scene obstacles and plant
+  parameters, the expert reference and its tracker progress, and the metrics accumulators.
+* :func:`reset_scenes`, :func:`advance`, :func:`observe`, :func:`expert_commands` — reset some
+  scenes from episode specs, step all of them under commands, read observations, and ask the
+  expert tracker for its commands.
+
+Observation (``float32``, every entry scaled to order 1; L = vehicle length, W = width)
+-----------------------------------------------------------------------------------------------
+``base`` (6 + 6 + S entries): ego pose relative to the goal ``x/L, y/L, cos θ, sin θ``, speed
+``v / v_max``, steering ``φ / φmax``; the scene ``slot_length/L, front_gap/L, goal_rear_gap/L,
+lateral_offset/L, street_width/L, kerb_gap/W``; the S range sensors ``range / max_range``.
+``reference`` (4 + 2K entries, tracking and residual envs): lateral error ``e_y / W``,
+``sin e_θ, cos e_θ``, reference speed ``v_ref / v_max`` (signed), and for K preview points ahead
+along the reference the curvature ``κ · Rmin`` and direction (±1).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from park_env.core.geometry import BoolArray, FloatArray, footprint_collides
+from park_env.core.path import MAX_SAMPLE_SPACING
+from park_env.core.scene import Scene
+from park_env.core.vehicle import VehicleParams
+from park_env.envs.config import EnvConfig, RewardWeights, SuccessTolerance
+from park_env.metrics import MetricsAccumulator, goal_reached, wrap_angle
+from park_env.sim import kinematics
+from park_env.sim.kinematics import HEADING, SPEED, STEER, ActuatorParams, X, Y
+from park_env.sim.sensors import SensorLayout, default_layout, ranges
+from park_env.suites import EpisodeSpec
+from park_env.tracking import (
+    ReferenceBatch,
+    TrackerParams,
+    TrackerState,
+    errors_at,
+    follow_progress,
+    nearest_ahead,
+    track,
+)
+
+SCENE_FEATURES = 6
+BASE_FEATURES = 6 + SCENE_FEATURES  # + sensors
+REFERENCE_FEATURES = 4  # + 2 per preview point
+
+
+@dataclass(frozen=True)
+class TaskParams:
+    """Parameters shared by every scene of a batch."""
+
+    vehicle: VehicleParams  # the planner's (and controller's) model
+    dt: float  # s, one policy step
+    collision_substeps: int  # integration substeps per policy step, each ≤ 2 cm of travel
+    max_speed: float  # m/s, speed command at action ±1
+    max_episode_steps: int  # policy steps
+    reward: RewardWeights
+    success: SuccessTolerance
+    sensors: SensorLayout
+    preview_points: int
+    preview_spacing: float  # m
+    terminate_on_collision: bool
+    tracker: TrackerParams
+
+    @staticmethod
+    def from_config(config: EnvConfig) -> TaskParams:
+        c = config.resolved()
+        v = c.vehicle_params
+        assert c.max_speed is not None and c.max_episode_steps is not None
+        assert c.sensor_range is not None and c.preview_spacing is not None
+        assert c.success is not None
+        # Enough substeps that no substep travels more than the contract's 2 cm at top speed,
+        # so the collision check at substep ends is the contract's check of the executed path.
+        travel = c.max_speed * c.dt
+        substeps = max(c.substeps, math.ceil(travel / MAX_SAMPLE_SPACING))
+        return TaskParams(
+            vehicle=v,
+            dt=c.dt,
+            collision_substeps=substeps,
+            max_speed=c.max_speed,
+            max_episode_steps=c.max_episode_steps,
+            reward=c.reward,
+            success=c.success,
+            sensors=default_layout(v, c.sensor_range),
+            preview_points=c.preview_points,
+            preview_spacing=c.preview_spacing,
+            terminate_on_collision=c.terminate_on_collision,
+            tracker=TrackerParams(),
+        )
+
+    @property
+    def base_size(self) -> int:
+        return BASE_FEATURES + self.sensors.size
+
+    @property
+    def reference_size(self) -> int:
+        return REFERENCE_FEATURES + 2 * self.preview_points
+
+
+class BatchState:
+    """Changing state of N scenes (arrays with leading dimension N)."""
+
+    def __init__(self, n: int, task: TaskParams) -> None:
+        v = task.vehicle
+        self.n = n
+        self.kin = np.zeros((n, kinematics.STATE_SIZE))
+        self.steer_command = np.zeros(n)
+        self.steps = np.zeros(n, dtype=np.int64)
+        self.boxes = np.zeros((n, 2, 4))
+        self.kerb_y = np.zeros(n)
+        self.far_y = np.zeros(n)
+        self.scene_features = np.zeros((n, SCENE_FEATURES))
+        self.actuators: list[ActuatorParams] = [ActuatorParams.from_vehicle(v)] * n
+        self.goal_measure = np.zeros(n)
+        self.progress = np.zeros(n)  # m, arc length of the reference reached
+        self.collided = np.zeros(n, dtype=bool)
+        self.episodes: list[EpisodeSpec | None] = [None] * n
+        self.reference: ReferenceBatch | None = None
+        self.tracker = TrackerState.start(n)
+        self.metrics = MetricsAccumulator(n, v.wheelbase, v.max_steer_rate, task.success)
+
+    @property
+    def poses(self) -> FloatArray:
+        return self.kin[:, [X, Y, HEADING]]
+
+
+def _scene_features(scene: Scene) -> FloatArray:
+    v = scene.vehicle
+    return np.array(
+        [
+            scene.slot_length / v.length,
+            scene.front_gap / v.length,
+            scene.goal_rear_gap / v.length,
+            scene.lateral_offset / v.length,
+            scene.street_width / v.length,
+            scene.kerb_gap / v.width,
+        ]
+    )
+
+
+def goal_measure(poses: FloatArray, length: float) -> FloatArray:
+    """m: distance to the goal pose, with heading error weighted by half a vehicle length."""
+    return np.asarray(
+        np.hypot(poses[:, 0], poses[:, 1]) + 0.5 * length * np.abs(wrap_angle(poses[:, 2]))
+    )
+
+
+def reset_scenes(
+    state: BatchState, task: TaskParams, index: NDArray[np.int64], episodes: list[EpisodeSpec]
+) -> None:
+    """Start new episodes in the scenes ``index`` (one :class:`EpisodeSpec` each)."""
+    for i, ep in zip(index.tolist(), episodes, strict=True):
+        scene = ep.scene
+        state.episodes[i] = ep
+        state.kin[i] = kinematics.make_state(*ep.start_pose)
+        state.steer_command[i] = 0.0
+        state.steps[i] = 0
+        state.boxes[i] = scene.boxes
+        state.kerb_y[i] = scene.kerb_y
+        state.far_y[i] = scene.far_y
+        state.scene_features[i] = _scene_features(scene)
+        d = ep.disturbance
+        state.actuators[i] = ActuatorParams.from_vehicle(
+            ep.plant_vehicle,
+            max_speed=task.max_speed,
+            steer_lag=d.steer_lag,
+            speed_lag=d.speed_lag,
+        )
+        state.collided[i] = False
+    paths, speeds = [], []
+    for spec in state.episodes:
+        if spec is None or spec.plan.path is None or spec.plan.speed is None:
+            raise ValueError("every scene needs an episode with a feasible expert plan")
+        paths.append(spec.plan.path)
+        speeds.append(spec.plan.speed)
+    state.reference = ReferenceBatch.from_paths(paths, speeds)
+    t = state.tracker
+    t.index[index] = 0
+    t.piece[index] = 0
+    t.done[index] = False
+    poses = state.poses
+    state.goal_measure[index] = goal_measure(poses[index], task.vehicle.length)
+    state.progress[index] = 0.0
+    state.metrics.reset(index, poses[index], 0.0, 0.0, False)
+
+
+def _collides(state: BatchState, poses: FloatArray, task: TaskParams) -> BoolArray:
+    v = task.vehicle
+    return footprint_collides(
+        poses, state.boxes, state.kerb_y, state.far_y, v.length, v.width, v.rear_overhang
+    )
+
+
+def _integrate(
+    state: BatchState, speed_cmd: FloatArray, rate_cmd: FloatArray, task: TaskParams
+) -> tuple[FloatArray, BoolArray, BoolArray]:
+    """Advance every scene by one policy step; returns (applied steering rate, rate at limit,
+    collided during the step), checking collisions after every substep (≤ 2 cm of travel)."""
+    h = task.dt / task.collision_substeps
+    phi_start = state.kin[:, STEER].copy()
+    at_limit = np.zeros(state.n, dtype=bool)
+    hit = np.zeros(state.n, dtype=bool)
+    groups = _actuator_groups(state.actuators)
+    for _ in range(task.collision_substeps):
+        for params, rows in groups:
+            new, report = kinematics.step(
+                state.kin[rows],
+                speed_cmd[rows],
+                rate_cmd[rows],
+                params,
+                h,
+                1,
+                steer_command=state.steer_command[rows] if params.steer_lag > 0 else None,
+            )
+            state.kin[rows] = new
+            state.steer_command[rows] = report.steer_command
+            at_limit[rows] |= report.rate_at_limit
+        hit |= _collides(state, state.poses, task)
+    return (state.kin[:, STEER] - phi_start) / task.dt, at_limit, hit
+
+
+def _actuator_groups(actuators: list[ActuatorParams]) -> list[tuple[ActuatorParams, Any]]:
+    """Scenes sharing actuator parameters, stepped in one call each."""
+    first = actuators[0]
+    if all(a is first or a == first for a in actuators):
+        return [(first, slice(None))]
+    groups: dict[ActuatorParams, list[int]] = {}
+    for i, a in enumerate(actuators):
+        groups.setdefault(a, []).append(i)
+    return [(a, np.array(rows)) for a, rows in groups.items()]
+
+
+@dataclass(frozen=True)
+class StepResult:
+    reward: FloatArray
+    terminated: BoolArray
+    truncated: BoolArray
+    success: BoolArray
+    collision: BoolArray  # collided during this step
+    track_error: FloatArray  # m, lateral distance to the reference
+
+
+def advance(
+    state: BatchState,
+    speed_cmd: FloatArray,
+    rate_cmd: FloatArray,
+    task: TaskParams,
+    progress_along_reference: bool,
+    reference_shaping: bool,
+    expert_drives: bool = False,
+) -> StepResult:
+    """One policy step of every scene under the commands (m/s, rad/s), with its reward.
+
+    Reward terms (weights in :class:`RewardWeights`): progress per metre, along the expert's
+    reference (tracking envs) or of :func:`goal_measure` (free envs); goal bonus on success;
+    collision penalty; time penalty per second; |Δκ| steering-effort penalty per m⁻¹; with
+    ``reference_shaping`` the lateral distance to the reference, per metre and second.
+    """
+    w = task.reward
+    kappa_before = np.tan(state.kin[:, STEER]) / task.vehicle.wheelbase
+    steer_rate, at_limit, hit = _integrate(state, speed_cmd, rate_cmd, task)
+    state.steps += 1
+    poses = state.poses
+    assert state.reference is not None
+    # Progress along the reference. When the expert drives, its tracker owns the pieces.
+    if expert_drives:
+        index, err = nearest_ahead(state.reference, state.tracker, poses[:, :2])
+        state.tracker = TrackerState(index, state.tracker.piece, state.tracker.done)
+    else:
+        state.tracker, err = follow_progress(
+            state.reference,
+            state.tracker,
+            poses[:, :2],
+            state.kin[:, SPEED],
+            task.success.stopped_speed,
+        )
+        index = state.tracker.index
+    track_error = np.abs(err.lateral)
+    state.metrics.update(
+        poses,
+        state.kin[:, SPEED],
+        state.kin[:, STEER],
+        steer_rate,
+        at_limit,
+        hit,
+        task.dt,
+        track_error,
+    )
+    state.collided |= hit
+    success = goal_reached(poses, state.kin[:, SPEED], task.success) & ~state.collided
+
+    reward = -w.time_penalty * task.dt * np.ones(state.n)
+    if progress_along_reference:
+        s_now = np.take_along_axis(state.reference.s, index[:, None], axis=1)[:, 0]
+        reward += w.progress * (s_now - state.progress)
+        state.progress = s_now
+    else:
+        measure = goal_measure(poses, task.vehicle.length)
+        reward += w.progress * (state.goal_measure - measure)
+        state.goal_measure = measure
+    kappa_after = np.tan(state.kin[:, STEER]) / task.vehicle.wheelbase
+    reward -= w.curvature_change * np.abs(kappa_after - kappa_before)
+    if reference_shaping:
+        reward -= w.reference_shaping * track_error * task.dt
+    reward += w.goal_bonus * success
+    reward -= w.collision_penalty * hit
+
+    terminated = success | (hit & task.terminate_on_collision)
+    truncated = ~terminated & (state.steps >= task.max_episode_steps)
+    return StepResult(reward, terminated, truncated, success, hit, track_error)
+
+
+def expert_commands(state: BatchState, task: TaskParams) -> tuple[FloatArray, FloatArray]:
+    """The expert tracker's (speed m/s, steering rate rad/s) commands; advances its pieces."""
+    assert state.reference is not None
+    v = task.vehicle
+    accel = np.array([a.max_accel for a in state.actuators])
+    speed, rate, tracker, _ = track(
+        state.kin,
+        state.reference,
+        state.tracker,
+        v.wheelbase,
+        v.max_steer,
+        v.max_steer_rate,
+        accel,
+        task.tracker,
+    )
+    state.tracker = tracker
+    return speed, rate
+
+
+def observe(state: BatchState, task: TaskParams, with_reference: bool) -> NDArray[np.float32]:
+    """Observations ``(N, D)``, see the module docstring."""
+    v = task.vehicle
+    k = state.kin
+    parts = [
+        k[:, X : X + 1] / v.length,
+        k[:, Y : Y + 1] / v.length,
+        np.cos(k[:, HEADING : HEADING + 1]),
+        np.sin(k[:, HEADING : HEADING + 1]),
+        k[:, SPEED : SPEED + 1] / task.max_speed,
+        k[:, STEER : STEER + 1] / v.max_steer,
+        state.scene_features,
+        ranges(state.poses, task.sensors, state.boxes, state.kerb_y, state.far_y)
+        / task.sensors.max_range,
+    ]
+    if with_reference:
+        parts.append(reference_features(state, task))
+    return np.concatenate(parts, axis=1).astype(np.float32)
+
+
+def reference_features(state: BatchState, task: TaskParams) -> FloatArray:
+    ref = state.reference
+    assert ref is not None
+    v = task.vehicle
+    index = state.tracker.index
+    poses = state.poses
+    err = errors_at(ref, index, poses[:, :2], poses[:, 2])
+    rows = np.arange(state.n)
+    direction = ref.direction[rows, index]
+    v_ref = direction * ref.speed
+    # Preview: samples at s + j·spacing ahead, j = 0..K−1, found per row by searchsorted.
+    s_now = ref.s[rows, index]
+    targets = s_now[:, None] + task.preview_spacing * np.arange(task.preview_points)[None, :]
+    m = ref.s.shape[1]
+    offset = (np.arange(state.n) * (ref.s[:, -1].max() + 1.0))[:, None]
+    flat = np.searchsorted((ref.s + offset).ravel(), (targets + offset).ravel())
+    cols = np.minimum(flat.reshape(state.n, -1) - rows[:, None] * m, m - 1)
+    cols = np.maximum(cols, 0)
+    preview_kappa = np.take_along_axis(ref.curvature, cols, axis=1) * v.min_radius
+    preview_dir = np.take_along_axis(ref.direction, cols, axis=1)
+    return np.concatenate(
+        [
+            (err.lateral / v.width)[:, None],
+            np.sin(err.heading)[:, None],
+            np.cos(err.heading)[:, None],
+            (v_ref / task.max_speed)[:, None],
+            preview_kappa,
+            preview_dir,
+        ],
+        axis=1,
+    )

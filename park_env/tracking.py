@@ -1,0 +1,292 @@
+"""Path tracking of a planned parking path, as batched array code.
+
+The expert controller: curvature feed-forward from the plan plus feedback on lateral and
+heading error, a steering-rate command that respects the actuator's limit, and a speed profile
+from the plan that stops at every stop point (gear change, stop-and-steer) and at the goal.
+
+Reference
+---------
+:class:`ReferenceBatch` holds N planned paths padded to a common length. A path splits into
+*pieces* at its stops: a direction change or a curvature jump, both two samples at one place.
+The tracker follows one piece at a time and looks for the nearest reference sample only ahead of
+its progress and inside the current piece, so it never jumps to a piece that passes nearby.
+
+Control law
+-----------
+With distance travelled σ, direction d = ±1 of the piece, lateral error e_y (left of the
+reference, m) and heading error e_θ (rad), the rear-axle errors obey e_y′ = d sin e_θ and
+e_θ′ ≈ d (κ − κ_ref), so the curvature command
+
+    κ = κ_ref − ω² e_y − 2 ζ ω d sin e_θ
+
+gives e_y″ + 2ζω e_y′ + ω² e_y ≈ 0 in distance, independent of the speed. The steering target
+φ* = atan(κ l) is tracked with a rate command φ̇ = clip(k_φ (φ* − φ) + φ̇_ff, ±φ̇max), where the
+feed-forward φ̇_ff follows the reference curvature's change at the current speed.
+
+The speed target is d · min(v_plan, sqrt(2 a_b r)) for a remaining distance r to the piece end
+(never below a creep speed until the end is reached), then 0. At a piece end the vehicle waits
+at rest while it steers to the next piece's initial curvature (dry steering: only where the
+plan has a curvature jump), then drives on. After the last piece it holds still.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from park_env.core.geometry import FloatArray
+from park_env.core.path import PathSamples
+from park_env.sim.kinematics import HEADING, SPEED, STEER, X, Y
+
+IntArray = NDArray[np.int64]
+
+SEARCH_WINDOW = 64  # reference samples ahead of the progress searched each step
+
+
+@dataclass(frozen=True)
+class TrackerParams:
+    """Gains and thresholds of the tracker (SI units)."""
+
+    omega_wheelbases: float = 0.8  # ω = omega_wheelbases / l, spatial bandwidth in 1/m
+    damping: float = 0.9  # ζ
+    steer_gain: float = 4.0  # k_φ in 1/s
+    brake_decel_fraction: float = 0.5  # a_b as a fraction of the actuator's max_accel
+    creep_fraction: float = 0.25  # creep speed as a fraction of the plan's speed
+    arrive_tolerance: float = 0.005  # m: a piece end counts as reached this close
+    rest_speed: float = 1e-3  # m/s: at rest below this
+    steer_tolerance: float = 0.005  # rad: steering matches a curvature within this
+
+    def __post_init__(self) -> None:
+        for name in (
+            "omega_wheelbases",
+            "damping",
+            "steer_gain",
+            "brake_decel_fraction",
+            "creep_fraction",
+            "arrive_tolerance",
+            "rest_speed",
+            "steer_tolerance",
+        ):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+
+
+@dataclass(frozen=True)
+class ReferenceBatch:
+    """N reference paths padded to M samples (padding repeats the last sample)."""
+
+    x: FloatArray  # (N, M)
+    y: FloatArray
+    heading: FloatArray
+    curvature: FloatArray
+    s: FloatArray
+    direction: FloatArray
+    piece_start: IntArray  # (N, P) first sample of each piece, padded with the last piece's
+    piece_end: IntArray  # (N, P) last sample of each piece
+    piece_count: IntArray  # (N,)
+    speed: FloatArray  # (N,) plan speed, m/s
+
+    @staticmethod
+    def from_paths(paths: list[PathSamples], speeds: ArrayLike) -> ReferenceBatch:
+        speeds = np.broadcast_to(np.asarray(speeds, dtype=float), (len(paths),))
+        if len(paths) == 0:
+            raise ValueError("at least one reference path is needed")
+        m = max(len(p) for p in paths)
+        pieces = [path_pieces(p) for p in paths]
+        n_pieces = max(len(pc) for pc in pieces)
+
+        def pad(values: FloatArray) -> FloatArray:
+            return np.concatenate([values, np.full(m - len(values), values[-1])])
+
+        cols = {
+            f: np.stack([pad(getattr(p, f)) for p in paths])
+            for f in ("x", "y", "heading", "curvature", "s", "direction")
+        }
+        start = np.array([[pc[min(i, len(pc) - 1)][0] for i in range(n_pieces)] for pc in pieces])
+        end = np.array([[pc[min(i, len(pc) - 1)][1] for i in range(n_pieces)] for pc in pieces])
+        return ReferenceBatch(
+            **cols,
+            piece_start=start.astype(np.int64),
+            piece_end=end.astype(np.int64),
+            piece_count=np.array([len(pc) for pc in pieces], dtype=np.int64),
+            speed=np.array(speeds, dtype=float),
+        )
+
+
+def path_pieces(path: PathSamples) -> list[tuple[int, int]]:
+    """(first, last) sample index of each piece between stops of ``path``."""
+    ds = np.diff(path.s)
+    cut = np.flatnonzero(
+        (ds <= 0) & ((np.diff(path.direction) != 0) | (np.abs(np.diff(path.curvature)) > 1e-9))
+    )
+    starts = [0, *(cut + 1).tolist()]
+    ends = [*cut.tolist(), len(path) - 1]
+    return list(zip(starts, ends, strict=True))
+
+
+@dataclass(frozen=True)
+class TrackerState:
+    """Progress of each tracker: reference sample index and current piece, shape (N,)."""
+
+    index: IntArray
+    piece: IntArray
+    done: NDArray[np.bool_]
+
+    @staticmethod
+    def start(n: int) -> TrackerState:
+        return TrackerState(
+            np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=bool)
+        )
+
+
+@dataclass(frozen=True)
+class TrackingErrors:
+    """Errors to the reference sample nearest to the rear axle, shape (N,)."""
+
+    lateral: FloatArray  # m, positive: vehicle left of the reference
+    heading: FloatArray  # rad, vehicle heading − reference heading, wrapped to (−π, π]
+    along: FloatArray  # m, position ahead (+) or behind (−) the reference sample along it
+
+
+def wrap(angle: ArrayLike) -> FloatArray:
+    return np.asarray((np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi)
+
+
+def _rows(a: NDArray[Any], idx: IntArray) -> Any:
+    """``a[i, idx[i]]`` for every row i."""
+    return a[np.arange(len(idx)), idx]
+
+
+def nearest_ahead(
+    ref: ReferenceBatch, tstate: TrackerState, xy: FloatArray
+) -> tuple[IntArray, TrackingErrors]:
+    """New progress index (never behind the old one, never past the piece end) and the errors."""
+    n = len(tstate.index)
+    end = _rows(ref.piece_end, tstate.piece)
+    window = np.minimum(tstate.index[:, None] + np.arange(SEARCH_WINDOW)[None, :], end[:, None])
+    rx = np.take_along_axis(ref.x, window, axis=1)
+    ry = np.take_along_axis(ref.y, window, axis=1)
+    d2 = (rx - xy[:, 0:1]) ** 2 + (ry - xy[:, 1:2]) ** 2
+    best = window[np.arange(n), np.argmin(d2, axis=1)]
+    return best, errors_at(ref, best, xy, None)
+
+
+def errors_at(
+    ref: ReferenceBatch, index: IntArray, xy: FloatArray, heading: FloatArray | None
+) -> TrackingErrors:
+    """Errors of positions ``xy`` (N, 2) and headings to reference samples ``index``."""
+    rx, ry, rh = _rows(ref.x, index), _rows(ref.y, index), _rows(ref.heading, index)
+    dx, dy = xy[:, 0] - rx, xy[:, 1] - ry
+    c, s = np.cos(rh), np.sin(rh)
+    lateral = -dx * s + dy * c
+    along = dx * c + dy * s
+    head = wrap(heading - rh) if heading is not None else np.zeros_like(lateral)
+    return TrackingErrors(lateral=lateral, heading=head, along=along)
+
+
+def track(
+    state: FloatArray,
+    ref: ReferenceBatch,
+    tstate: TrackerState,
+    wheelbase: ArrayLike,
+    max_steer: ArrayLike,
+    max_steer_rate: ArrayLike,
+    max_accel: ArrayLike,
+    params: TrackerParams,
+) -> tuple[FloatArray, FloatArray, TrackerState, TrackingErrors]:
+    """Speed (m/s) and steering-rate (rad/s) commands for states ``(N, 5)``.
+
+    ``wheelbase`` etc. describe the controller's model of each vehicle (they broadcast to N).
+    Returns the commands, the new tracker state and the tracking errors.
+    """
+    n = state.shape[0]
+    xy = state[:, [X, Y]]
+    index, _ = nearest_ahead(ref, tstate, xy)
+    err = errors_at(ref, index, xy, state[:, HEADING])
+    piece = tstate.piece
+    end = _rows(ref.piece_end, piece)
+    direction = _rows(ref.direction, index)
+    kappa_ref = _rows(ref.curvature, index)
+    wheelbase_m = np.broadcast_to(np.asarray(wheelbase, dtype=float), (n,))
+    phi_max = np.broadcast_to(np.asarray(max_steer, dtype=float), (n,))
+    rate_max = np.broadcast_to(np.asarray(max_steer_rate, dtype=float), (n,))
+    speed, phi = state[:, SPEED], state[:, STEER]
+
+    # Progress along the piece: remaining distance to its end, corrected by the along error.
+    remaining = _rows(ref.s, end) - _rows(ref.s, index) - direction * err.along
+    arrived = (index >= end) & (remaining <= params.arrive_tolerance)
+    at_rest = np.abs(speed) < params.rest_speed
+    last_piece = piece >= ref.piece_count - 1
+
+    # Steering: feedback law while driving; at a piece end, steer to the next piece's start.
+    omega = params.omega_wheelbases / wheelbase_m
+    kappa = (
+        kappa_ref
+        - omega**2 * err.lateral
+        - 2 * params.damping * omega * direction * np.sin(err.heading)
+    )
+    next_piece = np.minimum(piece + 1, ref.piece_count - 1)
+    next_start = _rows(ref.piece_start, next_piece)
+    kappa_next = _rows(ref.curvature, next_start)
+    kappa = np.where(arrived & ~last_piece, kappa_next, kappa)
+    kappa = np.where(arrived & last_piece, kappa_ref, kappa)
+    phi_target = np.clip(np.arctan(kappa * wheelbase_m), -phi_max, phi_max)
+    # Feed-forward: the reference curvature's rate of change at the current speed.
+    ahead = np.minimum(index + 1, end)
+    ds = np.maximum(_rows(ref.s, ahead) - _rows(ref.s, index), 1e-9)
+    dkappa_ds = (_rows(ref.curvature, ahead) - kappa_ref) / ds
+    dphi_dkappa = wheelbase_m / (1 + (kappa_ref * wheelbase_m) ** 2)
+    feed_forward = np.where(arrived, 0.0, dphi_dkappa * dkappa_ds * np.abs(speed))
+    steer_rate = np.clip(params.steer_gain * (phi_target - phi) + feed_forward, -rate_max, rate_max)
+
+    # Speed: the plan's speed, braking to stop at the piece end.
+    brake = params.brake_decel_fraction * np.broadcast_to(np.asarray(max_accel, float), (n,))
+    v_stop = np.sqrt(2 * brake * np.maximum(remaining, 0.0))
+    v_profile = np.maximum(np.minimum(ref.speed, v_stop), params.creep_fraction * ref.speed)
+    speed_cmd = np.where(arrived, 0.0, direction * v_profile)
+
+    # Switch to the next piece once at rest at the end with the steering matched.
+    steer_ready = np.abs(phi - np.arctan(kappa_next * wheelbase_m)) <= params.steer_tolerance
+    advance = arrived & at_rest & ~last_piece & steer_ready
+    new_piece = np.where(advance, piece + 1, piece)
+    new_index = np.where(advance, next_start, index)
+    done = tstate.done | (arrived & at_rest & last_piece)
+    speed_cmd = np.where(done, 0.0, speed_cmd)
+    steer_rate = np.where(done, 0.0, steer_rate)
+    return speed_cmd, steer_rate, TrackerState(new_index, new_piece, done), err
+
+
+def follow_progress(
+    ref: ReferenceBatch, tstate: TrackerState, xy: FloatArray, speed: FloatArray, rest_speed: float
+) -> tuple[TrackerState, TrackingErrors]:
+    """Progress of any driver (not only the tracker) along the reference, and its errors.
+
+    The nearest sample is searched ahead within the current piece. The next piece takes over
+    once the vehicle moves in that piece's direction and either has reached the end of the
+    current piece or is nearer to the next one: a policy that changes gear early is followed
+    onto the next piece instead of being held at the end of the last one.
+    """
+    index, err = nearest_ahead(ref, tstate, xy)
+    piece = tstate.piece
+    last = piece >= ref.piece_count - 1
+    next_piece = np.minimum(piece + 1, ref.piece_count - 1)
+    candidate = TrackerState(_rows(ref.piece_start, next_piece), next_piece, tstate.done)
+    next_index, next_err = nearest_ahead(ref, candidate, xy)
+    moving = np.where(np.abs(speed) < rest_speed, 0.0, np.sign(speed))
+    next_direction = _rows(ref.direction, next_index)
+    end = _rows(ref.piece_end, piece)
+    d_now = np.hypot(err.lateral, err.along)
+    d_next = np.hypot(next_err.lateral, next_err.along)
+    switch = ~last & (moving == next_direction) & ((index >= end) | (d_next < d_now))
+    new_index = np.where(switch, next_index, index)
+    new_piece = np.where(switch, next_piece, piece)
+    return TrackerState(new_index, new_piece, tstate.done), TrackingErrors(
+        lateral=np.where(switch, next_err.lateral, err.lateral),
+        heading=err.heading,
+        along=np.where(switch, next_err.along, err.along),
+    )
