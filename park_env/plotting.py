@@ -141,13 +141,13 @@ def draw_curvature(ax: Axes, plan: Plan) -> None:
 def plan_title(plan: Plan) -> str:
     v = plan.scene.vehicle
     if not plan.feasible:
-        return f"{v.name}: infeasible ({plan.reason[:90]})"
+        return f"{v.name}, slot {plan.scene.slot_length:.3f} m: infeasible\n{plan.reason[:110]}"
     assert plan.manoeuvre is not None and plan.outcome is not None and plan.speed is not None
     m = plan.manoeuvre
     delta = f", δf={plan.delta:.3f} m" if plan.delta is not None else ""
     return (
         f"{v.name}, slot {plan.scene.slot_length:.3f} m: {plan.outcome.value}, "
-        f"v={plan.speed:.3f} m/s{delta}; R1={m.r1:.3f} m, R2={m.r2:.3f} m, Lp={m.lp:.3f} m"
+        f"v={plan.speed:.3f} m/s{delta}\nR1={m.r1:.3f} m, R2={m.r2:.3f} m, Lp={m.lp:.3f} m"
     )
 
 
@@ -156,7 +156,12 @@ def plan_figure(plan: Plan, title: str | None = None) -> Figure:
     fig = _new_figure(9.0, 7.0)
     ax_a, ax_b = fig.subplots(2, 1, height_ratios=[1.3, 1.0])
     draw_plan_layout(ax_a, plan)
-    ax_a.set_title("(a) path, β-spline control polygon and vehicle footprints", fontsize=9)
+    panel_a = (
+        "(a) β-spline path, its control polygon and vehicle footprints"
+        if plan.continuous
+        else "(a) path and vehicle footprints (no β-spline)"
+    )
+    ax_a.set_title(panel_a, fontsize=9)
     draw_curvature(ax_b, plan)
     ax_b.set_title("(b) curvature against arc length", fontsize=9)
     fig.suptitle(title or plan_title(plan), fontsize=10)
@@ -224,7 +229,7 @@ def save_sweep_figure(
         ax_o.set_title(f"{name}: outcome (dashed: eq. 7 minimum)", fontsize=9)
         ax_v.set_ylim(-0.05, 1.05)
         ax_v.set_xlabel("slot length (vehicle lengths)")
-        ax_v.set_ylabel(f"planned speed / v_ini ({selectors[0]})")
+        ax_v.set_ylabel(f"β-spline speed / v_ini ({selectors[0]}; 0: none)")
         ax_v.grid(alpha=0.3)
         ax_v.legend(fontsize=7, loc="lower right")
         ax_o.set_xlim(min(r["slot_L"] for r in rows) - 0.02, max(r["slot_L"] for r in rows) + 0.02)

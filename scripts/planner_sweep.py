@@ -1,0 +1,590 @@
+"""Feasibility and outcome of the planner over slot length and street width, per preset.
+
+For every preset, slot lengths from 1.1 to 2.5 vehicle lengths (step ``--step`` L) and three
+street widths (the gap between the ego on its driving line and the far side of the street is
+0.75, 1.0 or 1.5 vehicle widths; every other parameter at the contract's default), the script
+plans with both selectors and records:
+
+* the outcome (infeasible, discontinuous, reduced speed, continuous) and the planned speed;
+* the designs the seed's closed forms accept (R1 on the planner's ladder, Lp from the selector)
+  whose two-arc path the exact footprint check rejects;
+* the splines the planner rejected (``Plan.exact_rejections``), by cause;
+* a selector-free grid, R1 ∈ [Rmin, 2.5 Rmin] × Lp (R2 ∈ [Rmin, 10 Rmin]), of two-arc
+  manoeuvres, each judged by the closed forms and by the exact check
+  ``scene.path_collides(TwoArc(...).parking_path().poses)``.
+
+From these it derives the one-shot limits (shortest slot parked in one shot: any outcome, a
+β-spline at any speed, a β-spline at v_ini; refined by bisection to 1 mm inside the sweep's
+bracket) next to the geometric minimum of eq. 7 (the shortest slot with R1max ≥ Rmin) and the
+shortest slot any grid two-arc passes the exact check in.
+
+Writes ``sweep.csv``, ``sweep.md``, ``sweep.png`` and ``findings.md`` to ``--out``.
+Deterministic; run from the repository root: ``python scripts/planner_sweep.py``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import time
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from park_env.core.planner import (
+    R1_LADDER,
+    Plan,
+    PlannerConfig,
+    design_candidates,
+    infeasibility_reason,
+    plan_parking,
+)
+from park_env.core.scene import Scene, SceneParams, build_scene, default_scene_params
+from park_env.core.two_arc import TwoArc, closed_forms, lp_from_radius, r1_max, radius_from_lp
+from park_env.core.vehicle import VehicleParams, vehicle_preset
+
+PRESETS = ("romeo-3r", "romeo-4r", "car")
+# × W, between the ego's street side and the far side: 0.2 W makes the far-side bound R2min bind
+# for every preset; from about 0.75 W on it no longer binds and the outcomes equal those at 1 W.
+STREET_GAPS = (0.2, 0.5, 1.0)
+SELECTORS = ("fuzzy", "clearance")
+SLOT_RANGE = (1.1, 2.5)  # × L
+GRID_R1 = np.linspace(1.0, 2.5, 13)  # × Rmin
+GRID_R2_MAX = 10.0  # × Rmin: the Lp grid spans R2 ∈ [Rmin, GRID_R2_MAX · Rmin]
+GRID_LP = 20
+BISECTION_TOLERANCE = 1e-3  # m
+# Side study: the closed forms model neither the kerb nor the car behind; vary both gaps.
+GAP_STUDY_KERB = (0.01, 0.03, 0.05, 0.1)  # × W (0.1: the default)
+GAP_STUDY_REAR = (0.0, 0.02, 0.05, 0.1)  # × L (0.1: the default for slots ≥ 1.2 L)
+GAP_STUDY_SLOTS = tuple(round(1.5 + 0.1 * k, 2) for k in range(11))  # × L
+
+
+def sweep_scene(vehicle: VehicleParams, street_gap: float, slot_length: float) -> Scene:
+    """The contract's default scene with the given slot length and street gap (× W)."""
+    lateral_offset = default_scene_params(vehicle)["lateral_offset"]
+    street_width = lateral_offset + vehicle.width / 2 + street_gap * vehicle.width
+    return build_scene(vehicle, SceneParams(slot_length=slot_length, street_width=street_width))
+
+
+# -- closed forms against the exact check on a grid of two-arc manoeuvres ----------------------
+@dataclass(frozen=True)
+class GridVerdicts:
+    """Counts over the R1 × Lp grid of one scene."""
+
+    total: int
+    exact_ok: int
+    closed_ok: int
+    closed_ok_exact_fails: int  # the closed forms accept, the exact check rejects
+    closed_fails_exact_ok: int  # the closed forms reject, the exact check accepts
+
+
+def grid_verdicts(scene: Scene) -> GridVerdicts:
+    r_min = scene.vehicle.min_radius
+    dy = scene.lateral_offset
+    paths, closed = [], []
+    for factor in GRID_R1:
+        r1 = r_min * float(factor)
+        forms = closed_forms(scene, r1)
+        lp_lo = lp_from_radius(dy, r1 + r_min)
+        lp_hi = lp_from_radius(dy, r1 + GRID_R2_MAX * r_min)
+        for lp in np.linspace(lp_lo, lp_hi, GRID_LP):
+            r2 = radius_from_lp(dy, float(lp)) - r1
+            paths.append(TwoArc(r1, max(r2, r_min), dy).parking_path())
+            closed.append(
+                forms.admissible and forms.r2_low <= r2 <= forms.r2_t  # eq. 4-6 for this R2
+            )
+    # One exact check over every pose of every path, split back per path.
+    poses = np.concatenate([p.poses for p in paths])
+    starts = np.cumsum([0] + [len(p) for p in paths[:-1]])
+    hits = np.logical_or.reduceat(np.asarray(scene.collides(poses)), starts)
+    exact = ~hits
+    closed_arr = np.array(closed)
+    return GridVerdicts(
+        total=len(paths),
+        exact_ok=int(exact.sum()),
+        closed_ok=int(closed_arr.sum()),
+        closed_ok_exact_fails=int((closed_arr & ~exact).sum()),
+        closed_fails_exact_ok=int((~closed_arr & exact).sum()),
+    )
+
+
+# -- one sweep point -----------------------------------------------------------------------------
+def outcome_name(plan: Plan) -> str:
+    return plan.outcome.value if plan.feasible and plan.outcome else "infeasible"
+
+
+def closed_forms_reject_all(scene: Scene) -> bool:
+    """No R1 on the planner's ladder meets eq. 4-6 (and the slot is not trivially too short)."""
+    if infeasibility_reason(scene) is not None:
+        return False
+    r_min = scene.vehicle.min_radius
+    return not any(closed_forms(scene, r_min * f).admissible for f in R1_LADDER)
+
+
+def sweep_point(
+    vehicle: VehicleParams, street_gap: float, slot_factor: float
+) -> list[dict[str, Any]]:
+    scene = sweep_scene(vehicle, street_gap, slot_factor * vehicle.length)
+    grid = grid_verdicts(scene)
+    reject_all = closed_forms_reject_all(scene)
+    rows = []
+    for selector in SELECTORS:
+        config = PlannerConfig(selector=selector)
+        plan = plan_parking(scene, config)
+        designs = design_candidates(scene, config)
+        design_fails = sum(scene.path_collides(c.manoeuvre.parking_path().poses) for c in designs)
+        spline_rejections = [r for r in plan.exact_rejections if " spline " in r]
+        m = plan.manoeuvre
+        rows.append(
+            {
+                "vehicle": vehicle.name,
+                "street_gap_W": street_gap,
+                "street_width": round(scene.street_width, 6),
+                "slot_L": round(slot_factor, 4),
+                "slot_length": round(scene.slot_length, 6),
+                "selector": selector,
+                "feasible": plan.feasible,
+                "outcome": outcome_name(plan),
+                "speed": round(plan.speed, 6) if plan.feasible and plan.speed else "",
+                "speed_ratio": (
+                    plan.speed / vehicle.cruise_speed
+                    if plan.continuous and plan.speed is not None
+                    else 0.0
+                ),
+                "R1": round(m.r1, 6) if m else "",
+                "R2": round(m.r2, 6) if m else "",
+                "Lp": round(m.lp, 6) if m else "",
+                "delta": round(plan.delta, 6) if plan.delta is not None else "",
+                "R1max": round(r1_max(scene), 6),
+                "closed_form_designs": len(designs),
+                "designs_exact_rejects": design_fails,
+                "spline_rejections": len(spline_rejections),
+                "spline_rejections_curvature": sum("curvature" in r for r in spline_rejections),
+                "spline_rejections_collision": sum("collides" in r for r in spline_rejections),
+                "closed_forms_reject_all": reject_all,
+                "grid_total": grid.total,
+                "grid_exact_ok": grid.exact_ok,
+                "grid_closed_ok": grid.closed_ok,
+                "grid_closed_ok_exact_fails": grid.closed_ok_exact_fails,
+                "grid_closed_fails_exact_ok": grid.closed_fails_exact_ok,
+                "reason": plan.reason,
+            }
+        )
+    return rows
+
+
+# -- limits --------------------------------------------------------------------------------------
+def bisect_slot(predicate: Callable[[float], bool], low: float, high: float) -> float:
+    """Shortest slot in [low, high] meeting ``predicate``, given it fails at low and holds at
+    high (assumed monotone inside the bracket); returns the holding end."""
+    while high - low > BISECTION_TOLERANCE:
+        mid = 0.5 * (low + high)
+        if predicate(mid):
+            high = mid
+        else:
+            low = mid
+    return high
+
+
+def first_slot(
+    rows: list[dict[str, Any]],
+    ok: Callable[[dict[str, Any]], bool],
+    predicate: Callable[[float], bool],
+) -> tuple[float | None, int]:
+    """Refined shortest slot (m) where ``ok`` holds in the sweep, and how many longer sweep
+    slots fail it again (holes: the limit is not a clean threshold)."""
+    rows = sorted(rows, key=lambda r: r["slot_L"])
+    hit = next((i for i, r in enumerate(rows) if ok(r)), None)
+    if hit is None:
+        return None, 0
+    holes = sum(not ok(r) for r in rows[hit:])
+    if hit == 0:
+        return rows[0]["slot_length"], holes
+    return bisect_slot(predicate, rows[hit - 1]["slot_length"], rows[hit]["slot_length"]), holes
+
+
+def geometric_minimum(vehicle: VehicleParams, street_gap: float) -> float:
+    """Shortest slot (m) with R1max ≥ Rmin (eq. 5 and 7), by bisection on slot_length."""
+
+    def ok(slot: float) -> bool:
+        return r1_max(sweep_scene(vehicle, street_gap, slot)) >= vehicle.min_radius
+
+    low, high = 0.5 * vehicle.length, 4.0 * vehicle.length
+    assert not ok(low) and ok(high)
+    return bisect_slot(ok, low, high)
+
+
+def limits_for(
+    vehicle: VehicleParams, street_gap: float, rows: list[dict[str, Any]]
+) -> dict[str, Any]:
+    """The one-shot limits of one (preset, street gap) for each selector, and the minima."""
+    L = vehicle.length
+
+    def planned(selector: str, test: Callable[[Plan], bool]) -> Callable[[float], bool]:
+        config = PlannerConfig(selector=selector)
+        return lambda slot: test(plan_parking(sweep_scene(vehicle, street_gap, slot), config))
+
+    out: dict[str, Any] = {"vehicle": vehicle.name, "street_gap_W": street_gap}
+    geo = geometric_minimum(vehicle, street_gap)
+    out["geometric_min_m"], out["geometric_min_L"] = geo, geo / L
+    one = [r for r in rows if r["selector"] == SELECTORS[0]]
+    grid_min, _ = first_slot(
+        one,
+        lambda r: r["grid_exact_ok"] > 0,
+        lambda slot: grid_verdicts(sweep_scene(vehicle, street_gap, slot)).exact_ok > 0,
+    )
+    out["grid_two_arc_min_L"] = grid_min / L if grid_min is not None else None
+    closed_min, _ = first_slot(
+        one,
+        lambda r: r["closed_form_designs"] > 0,
+        lambda slot: bool(
+            design_candidates(sweep_scene(vehicle, street_gap, slot), PlannerConfig())
+        ),
+    )
+    out["closed_form_min_L"] = closed_min / L if closed_min is not None else None
+    tests: dict[str, Callable[[Plan], bool]] = {
+        "any": lambda p: p.feasible,
+        "continuous": lambda p: p.feasible and p.continuous,
+        "v_ini": lambda p: p.feasible and p.outcome is not None and p.outcome.value == "continuous",
+    }
+    row_tests: dict[str, Callable[[dict[str, Any]], bool]] = {
+        "any": lambda r: r["feasible"],
+        "continuous": lambda r: r["outcome"] in ("continuous", "reduced_speed"),
+        "v_ini": lambda r: r["outcome"] == "continuous",
+    }
+    for selector in SELECTORS:
+        mine = [r for r in rows if r["selector"] == selector]
+        for kind, test in tests.items():
+            slot, holes = first_slot(mine, row_tests[kind], planned(selector, test))
+            out[f"{selector}_{kind}_L"] = slot / L if slot is not None else None
+            out[f"{selector}_{kind}_holes"] = holes
+    return out
+
+
+# -- kerb and rear gaps ------------------------------------------------------------------------
+def gap_study(vehicle: VehicleParams) -> list[dict[str, Any]]:
+    """Closed-form designs that collide, and the planner's outcomes (fuzzy selector), for small
+    kerb and rear gaps, over slots of 1.5–2.5 L at the default street."""
+    rows = []
+    config = PlannerConfig(selector="fuzzy")
+    for kerb in GAP_STUDY_KERB:
+        for rear in GAP_STUDY_REAR:
+            designs = rejected = feasible = continuous = 0
+            for factor in GAP_STUDY_SLOTS:
+                params = SceneParams(
+                    slot_length=factor * vehicle.length,
+                    kerb_gap=kerb * vehicle.width,
+                    goal_rear_gap=rear * vehicle.length,
+                )
+                scene = build_scene(vehicle, params)
+                found = design_candidates(scene, config)
+                designs += len(found)
+                rejected += sum(
+                    scene.path_collides(c.manoeuvre.parking_path().poses) for c in found
+                )
+                plan = plan_parking(scene, config)
+                feasible += plan.feasible
+                continuous += plan.feasible and plan.continuous
+            rows.append(
+                {
+                    "vehicle": vehicle.name,
+                    "kerb_gap_W": kerb,
+                    "goal_rear_gap_L": rear,
+                    "scenes": len(GAP_STUDY_SLOTS),
+                    "closed_form_designs": designs,
+                    "designs_exact_rejects": rejected,
+                    "feasible": feasible,
+                    "continuous": continuous,
+                }
+            )
+    return rows
+
+
+def gap_study_lines(rows: list[dict[str, Any]]) -> list[str]:
+    lines = [
+        "## Kerb and rear gaps: what the closed forms do not model",
+        "",
+        "The closed forms (eq. 4–5) guard the corner C of the car ahead and the far side of the "
+        "street only; the rear of the vehicle swinging towards the kerb and the car behind on the "
+        "last arc is left to the exact check. Default street, fuzzy selector, slots "
+        f"{GAP_STUDY_SLOTS[0]:g}–{GAP_STUDY_SLOTS[-1]:g} L in 0.1 L steps "
+        f"({len(GAP_STUDY_SLOTS)} scenes per cell): closed-form designs rejected by the exact "
+        "check / designs, and scenes with a plan (with a β-spline).",
+        "",
+        "| preset | kerb gap | " + " | ".join(f"rear gap {r:g} L" for r in GAP_STUDY_REAR) + " |",
+        "|---|---|" + "---|" * len(GAP_STUDY_REAR),
+    ]
+    for name in PRESETS:
+        for kerb in GAP_STUDY_KERB:
+            cells = []
+            for rear in GAP_STUDY_REAR:
+                r = next(
+                    x
+                    for x in rows
+                    if x["vehicle"] == name
+                    and x["kerb_gap_W"] == kerb
+                    and x["goal_rear_gap_L"] == rear
+                )
+                cells.append(
+                    f"{r['designs_exact_rejects']}/{r['closed_form_designs']}; "
+                    f"{r['feasible']} ({r['continuous']})"
+                )
+            lines.append(f"| {name} | {kerb:g} W | " + " | ".join(cells) + " |")
+    return lines
+
+
+# -- reports ---------------------------------------------------------------------------------
+def fmt(x: Any, digits: int = 3) -> str:
+    if x is None or x == "":
+        return "—"
+    if isinstance(x, float):
+        return f"{x:.{digits}f}"
+    return str(x)
+
+
+def outcome_runs(rows: list[dict[str, Any]]) -> str:
+    """``outcome lo–hi`` runs along the slot axis."""
+    rows = sorted(rows, key=lambda r: r["slot_L"])
+    runs: list[list[Any]] = []
+    for r in rows:
+        if runs and runs[-1][0] == r["outcome"]:
+            runs[-1][2] = r["slot_L"]
+        else:
+            runs.append([r["outcome"], r["slot_L"], r["slot_L"]])
+    short = {
+        "infeasible": "none",
+        "discontinuous": "disc",
+        "reduced_speed": "reduced",
+        "continuous": "cont",
+    }
+    return ", ".join(
+        f"{short[o]} {a:.2f}" if a == b else f"{short[o]} {a:.2f}–{b:.2f}" for o, a, b in runs
+    )
+
+
+def disagreement_counts(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Sweep-wide counts of the closed forms against the exact check."""
+    by_selector: dict[str, dict[str, int]] = {}
+    for selector in SELECTORS:
+        mine = [r for r in rows if r["selector"] == selector]
+        by_selector[selector] = {
+            "scenes": len(mine),
+            "designs": sum(r["closed_form_designs"] for r in mine),
+            "designs_exact_rejects": sum(r["designs_exact_rejects"] for r in mine),
+            "scenes_with_design_rejected": sum(r["designs_exact_rejects"] > 0 for r in mine),
+            "scenes_all_designs_rejected": sum(
+                r["closed_form_designs"] > 0
+                and r["designs_exact_rejects"] == r["closed_form_designs"]
+                for r in mine
+            ),
+            "spline_rejections": sum(r["spline_rejections"] for r in mine),
+            "spline_rejections_curvature": sum(r["spline_rejections_curvature"] for r in mine),
+            "spline_rejections_collision": sum(r["spline_rejections_collision"] for r in mine),
+            "scenes_with_spline_rejection": sum(r["spline_rejections"] > 0 for r in mine),
+        }
+    scenes = [r for r in rows if r["selector"] == SELECTORS[0]]
+    grid = {
+        "scenes": len(scenes),
+        "closed_reject_all": sum(r["closed_forms_reject_all"] for r in scenes),
+        "closed_reject_all_but_exact_ok": sum(
+            r["closed_forms_reject_all"] and r["grid_exact_ok"] > 0 for r in scenes
+        ),
+        "grid_total": sum(r["grid_total"] for r in scenes),
+        "grid_exact_ok": sum(r["grid_exact_ok"] for r in scenes),
+        "grid_closed_ok": sum(r["grid_closed_ok"] for r in scenes),
+        "grid_closed_ok_exact_fails": sum(r["grid_closed_ok_exact_fails"] for r in scenes),
+        "grid_closed_fails_exact_ok": sum(r["grid_closed_fails_exact_ok"] for r in scenes),
+    }
+    return {"by_selector": by_selector, "grid": grid}
+
+
+def limits_table(limits: list[dict[str, Any]]) -> list[str]:
+    lines = [
+        "| preset | street gap | eq. 7 minimum | closed forms admit | exact two-arc (grid) | "
+        + " | ".join(f"{s}: any / β-spline / at v_ini" for s in SELECTORS)
+        + " |",
+        "|---|---|---|---|---|" + "---|" * len(SELECTORS),
+    ]
+    for lim in limits:
+        cells = [
+            lim["vehicle"],
+            f"{lim['street_gap_W']:g} W",
+            fmt(lim["geometric_min_L"]),
+            fmt(lim["closed_form_min_L"]),
+            fmt(lim["grid_two_arc_min_L"]),
+        ]
+        for s in SELECTORS:
+            parts = []
+            for kind in ("any", "continuous", "v_ini"):
+                v = fmt(lim[f"{s}_{kind}_L"])
+                if lim[f"{s}_{kind}_holes"]:
+                    v += f" ({lim[f'{s}_{kind}_holes']} holes)"
+                parts.append(v)
+            cells.append(" / ".join(parts))
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def disagreement_lines(counts: dict[str, Any]) -> list[str]:
+    g = counts["grid"]
+    lines = [
+        "| selector | scenes | closed-form designs | two-arc rejected by the exact check "
+        "| scenes with one | scenes with all rejected | splines rejected (curvature / collision) "
+        "| scenes with one |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for s, c in counts["by_selector"].items():
+        lines.append(
+            f"| {s} | {c['scenes']} | {c['designs']} | {c['designs_exact_rejects']} "
+            f"| {c['scenes_with_design_rejected']} | {c['scenes_all_designs_rejected']} "
+            f"| {c['spline_rejections']} ({c['spline_rejections_curvature']} / "
+            f"{c['spline_rejections_collision']}) | {c['scenes_with_spline_rejection']} |"
+        )
+    lines += [
+        "",
+        f"Reverse disagreement: the closed forms reject every R1 on the ladder in "
+        f"{g['closed_reject_all']} of {g['scenes']} scenes; in "
+        f"**{g['closed_reject_all_but_exact_ok']}** of them some two-arc manoeuvre on the grid "
+        f"passes the exact check.",
+        "",
+        f"On the grid (R1 ∈ [Rmin, 2.5 Rmin], {len(GRID_R1)} values, × {GRID_LP} Lp values with "
+        f"R2 ∈ [Rmin, {GRID_R2_MAX:g} Rmin]; {g['grid_total']} two-arc manoeuvres over all "
+        f"scenes): the closed forms accept {g['grid_closed_ok']}, the exact check accepts "
+        f"{g['grid_exact_ok']}; accepted by the closed forms but colliding: "
+        f"**{g['grid_closed_ok_exact_fails']}**; rejected by the closed forms but collision-free: "
+        f"**{g['grid_closed_fails_exact_ok']}**.",
+    ]
+    return lines
+
+
+def write_csv(path: Path, rows: list[dict[str, Any]]) -> None:
+    with path.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def write_reports(
+    out: Path,
+    rows: list[dict[str, Any]],
+    limits: list[dict[str, Any]],
+    gap_rows: list[dict[str, Any]],
+    command: str,
+) -> None:
+    write_csv(out / "sweep.csv", [{k: v for k, v in r.items() if k != "speed_ratio"} for r in rows])
+    write_csv(out / "sweep_gaps.csv", gap_rows)
+    street_gaps = sorted({r["street_gap_W"] for r in rows})
+    slots = sorted({r["slot_L"] for r in rows})
+    step = slots[1] - slots[0] if len(slots) > 1 else 0.0
+    counts = disagreement_counts(rows)
+    n_scenes = len(rows) // len(SELECTORS)
+    header = [
+        "# Planner sweep: feasibility and outcome over slot length and street width",
+        "",
+        f"Generated by `{command}`. Slot lengths {slots[0]:g}–{slots[-1]:g} L in steps of "
+        f"{step:.3g} L, street gaps {', '.join(f'{g:g}' for g in street_gaps)} W between the ego "
+        f"on its driving line and the far side (every other parameter at the contract's "
+        f"default), selectors {' and '.join(SELECTORS)}: {n_scenes} scenes, {len(rows)} plans. "
+        "Lengths in vehicle lengths L.",
+        "",
+    ]
+    limit_lines = [
+        "## One-shot limits (shortest slot, × L)",
+        "",
+        "Eq. 7 minimum: shortest slot with R1max ≥ Rmin. Closed forms admit: shortest slot where "
+        "some R1 on the planner's ladder meets eq. 4–6. Exact two-arc (grid): shortest slot "
+        "where some two-arc manoeuvre of the grid passes the exact check. Planner limits: "
+        "shortest slot with a feasible plan (any outcome), with a β-spline (continuous or reduced "
+        "speed) and with a β-spline at v_ini; refined by bisection to 1 mm inside the sweep's "
+        "bracket. *Holes*: longer slots of the sweep where that outcome is missing again.",
+        "",
+        *limits_table(limits),
+        "",
+    ]
+    disagreement = [
+        "## Closed forms against the exact check",
+        "",
+        "Per selector: designs the closed forms accept (R1 on the ladder, Lp from the selector) "
+        "whose two-arc path the exact footprint check rejects, and the β-splines the planner "
+        "rejected (its curvature check, or a collision).",
+        "",
+        *disagreement_lines(counts),
+        "",
+        *gap_study_lines(gap_rows),
+        "",
+    ]
+    runs = ["## Outcomes along the slot axis (× L)", ""]
+    runs += ["| preset | street gap | selector | outcomes |", "|---|---|---|---|"]
+    for name in PRESETS:
+        for gap in street_gaps:
+            for s in SELECTORS:
+                mine = [
+                    r
+                    for r in rows
+                    if r["vehicle"] == name and r["street_gap_W"] == gap and r["selector"] == s
+                ]
+                runs.append(f"| {name} | {gap:g} W | {s} | {outcome_runs(mine)} |")
+    runs.append("")
+    figure = ["![sweep](sweep.png)", ""]
+    (out / "sweep.md").write_text("\n".join(header + limit_lines + disagreement + runs + figure))
+    findings = ["# Planner findings (slot-length sweep)", "", *header[2:], *limit_lines]
+    (out / "findings.md").write_text("\n".join(findings + disagreement))
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=Path("results/planner"))
+    parser.add_argument("--step", type=float, default=0.02, help="slot step (vehicle lengths)")
+    parser.add_argument(
+        "--street-gaps",
+        type=float,
+        nargs="+",
+        default=list(STREET_GAPS),
+        metavar="W",
+        help="gaps between the ego's street side and the far side (vehicle widths)",
+    )
+    args = parser.parse_args(argv)
+    if not (args.step > 0 and math.isfinite(args.step)):
+        parser.error(f"--step must be a positive number, got {args.step!r}")
+    if not all(g > 0 and math.isfinite(g) for g in args.street_gaps):
+        parser.error(f"--street-gaps must be positive numbers, got {args.street_gaps!r}")
+    args.out.mkdir(parents=True, exist_ok=True)
+    n = round((SLOT_RANGE[1] - SLOT_RANGE[0]) / args.step)
+    factors = [round(SLOT_RANGE[0] + k * args.step, 6) for k in range(n + 1)]
+    command = "python scripts/planner_sweep.py" + (
+        f" --step {args.step:g}" if args.step != 0.02 else ""
+    )
+    if list(args.street_gaps) != list(STREET_GAPS):
+        command += " --street-gaps " + " ".join(f"{g:g}" for g in args.street_gaps)
+    t0 = time.perf_counter()
+    rows: list[dict[str, Any]] = []
+    limits: list[dict[str, Any]] = []
+    gap_rows: list[dict[str, Any]] = []
+    for name in PRESETS:
+        vehicle = vehicle_preset(name)
+        for gap in args.street_gaps:
+            mine = [r for f in factors for r in sweep_point(vehicle, gap, f)]
+            rows += mine
+            limits.append(limits_for(vehicle, gap, mine))
+            tally = Counter(r["outcome"] for r in mine if r["selector"] == SELECTORS[0])
+            print(f"{name} street gap {gap:g} W: {dict(tally)} ({time.perf_counter() - t0:.0f} s)")
+        gap_rows += gap_study(vehicle)
+    write_reports(args.out, rows, limits, gap_rows, command)
+    from park_env.plotting import save_sweep_figure
+
+    save_sweep_figure(rows, limits, args.out / "sweep.png")
+    secs = time.perf_counter() - t0
+    print(
+        f"wrote sweep.csv, sweep_gaps.csv, sweep.md, sweep.png, findings.md to {args.out} "
+        f"in {secs:.0f} s"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
