@@ -146,6 +146,8 @@ def step_collisions(
 
 # -- the accumulator -----------------------------------------------------------------------------
 def _batch(name: str, value: ArrayLike, shape: tuple[int, ...], dtype: Any = float) -> Any:
+    if isinstance(value, np.ndarray) and value.shape == shape and value.dtype == dtype:
+        return value  # the common case in the envs' hot loop
     arr = np.asarray(value, dtype=dtype)
     try:
         return np.broadcast_to(arr, shape)

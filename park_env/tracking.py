@@ -271,22 +271,35 @@ def follow_progress(
     current piece or is nearer to the next one: a policy that changes gear early is followed
     onto the next piece instead of being held at the end of the last one.
     """
-    index, err = nearest_ahead(ref, tstate, xy)
+    n = len(tstate.index)
+    rows = np.arange(n)
     piece = tstate.piece
-    last = piece >= ref.piece_count - 1
     next_piece = np.minimum(piece + 1, ref.piece_count - 1)
-    candidate = TrackerState(_rows(ref.piece_start, next_piece), next_piece, tstate.done)
-    next_index, next_err = nearest_ahead(ref, candidate, xy)
-    moving = np.where(np.abs(speed) < rest_speed, 0.0, np.sign(speed))
-    next_direction = _rows(ref.direction, next_index)
-    end = _rows(ref.piece_end, piece)
-    d_now = np.hypot(err.lateral, err.along)
-    d_next = np.hypot(next_err.lateral, next_err.along)
-    switch = ~last & (moving == next_direction) & ((index >= end) | (d_next < d_now))
-    new_index = np.where(switch, next_index, index)
-    new_piece = np.where(switch, next_piece, piece)
-    return TrackerState(new_index, new_piece, tstate.done), TrackingErrors(
-        lateral=np.where(switch, next_err.lateral, err.lateral),
-        heading=err.heading,
-        along=np.where(switch, next_err.along, err.along),
+    end = ref.piece_end[rows, piece]
+    next_start = ref.piece_start[rows, next_piece]
+    next_end = ref.piece_end[rows, next_piece]
+    # One search over both windows: ahead in this piece, then from the next piece's start.
+    ahead = np.arange(SEARCH_WINDOW)[None, :]
+    window = np.concatenate(
+        [
+            np.minimum(tstate.index[:, None] + ahead, end[:, None]),
+            np.minimum(next_start[:, None] + ahead, next_end[:, None]),
+        ],
+        axis=1,
     )
+    d2 = (ref.x[rows[:, None], window] - xy[:, 0:1]) ** 2 + (
+        ref.y[rows[:, None], window] - xy[:, 1:2]
+    ) ** 2
+    here = window[rows, np.argmin(d2[:, :SEARCH_WINDOW], axis=1)]
+    there = window[rows, SEARCH_WINDOW + np.argmin(d2[:, SEARCH_WINDOW:], axis=1)]
+    d_here = d2[rows, np.argmin(d2[:, :SEARCH_WINDOW], axis=1)]
+    d_there = np.min(d2[:, SEARCH_WINDOW:], axis=1)
+    moving = np.where(np.abs(speed) < rest_speed, 0.0, np.sign(speed))
+    switch = (
+        (piece < ref.piece_count - 1)
+        & (moving == ref.direction[rows, there])
+        & ((here >= end) | (d_there < d_here))
+    )
+    index = np.where(switch, there, here)
+    new_state = TrackerState(index, np.where(switch, next_piece, piece), tstate.done)
+    return new_state, errors_at(ref, index, xy, None)

@@ -44,6 +44,7 @@ from park_env.tracking import (
     ReferenceBatch,
     TrackerParams,
     TrackerState,
+    TrackingErrors,
     errors_at,
     follow_progress,
     nearest_ahead,
@@ -127,6 +128,7 @@ class BatchState:
         self.episodes: list[EpisodeSpec | None] = [None] * n
         self.reference: ReferenceBatch | None = None
         self.tracker = TrackerState.start(n)
+        self.errors = TrackingErrors(np.zeros(n), np.zeros(n), np.zeros(n))
         self.metrics = MetricsAccumulator(n, v.wheelbase, v.max_steer_rate, task.success)
 
     @property
@@ -189,6 +191,7 @@ def reset_scenes(
     t.piece[index] = 0
     t.done[index] = False
     poses = state.poses
+    state.errors = errors_at(state.reference, t.index, poses[:, :2], poses[:, 2])
     state.goal_measure[index] = goal_measure(poses[index], task.vehicle.length)
     state.progress[index] = 0.0
     state.metrics.reset(index, poses[index], 0.0, 0.0, False)
@@ -206,26 +209,24 @@ def _integrate(
 ) -> tuple[FloatArray, BoolArray, BoolArray]:
     """Advance every scene by one policy step; returns (applied steering rate, rate at limit,
     collided during the step), checking collisions after every substep (≤ 2 cm of travel)."""
-    h = task.dt / task.collision_substeps
     phi_start = state.kin[:, STEER].copy()
     at_limit = np.zeros(state.n, dtype=bool)
-    hit = np.zeros(state.n, dtype=bool)
-    groups = _actuator_groups(state.actuators)
-    for _ in range(task.collision_substeps):
-        for params, rows in groups:
-            new, report = kinematics.step(
-                state.kin[rows],
-                speed_cmd[rows],
-                rate_cmd[rows],
-                params,
-                h,
-                1,
-                steer_command=state.steer_command[rows] if params.steer_lag > 0 else None,
-            )
-            state.kin[rows] = new
-            state.steer_command[rows] = report.steer_command
-            at_limit[rows] |= report.rate_at_limit
-        hit |= _collides(state, state.poses, task)
+    path = np.empty((task.collision_substeps, state.n, 3))
+    for params, rows in _actuator_groups(state.actuators):
+        new, report, poses = kinematics.step_path(
+            state.kin[rows],
+            speed_cmd[rows],
+            rate_cmd[rows],
+            params,
+            task.dt,
+            task.collision_substeps,
+            steer_command=state.steer_command[rows] if params.steer_lag > 0 else None,
+        )
+        state.kin[rows] = new
+        state.steer_command[rows] = report.steer_command
+        at_limit[rows] = report.rate_at_limit
+        path[:, rows] = poses
+    hit: BoolArray = np.asarray(_collides(state, path, task).any(axis=0))
     return (state.kin[:, STEER] - phi_start) / task.dt, at_limit, hit
 
 
@@ -274,10 +275,10 @@ def advance(
     assert state.reference is not None
     # Progress along the reference. When the expert drives, its tracker owns the pieces.
     if expert_drives:
-        index, err = nearest_ahead(state.reference, state.tracker, poses[:, :2])
+        index, _ = nearest_ahead(state.reference, state.tracker, poses[:, :2])
         state.tracker = TrackerState(index, state.tracker.piece, state.tracker.done)
     else:
-        state.tracker, err = follow_progress(
+        state.tracker, _ = follow_progress(
             state.reference,
             state.tracker,
             poses[:, :2],
@@ -285,7 +286,8 @@ def advance(
             task.success.stopped_speed,
         )
         index = state.tracker.index
-    track_error = np.abs(err.lateral)
+    state.errors = errors_at(state.reference, index, poses[:, :2], poses[:, 2])
+    track_error = np.abs(state.errors.lateral)
     state.metrics.update(
         poses,
         state.kin[:, SPEED],
@@ -301,7 +303,7 @@ def advance(
 
     reward = -w.time_penalty * task.dt * np.ones(state.n)
     if progress_along_reference:
-        s_now = np.take_along_axis(state.reference.s, index[:, None], axis=1)[:, 0]
+        s_now = state.reference.s[np.arange(state.n), index]
         reward += w.progress * (s_now - state.progress)
         state.progress = s_now
     else:
@@ -364,8 +366,7 @@ def reference_features(state: BatchState, task: TaskParams) -> FloatArray:
     assert ref is not None
     v = task.vehicle
     index = state.tracker.index
-    poses = state.poses
-    err = errors_at(ref, index, poses[:, :2], poses[:, 2])
+    err = state.errors
     rows = np.arange(state.n)
     direction = ref.direction[rows, index]
     v_ref = direction * ref.speed
@@ -377,8 +378,8 @@ def reference_features(state: BatchState, task: TaskParams) -> FloatArray:
     flat = np.searchsorted((ref.s + offset).ravel(), (targets + offset).ravel())
     cols = np.minimum(flat.reshape(state.n, -1) - rows[:, None] * m, m - 1)
     cols = np.maximum(cols, 0)
-    preview_kappa = np.take_along_axis(ref.curvature, cols, axis=1) * v.min_radius
-    preview_dir = np.take_along_axis(ref.direction, cols, axis=1)
+    preview_kappa = ref.curvature[rows[:, None], cols] * v.min_radius
+    preview_dir = ref.direction[rows[:, None], cols]
     return np.concatenate(
         [
             (err.lateral / v.width)[:, None],

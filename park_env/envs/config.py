@@ -175,7 +175,9 @@ class EnvConfig:
     * ``suite``: scene suite name (see :mod:`park_env.suites`).
     * ``policy_frequency``: Hz, actions per simulated second; one env step lasts
       ``1 / policy_frequency`` s.
-    * ``substeps``: kinematic integration steps per policy step.
+    * ``substeps``: kinematic integration substeps per policy step, at least; the env adds
+      substeps so that none travels more than 2 cm at ``max_speed`` (the contract's collision
+      check spacing).
     * ``max_episode_steps``: episode limit in *policy* steps (truncation); ``None`` derives it
       from the suite's time limit for the vehicle, ``ceil(time_limit × policy_frequency)``.
     * ``longitudinal``: the longitudinal action mode; ``"speed"`` (a target-speed command).
@@ -196,7 +198,7 @@ class EnvConfig:
     vehicle: str = "romeo-4r"
     suite: str = "standard"
     policy_frequency: float = 10.0
-    substeps: int = 5
+    substeps: int = 1
     max_episode_steps: int | None = None
     longitudinal: Literal["speed"] = "speed"
     max_speed: float | None = None

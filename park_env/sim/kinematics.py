@@ -251,14 +251,34 @@ def step(
 ) -> tuple[FloatArray, ActuatorReport]:
     """Advance states ``(..., 5)`` by ``dt`` seconds under commands held over the step.
 
+    See :func:`step_path`, which also returns the pose after every substep.
+    """
+    new_state, report, _ = step_path(
+        state, speed_command, steer_rate_command, params, dt, substeps, steer_command
+    )
+    return new_state, report
+
+
+def step_path(
+    state: ArrayLike,
+    speed_command: ArrayLike,
+    steer_rate_command: ArrayLike,
+    params: ActuatorParams,
+    dt: float,
+    substeps: int = 1,
+    steer_command: ArrayLike | None = None,
+) -> tuple[FloatArray, ActuatorReport, FloatArray]:
+    """Advance states ``(..., 5)`` by ``dt`` seconds under commands held over the step.
+
     ``speed_command`` (m/s, signed) and ``steer_rate_command`` (rad/s) broadcast against the
     batch shape ``state.shape[:-1]``. ``steer_command`` (rad) is the commanded steering angle,
     required when ``params.steer_lag > 0`` (start it at the state's steering angle and pass
     ``report.steer_command`` back each step) and ignored otherwise.
 
-    Returns the new states and an :class:`ActuatorReport`. Raises ``ValueError`` for a
-    non-finite command or state, a steering angle beyond ``max_steer``, ``dt`` not a finite
-    positive number, or ``substeps`` not a positive integer.
+    Returns the new states, an :class:`ActuatorReport` and the poses ``(x, y, heading)`` after
+    each substep, shape ``(substeps, ..., 3)`` (for collision checks along the step). Raises
+    ``ValueError`` for a non-finite command or state, a steering angle beyond ``max_steer``,
+    ``dt`` not a finite positive number, or ``substeps`` not a positive integer.
     """
     require_positive("dt", dt)
     if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) or substeps < 1:
@@ -290,6 +310,7 @@ def step(
     h = dt / substeps
     rate_at_limit = np.zeros(batch, dtype=bool)
     phi_start = phi
+    poses: list[FloatArray] = []
     rate_threshold = params.max_steer_rate * h * (1 - _LIMIT_TOL)
     for _ in range(substeps):
         phi_next, u = _advance_steer(phi, u, r_cmd, params, h)
@@ -303,6 +324,7 @@ def step(
         y = y + chord * np.sin(mid_heading)
         heading = heading + turn
         phi = phi_next
+        poses.append(np.stack([x, y, heading], axis=-1))
 
     new_state = np.stack([x, y, heading, speed, phi], axis=-1)
     report = ActuatorReport(
@@ -312,7 +334,7 @@ def step(
         speed_command_limited=np.asarray(speed_limited),
         steer_command=np.asarray(phi if u is None else u),
     )
-    return new_state, report
+    return new_state, report, np.stack(poses)
 
 
 __all__ = [
@@ -328,4 +350,5 @@ __all__ = [
     "curvature",
     "make_state",
     "step",
+    "step_path",
 ]
