@@ -391,3 +391,144 @@ def reference_features(state: BatchState, task: TaskParams) -> FloatArray:
         ],
         axis=1,
     )
+
+
+# -- the task variants on a batch --------------------------------------------------------------
+@dataclass(frozen=True)
+class Variant:
+    """What distinguishes the free, tracking and residual tasks."""
+
+    name: str
+    reference_observation: bool  # observation includes the reference features
+    progress_along_reference: bool  # progress reward along the reference, not to the goal
+    expert_drives: bool  # the policy's action is a residual on the expert's
+    default_overrides: tuple[tuple[str, Any], ...] = ()  # config defaults of this task
+
+    def config(self, overrides: dict[str, Any] | None) -> EnvConfig:
+        base = EnvConfig.from_overrides(None, dict(self.default_overrides))
+        return EnvConfig.from_overrides(base, overrides or {})
+
+
+FREE = Variant("free", False, False, False, (("reward", {"reference_shaping": 0.0}),))
+TRACK = Variant("track", True, True, False)
+RESIDUAL = Variant("residual", True, True, True)
+
+
+@dataclass(frozen=True)
+class BatchStep:
+    """What one step of a :class:`ParkingBatch` returns besides observations (arrays (N,))."""
+
+    reward: FloatArray
+    terminated: BoolArray
+    truncated: BoolArray
+    success: BoolArray
+    collided: BoolArray
+    expert_action: FloatArray | None  # (N, 2), residual task only
+    residual_clipped: BoolArray | None
+
+
+class ParkingBatch:
+    """N scenes of one task variant: the single envs are a batch of one, the vector envs many.
+
+    Actions are normalised ``(N, 2)`` arrays in [−1, 1] (validated by the caller).
+    """
+
+    def __init__(self, n: int, variant: Variant, config: EnvConfig) -> None:
+        self.variant = variant
+        self.config = config
+        self.task = TaskParams.from_config(config)
+        self.state = BatchState(n, self.task)
+        self.expert_action = np.zeros((n, 2))
+
+    @property
+    def n(self) -> int:
+        return self.state.n
+
+    @property
+    def observation_size(self) -> int:
+        size = self.task.base_size
+        if self.variant.reference_observation:
+            size += self.task.reference_size
+        return size + (2 if self.variant.expert_drives else 0)
+
+    def reset(self, index: NDArray[np.int64], episodes: list[EpisodeSpec]) -> None:
+        reset_scenes(self.state, self.task, index, episodes)
+        if self.variant.expert_drives:
+            self._update_expert_action()
+
+    def _update_expert_action(self) -> None:
+        speed, rate = expert_commands(self.state, self.task)
+        self.expert_action = np.stack(
+            [speed / self.task.max_speed, rate / self.task.vehicle.max_steer_rate], axis=1
+        )
+
+    def step(self, actions: FloatArray) -> BatchStep:
+        expert, clipped_flags = None, None
+        if self.variant.expert_drives:
+            expert = self.expert_action
+            total = expert + self.config.residual_bound * actions
+            applied = np.clip(total, -1.0, 1.0)  # the command range; reported, not hidden
+            clipped_flags = np.any(applied != total, axis=1)
+        else:
+            applied = actions
+        speed, rate = self.config.command_from_action(applied)
+        result = advance(
+            self.state,
+            speed,
+            rate,
+            self.task,
+            progress_along_reference=self.variant.progress_along_reference,
+            reference_shaping=self.config.reward.reference_shaping > 0,
+            expert_drives=self.variant.expert_drives,
+        )
+        if self.variant.expert_drives:
+            self._update_expert_action()  # the expert acts on the state it now observes
+        return BatchStep(
+            result.reward,
+            result.terminated,
+            result.truncated,
+            result.success,
+            result.collision,
+            expert,
+            clipped_flags,
+        )
+
+    def observe(self) -> NDArray[np.float32]:
+        obs = observe(self.state, self.task, self.variant.reference_observation)
+        if self.variant.expert_drives:
+            obs = np.concatenate([obs, self.expert_action.astype(np.float32)], axis=1)
+        return obs
+
+    def step_info(self, i: int, out: BatchStep) -> dict[str, Any]:
+        """``info`` of scene ``i`` after a step, with the episode's metrics when it ended."""
+        info: dict[str, Any] = {
+            "is_success": bool(out.success[i]),
+            "collided": bool(out.collided[i]),
+        }
+        if out.expert_action is not None and out.residual_clipped is not None:
+            info["expert_action"] = out.expert_action[i].copy()
+            info["residual_clipped"] = bool(out.residual_clipped[i])
+        if out.terminated[i] or out.truncated[i]:
+            info.update(episode_info(self.state.metrics.episode_metrics(i)))
+        return info
+
+
+def episode_info(metrics: dict[str, float]) -> dict[str, Any]:
+    """The contract's metrics as they appear in ``info`` at the end of an episode."""
+    return {
+        "success": bool(metrics["success"]),
+        "collision": bool(metrics["collision"]),
+        "time": metrics["time"],
+        "path_length": metrics["path_length"],
+        "stops": int(metrics["stops"]),
+        "dry_steer": metrics["dry_steer"],
+        "max_curv_rate": metrics["max_curv_rate"],
+        "steer_rate_sat": metrics["steer_rate_sat"],
+        "track_err": {"max": metrics["track_err_max"], "rms": metrics["track_err_rms"]},
+        "final_err": {
+            "long": metrics["final_err_long"],
+            "lat": metrics["final_err_lat"],
+            "heading": metrics["final_err_heading"],
+        },
+        "metrics": metrics,
+    }

@@ -65,26 +65,19 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from park_env.envs.batch import (
-    BatchState,
-    StepResult,
-    TaskParams,
-    advance,
-    observe,
-    reset_scenes,
-)
+from park_env.envs.batch import FREE, BatchState, ParkingBatch, TaskParams, Variant
 from park_env.envs.config import EnvConfig
 from park_env.render import RENDER_MODES, ParkingRenderer
 from park_env.sim.kinematics import HEADING, STEER, X, Y
 from park_env.suites import EpisodeSpec, sample_episode
 
-ObsType = np.ndarray
+RESET_OPTIONS = ("episode",)
 
 
 def check_action(action: Any, size: int = 2) -> np.ndarray:
     """The action as a float array, or ``ValueError`` naming what is wrong with it."""
     a = np.asarray(action, dtype=float)
-    if a.shape != (size,):
+    if a.shape[-1:] != (size,):
         raise ValueError(f"action must have shape ({size},), got {a.shape}: {action!r}")
     if not np.all(np.isfinite(a)):
         raise ValueError(f"action must be finite, got {action!r}")
@@ -93,118 +86,81 @@ def check_action(action: Any, size: int = 2) -> np.ndarray:
     return a
 
 
-def episode_info(result: StepResult, metrics: dict[str, float]) -> dict[str, Any]:
-    """The contract's metrics as they appear in ``info`` at the end of an episode."""
-    return {
-        "success": bool(metrics["success"]),
-        "collision": bool(metrics["collision"]),
-        "time": metrics["time"],
-        "path_length": metrics["path_length"],
-        "stops": int(metrics["stops"]),
-        "dry_steer": metrics["dry_steer"],
-        "max_curv_rate": metrics["max_curv_rate"],
-        "steer_rate_sat": metrics["steer_rate_sat"],
-        "track_err": {"max": metrics["track_err_max"], "rms": metrics["track_err_rms"]},
-        "final_err": {
-            "long": metrics["final_err_long"],
-            "lat": metrics["final_err_lat"],
-            "heading": metrics["final_err_heading"],
-        },
-        "metrics": metrics,
-    }
+def draw_episode(
+    rng: np.random.Generator, config: EnvConfig, options: dict[str, Any] | None
+) -> EpisodeSpec:
+    """The next episode: ``options["episode"]`` if given, else one sampled from the suite."""
+    options = options or {}
+    unknown = sorted(set(options) - set(RESET_OPTIONS))
+    if unknown:
+        raise ValueError(f"unknown reset option(s) {unknown}; known: {list(RESET_OPTIONS)}")
+    episode = options.get("episode")
+    if episode is None:
+        return sample_episode(rng, config.vehicle, config.suite)
+    if not isinstance(episode, EpisodeSpec):
+        raise ValueError(f"options['episode'] must be an EpisodeSpec, got {episode!r}")
+    return episode
 
 
 class ParallelParkingEnv(gym.Env[np.ndarray, np.ndarray]):
     """Free parallel parking (see the module docstring)."""
 
     metadata = {"render_modes": list(RENDER_MODES), "render_fps": 10}  # noqa: RUF012
-    # What distinguishes the variants (overridden by the subclasses).
-    default_overrides: ClassVar[dict[str, Any]] = {"reward": {"reference_shaping": 0.0}}
-    with_reference_observation: ClassVar[bool] = False
-    progress_along_reference: ClassVar[bool] = False
+    variant: ClassVar[Variant] = FREE
 
     def __init__(self, config: dict[str, Any] | None = None, render_mode: str | None = None):
-        base = EnvConfig.from_overrides(None, self.default_overrides)
-        self.config = EnvConfig.from_overrides(base, config or {})
-        self.task = TaskParams.from_config(self.config)
         if render_mode is not None and render_mode not in RENDER_MODES:
             raise ValueError(
                 f"render_mode must be one of {RENDER_MODES} or None, got {render_mode!r}"
             )
+        self.config = self.variant.config(config)
+        self.batch = ParkingBatch(1, self.variant, self.config)
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": round(self.config.policy_frequency)}
-        self.action_space = spaces.Box(-1.0, 1.0, (self.action_size,), dtype=np.float32)
-        size = self.task.base_size + (
-            self.task.reference_size if self.with_reference_observation else 0
+        self.action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
+        self.observation_space = spaces.Box(
+            -np.inf, np.inf, (self.batch.observation_size,), dtype=np.float32
         )
-        self.observation_space = spaces.Box(-np.inf, np.inf, (size,), dtype=np.float32)
-        self.state = BatchState(1, self.task)
         self.episode: EpisodeSpec | None = None
         self._trace: list[tuple[float, float]] = []
         self._renderer: ParkingRenderer | None = None
 
-    # -- hooks for the variants ----------------------------------------------------------------
-    action_size: ClassVar[int] = 2
-
-    def _commands(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
-        """(speed m/s, steering rate rad/s) arrays of shape (1,), and extra info."""
-        speed, rate = self.config.command_from_action(action[None, :])
-        return speed, rate, {}
+    @property
+    def task(self) -> TaskParams:
+        return self.batch.task
 
     @property
-    def expert_drives(self) -> bool:
-        return False
+    def state(self) -> BatchState:
+        return self.batch.state
 
-    # -- gymnasium API -----------------------------------------------------------------------
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
-        options = options or {}
-        unknown = sorted(set(options) - {"episode"})
-        if unknown:
-            raise ValueError(f"unknown reset option(s) {unknown}; known: ['episode']")
-        episode = options.get("episode")
-        if episode is None:
-            episode = sample_episode(self.np_random, self.config.vehicle, self.config.suite)
-        elif not isinstance(episode, EpisodeSpec):
-            raise ValueError(f"options['episode'] must be an EpisodeSpec, got {episode!r}")
+        episode = draw_episode(self.np_random, self.config, options)
         self.episode = episode
-        reset_scenes(self.state, self.task, np.array([0]), [episode])
+        self.batch.reset(np.array([0]), [episode])
         self._trace = [(episode.start_pose[0], episode.start_pose[1])]
         info = {"is_success": False, "episode": episode.to_dict(), "plan": episode.plan}
-        return self._observation(), info
+        return self.batch.observe()[0], info
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self.episode is None:
             raise RuntimeError("call reset() before step()")
-        a = check_action(action, self.action_size)
-        speed, rate, extra = self._commands(a)
-        result = advance(
-            self.state,
-            speed,
-            rate,
-            self.task,
-            progress_along_reference=self.progress_along_reference,
-            reference_shaping=self.config.reward.reference_shaping > 0,
-            expert_drives=self.expert_drives,
-        )
+        a = check_action(action)
+        out = self.batch.step(a[None, :])
         k = self.state.kin[0]
         self._trace.append((float(k[X]), float(k[Y])))
-        terminated, truncated = bool(result.terminated[0]), bool(result.truncated[0])
-        info: dict[str, Any] = {
-            "is_success": bool(result.success[0]),
-            "collided": bool(result.collision[0]),
-            **extra,
-        }
-        if terminated or truncated:
-            info.update(episode_info(result, self.state.metrics.episode_metrics(0)))
+        info = self.batch.step_info(0, out)
         if self.render_mode == "human":
             self.render()
-        return self._observation(), float(result.reward[0]), terminated, truncated, info
-
-    def _observation(self) -> np.ndarray:
-        return observe(self.state, self.task, self.with_reference_observation)[0]
+        return (
+            self.batch.observe()[0],
+            float(out.reward[0]),
+            bool(out.terminated[0]),
+            bool(out.truncated[0]),
+            info,
+        )
 
     def render(self) -> np.ndarray | None:
         if self.render_mode is None:

@@ -25,51 +25,19 @@ Version history
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
-from gymnasium import spaces
 
-from park_env.envs.batch import expert_commands, observe
+from park_env.envs.batch import RESIDUAL, Variant
 from park_env.envs.parallel_parking import ParallelParkingEnv
 
 
 class ParallelParkingResidualEnv(ParallelParkingEnv):
     """The expert tracker plus a bounded learned residual."""
 
-    default_overrides: ClassVar[dict[str, Any]] = {}
-    with_reference_observation: ClassVar[bool] = True
-    progress_along_reference: ClassVar[bool] = True
-
-    def __init__(self, config: dict[str, Any] | None = None, render_mode: str | None = None):
-        super().__init__(config, render_mode)
-        size = self.task.base_size + self.task.reference_size + 2
-        self.observation_space = spaces.Box(-np.inf, np.inf, (size,), dtype=np.float32)
-        self._expert_action = np.zeros(2)
-
-    @property
-    def expert_drives(self) -> bool:
-        return True
+    variant: ClassVar[Variant] = RESIDUAL
 
     def expert_action(self) -> np.ndarray:
-        """The expert's normalised action for the current state (advances its tracker)."""
-        speed, rate = expert_commands(self.state, self.task)
-        v = self.task.vehicle
-        return np.array([speed[0] / self.task.max_speed, rate[0] / v.max_steer_rate])
-
-    def _commands(self, action: np.ndarray) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
-        expert = self._expert_action
-        total = expert + self.config.residual_bound * action
-        clipped = np.clip(total, -1.0, 1.0)  # the actuator's command range; reported in info
-        speed, rate = self.config.command_from_action(clipped[None, :])
-        info = {
-            "expert_action": expert.copy(),
-            "residual_clipped": bool(np.any(clipped != total)),
-        }
-        return speed, rate, info
-
-    def _observation(self) -> np.ndarray:
-        # The expert acts on the state it observes: compute its action once per step, here.
-        self._expert_action = self.expert_action()
-        obs = observe(self.state, self.task, True)[0]
-        return np.concatenate([obs, self._expert_action.astype(np.float32)])
+        """The expert's normalised action for the current state."""
+        return self.batch.expert_action[0].copy()

@@ -29,14 +29,13 @@ Version history
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import ClassVar
 
+from park_env.envs.batch import TRACK, Variant
 from park_env.envs.parallel_parking import ParallelParkingEnv
 
 
 class ParallelParkingTrackEnv(ParallelParkingEnv):
     """Parallel parking with the expert's reference in the observation and the reward."""
 
-    default_overrides: ClassVar[dict[str, Any]] = {}
-    with_reference_observation: ClassVar[bool] = True
-    progress_along_reference: ClassVar[bool] = True
+    variant: ClassVar[Variant] = TRACK
