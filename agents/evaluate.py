@@ -1,0 +1,547 @@
+"""Evaluate agents on the same seeded scenes: logs, a metrics CSV, tables and figures.
+
+Episode i of an evaluation with seed S is ``sample_episode(numpy.random.default_rng(
+eval_seed(S + i)), vehicle, suite)``; every agent drives it through
+``env.reset(options={"episode": spec})`` in its own env (``agent.env_id`` with the evaluation's
+vehicle and suite and the agent's ``env_config``). Episodes run in parallel worker processes;
+each result depends only on the agent and the episode, so the output does not depend on the
+number of workers.
+
+Written to ``out_dir``:
+
+* ``logs/<agent>/episode_<i>.npz``: the trajectory log of every episode (:mod:`agents.logs`);
+* ``metrics.csv``: one row per agent and episode — ``agent``, ``episode``, ``seed`` (the
+  ``default_rng`` seed of the episode), ``plan_outcome`` (of the expert plan), the metrics of
+  :data:`park_env.metrics.METRIC_NAMES` recomputed from the log (booleans as 0/1, undefined
+  values ``nan``) and ``env_agrees`` (1 when the env's own metrics at the episode end agree);
+* ``summary.md``: means with 95 % confidence intervals (:mod:`agents.report`);
+* ``paths.png``, ``profiles.png``, ``outcomes.png`` (:mod:`agents.figures`);
+* ``run.json``: the evaluation's parameters.
+
+The command ``park-bench evaluate`` is :func:`add_evaluate_arguments` and
+:func:`run_evaluate`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import multiprocessing
+import os
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from tqdm import tqdm
+
+from agents.base import DEFAULT_VEHICLE, Agent
+from agents.discontinuous import DiscontinuousAgent
+from agents.expert import ExpertAgent
+from agents.logs import LOG_FORMAT, TrajectoryLog, json_ready, read_log, write_log
+from agents.report import by_outcome_table, means_table, paired_table
+from park_env.core.plan_file import VEHICLE_FIELDS
+from park_env.core.planner import plan_summary
+from park_env.core.vehicle import vehicle_preset
+from park_env.metrics import METRIC_NAMES
+from park_env.suites import EVAL_SEEDS, EpisodeSpec, eval_seed, get_suite, sample_episode
+
+BUILTIN_AGENTS = {"expert": ExpertAgent, "discontinuous": DiscontinuousAgent}
+DEFAULT_AGENTS = ("expert", "discontinuous")
+POLICY_DIR = Path("results/policies")
+DEFAULT_SUITE = "standard"
+DEFAULT_EPISODES = 50
+DEFAULT_OUT = Path("results/standard")
+BASELINE = "discontinuous"
+CSV_COLUMNS = ("agent", "episode", "seed", "plan_outcome", *METRIC_NAMES, "env_agrees")
+# The env's tracking error is to its progress sample, the CSV's to the plan polyline.
+ENV_CHECKED_METRICS = tuple(m for m in METRIC_NAMES if not m.startswith("track_err"))
+FIGURE_EPISODES = 3  # episodes drawn: the first of each plan outcome, then the first others
+EXIT_OK, EXIT_OUTPUT_ERROR, EXIT_BAD_INPUT = 0, 1, 2
+
+
+# -- agents ------------------------------------------------------------------------------------
+def make_agent(spec: str, vehicle: str = DEFAULT_VEHICLE) -> Agent:
+    """``expert``, ``discontinuous`` or the path of an SB3 policy ``.zip`` as an agent."""
+    if spec in BUILTIN_AGENTS:
+        return BUILTIN_AGENTS[spec](vehicle)
+    if spec.endswith(".zip") or os.sep in spec or Path(spec).exists():
+        if not Path(spec).is_file():
+            raise ValueError(f"policy file {spec!r} does not exist")
+        from agents.learned import LearnedAgent  # SB3 and torch only when a policy is asked for
+
+        return LearnedAgent(spec, vehicle)
+    raise ValueError(
+        f"unknown agent {spec!r}; choose {', '.join(BUILTIN_AGENTS)} or the path of a policy .zip"
+    )
+
+
+def default_agent_specs(policy_dir: Path = POLICY_DIR) -> list[str]:
+    """The built-in agents and every policy ``*.zip`` under ``policy_dir``."""
+    return [*DEFAULT_AGENTS, *(str(p) for p in sorted(policy_dir.glob("*.zip")))]
+
+
+def parse_agent_list(text: str) -> list[str]:
+    specs = [s.strip() for s in text.split(",")]
+    if not text.strip() or any(not s for s in specs):
+        raise ValueError(f"--agents must be a comma-separated list of agents, got {text!r}")
+    return specs
+
+
+# -- one episode -------------------------------------------------------------------------------
+def episode_spec(seed: int, index: int, vehicle: str, suite: str) -> tuple[int, EpisodeSpec]:
+    """The ``default_rng`` seed and the spec of episode ``index`` of an evaluation."""
+    rng_seed = eval_seed(seed + index)
+    return rng_seed, sample_episode(np.random.default_rng(rng_seed), vehicle, suite)
+
+
+def env_overrides(agent: Agent, suite: str) -> dict[str, Any]:
+    return {"vehicle": agent.vehicle, "suite": suite, **agent.env_config}
+
+
+def check_action(agent: Agent, action: Any) -> np.ndarray:
+    a = np.asarray(action, dtype=float)
+    if a.shape != (2,) or not np.all(np.isfinite(a)) or np.any(np.abs(a) > 1.0):
+        raise ValueError(f"agent {agent.name!r} returned {action!r}: not an action in [-1, 1]^2")
+    return a
+
+
+def run_episode(
+    agent: Agent, env: gym.Env[Any, Any], spec: EpisodeSpec, suite: str, episode: int, seed: int
+) -> TrajectoryLog:
+    """Drive one episode and return its trajectory log (metadata filled in)."""
+    base = env.unwrapped
+    obs, info = env.reset(options={"episode": spec})
+    agent.reset(obs, info)
+    states = [base.state.kin[0].copy()]  # type: ignore[attr-defined]
+    actions = [np.zeros(2)]
+    terminated = truncated = False
+    while not (terminated or truncated):
+        action = check_action(agent, agent.act(obs))
+        obs, _, terminated, truncated, info = env.step(action)
+        states.append(base.state.kin[0].copy())  # type: ignore[attr-defined]
+        actions.append(action)
+    k, a = np.array(states), np.array(actions)
+    dt = float(base.task.dt)  # type: ignore[attr-defined]
+    columns = {
+        "t": np.arange(len(k)) * dt,
+        "x": k[:, 0],
+        "y": k[:, 1],
+        "heading": k[:, 2],
+        "speed": k[:, 3],
+        "steer": k[:, 4],
+        "steer_rate": np.concatenate([[0.0], np.diff(k[:, 4]) / dt]),
+        "action_speed": a[:, 0],
+        "action_steer": a[:, 1],
+    }
+    plan = spec.plan
+    assert plan.path is not None
+    v = spec.scene.vehicle
+    config = base.config.resolved()  # type: ignore[attr-defined]
+    env_metrics = info["metrics"]
+    summary = plan_summary(plan)
+    meta = {
+        "format": LOG_FORMAT,
+        "agent": agent.name,
+        "env_id": agent.env_id,
+        "env_config": config.to_dict(),
+        "suite": suite,
+        "episode": episode,
+        "seed": seed,
+        "scene": spec.scene.to_dict(),
+        "vehicle": {f: getattr(v, f) for f in VEHICLE_FIELDS},
+        "success_tolerance": config.success.to_dict(),
+        "disturbance": spec.disturbance.to_dict(),
+        "start_pose": list(spec.start_pose),
+        "plan": {k: summary[k] for k in ("outcome", "speed", "delta", "R1", "R2", "Lp")},
+        "outcome": {
+            "terminated": bool(terminated),
+            "truncated": bool(truncated),
+            "steps": len(k) - 1,
+            "success": bool(env_metrics["success"]),
+            "collision": bool(env_metrics["collision"]),
+            "time": float(env_metrics["time"]),
+            "env_metrics": env_metrics,
+        },
+    }
+    return TrajectoryLog(columns, plan.path, json_ready(meta))
+
+
+def metrics_agree(env_metrics: dict[str, Any], log_metrics: dict[str, float]) -> bool:
+    """Whether the env's end-of-episode metrics equal those recomputed from the log."""
+    for name in ENV_CHECKED_METRICS:
+        a = env_metrics.get(name)
+        a = math.nan if a is None else float(a)  # the log's JSON holds NaN as null
+        if not np.isclose(a, float(log_metrics[name]), rtol=1e-6, atol=1e-9, equal_nan=True):
+            return False
+    return True
+
+
+def csv_row(log: TrajectoryLog, metrics: dict[str, float]) -> dict[str, Any]:
+    row: dict[str, Any] = {
+        "agent": log.meta["agent"],
+        "episode": log.meta["episode"],
+        "seed": log.meta["seed"],
+        "plan_outcome": log.meta["plan"]["outcome"],
+    }
+    for name in METRIC_NAMES:
+        value = metrics[name]
+        row[name] = int(value) if isinstance(value, bool) else value
+    row["env_agrees"] = int(metrics_agree(log.meta["outcome"]["env_metrics"], metrics))
+    return row
+
+
+# -- the worker side ---------------------------------------------------------------------------
+@dataclass(frozen=True)
+class EpisodeTask:
+    agent_index: int
+    episode: int
+    seed: int
+    spec: EpisodeSpec
+    suite: str
+    log_path: str
+
+
+_WORKER_AGENTS: list[Agent] = []
+_WORKER_ENVS: dict[str, gym.Env[Any, Any]] = {}
+
+
+def _init_worker(agents: list[Agent]) -> None:
+    global _WORKER_AGENTS
+    _WORKER_AGENTS = agents
+    _WORKER_ENVS.clear()
+    try:  # one thread per worker: the workers are the parallelism
+        import torch
+
+        torch.set_num_threads(1)
+    except ImportError:  # pragma: no cover - torch is a dependency
+        pass
+
+
+def _run_task(task: EpisodeTask) -> tuple[int, int, dict[str, Any]]:
+    agent = _WORKER_AGENTS[task.agent_index]
+    overrides = env_overrides(agent, task.suite)
+    key = json.dumps([agent.env_id, overrides], sort_keys=True)
+    if key not in _WORKER_ENVS:
+        _WORKER_ENVS[key] = gym.make(agent.env_id, config=overrides)
+    log = run_episode(agent, _WORKER_ENVS[key], task.spec, task.suite, task.episode, task.seed)
+    write_log(task.log_path, log)
+    return task.agent_index, task.episode, csv_row(log, log.metrics())
+
+
+# -- the evaluation ----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class EvaluationResult:
+    rows: list[dict[str, Any]]  # the CSV rows, sorted by agent then episode
+    out_dir: Path
+    files: list[Path]  # every file written
+    summary: str  # the markdown of summary.md
+
+
+def _check_int(name: str, value: Any, low: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+        raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+    return int(value)
+
+
+def _agents(agents: Sequence[Agent | str], vehicle: str) -> list[Agent]:
+    if not agents:
+        raise ValueError("at least one agent is needed")
+    out = [make_agent(a, vehicle) if isinstance(a, str) else a for a in agents]
+    for agent in out:
+        if not isinstance(agent, Agent):
+            raise ValueError(f"not an agent: {agent!r}")
+        if agent.vehicle != vehicle:
+            raise ValueError(
+                f"agent {agent.name!r} drives {agent.vehicle!r}, the evaluation {vehicle!r}"
+            )
+    for agent in out:
+        agent.check()  # e.g. a policy's spaces against its env, before any worker starts
+    names = [a.name for a in out]
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        raise ValueError(f"agent names must be unique, got {repeated} more than once")
+    return out
+
+
+def figure_episodes(rows: Sequence[dict[str, Any]], count: int = FIGURE_EPISODES) -> list[int]:
+    """Episodes to draw: the first of each expert-plan outcome, then the lowest others."""
+    first: dict[str, int] = {}
+    for r in sorted(rows, key=lambda r: r["episode"]):
+        first.setdefault(str(r["plan_outcome"]), int(r["episode"]))
+    chosen = sorted(first.values())[:count]
+    for e in sorted({int(r["episode"]) for r in rows}):
+        if len(chosen) >= count:
+            break
+        if e not in chosen:
+            chosen.append(e)
+    return sorted(chosen)
+
+
+def log_path(out_dir: Path, agent: str, episode: int) -> Path:
+    return out_dir / "logs" / agent / f"episode_{episode:04d}.npz"
+
+
+def summary_markdown(
+    rows: Sequence[dict[str, Any]], agents: Sequence[str], suite: str, vehicle: str, seed: int
+) -> str:
+    tolerance = get_suite(suite).success
+    episodes = len({r["episode"] for r in rows})
+    disagreements = [
+        f"{r['agent']} episode {r['episode']}" for r in rows if not int(r["env_agrees"])
+    ]
+    parts = [
+        f"# Evaluation: suite `{suite}`, vehicle `{vehicle}`",
+        "",
+        f"{episodes} episodes (episode i: `sample_episode(default_rng(eval_seed({seed} + i)))`), "
+        f"the same scenes for every agent. Success tolerance: "
+        f"{tolerance.longitudinal} m longitudinal, {tolerance.lateral} m lateral, "
+        f"{math.degrees(tolerance.heading):.1f}° heading, stopped below "
+        f"{tolerance.stopped_speed} m/s (the contract's defaults). Metrics are recomputed from "
+        "the trajectory logs with `park_env.metrics.metrics_from_log`; `track_err_*` is the "
+        "distance to the expert plan's path for every agent.",
+        "",
+        "## Means with 95 % confidence intervals",
+        "",
+        "Mean [95 % CI]; `success` and `collision` are shares of episodes with the Wilson "
+        "interval, the rest means over the episodes where the metric is defined (n given when "
+        "fewer) with the Student-t interval.",
+        "",
+        means_table(rows, agents),
+    ]
+    baseline = BASELINE if BASELINE in agents else agents[0]
+    paired = paired_table(rows, baseline, agents)
+    if paired:
+        parts += [
+            "",
+            f"## Paired differences to `{baseline}` (same episodes)",
+            "",
+            "Mean of (agent − baseline) per episode [95 % paired t-interval]; negative is "
+            "better for every row. Success and collision: episodes where only one of the two "
+            "succeeded (collided).",
+            "",
+            paired,
+        ]
+    parts += [
+        "",
+        "## By the expert plan's outcome",
+        "",
+        "Where the planner falls back to the two-arc manoeuvre (`discontinuous`), the expert "
+        "drives the same path as the discontinuous baseline.",
+        "",
+        by_outcome_table(rows, agents),
+        "",
+        "## Consistency with the env",
+        "",
+        (
+            "The env's own end-of-episode metrics agree with the log recomputation in every "
+            "episode (all metrics but `track_err_*`)."
+            if not disagreements
+            else "The env's end-of-episode metrics differ from the log recomputation in: "
+            + ", ".join(disagreements)
+            + "."
+        ),
+        "",
+    ]
+    return "\n".join(parts)
+
+
+def write_csv(path: Path, rows: Sequence[dict[str, Any]]) -> None:
+    with path.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(CSV_COLUMNS), lineterminator="\n")
+        writer.writeheader()
+        for r in rows:
+            writer.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in r.items()})
+
+
+def read_csv(path: str | Path) -> list[dict[str, Any]]:
+    """The rows of a ``metrics.csv`` with numbers parsed (ints for the integer columns)."""
+    ints = {"episode", "seed", "success", "collision", "stops", "env_agrees"}
+    out = []
+    with Path(path).open(newline="") as f:
+        for r in csv.DictReader(f):
+            row: dict[str, Any] = {}
+            for k, v in r.items():
+                if k in ("agent", "plan_outcome"):
+                    row[k] = v
+                else:
+                    row[k] = int(v) if k in ints else float(v)
+            out.append(row)
+    return out
+
+
+def evaluate(
+    agents: Sequence[Agent | str],
+    suite: str = DEFAULT_SUITE,
+    episodes: int = DEFAULT_EPISODES,
+    seed: int = 0,
+    out_dir: str | Path = DEFAULT_OUT,
+    vehicle: str = DEFAULT_VEHICLE,
+    workers: int | None = None,
+    progress: bool = True,
+) -> EvaluationResult:
+    """Run every agent on ``episodes`` seeded episodes and write the results to ``out_dir``.
+
+    ``agents``: :class:`Agent` objects or names for :func:`make_agent`. ``workers``: processes
+    (default ``min(2, cpu count)``; 1 runs in this process). Bad input raises ``ValueError``
+    naming the value.
+    """
+    vehicle_preset(vehicle)
+    get_suite(suite)
+    episodes = _check_int("episodes", episodes, 1)
+    seed = _check_int("seed", seed, 0)
+    if seed + episodes > len(EVAL_SEEDS):
+        raise ValueError(
+            f"seed + episodes must be at most {len(EVAL_SEEDS)}, got {seed} + {episodes}"
+        )
+    workers = min(2, os.cpu_count() or 1) if workers is None else _check_int("workers", workers, 1)
+    agent_list = _agents(agents, vehicle)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+
+    specs = [episode_spec(seed, i, vehicle, suite) for i in range(episodes)]
+    tasks = [
+        EpisodeTask(j, i, rng_seed, spec, suite, str(log_path(out, agent.name, i)))
+        for j, agent in enumerate(agent_list)
+        for i, (rng_seed, spec) in enumerate(specs)
+    ]
+    results: list[tuple[int, int, dict[str, Any]]] = []
+    bar = tqdm(total=len(tasks), desc="evaluate", unit="episode", disable=not progress)
+    if workers == 1:
+        _init_worker(agent_list)
+        for task in tasks:
+            results.append(_run_task(task))
+            bar.update()
+        _WORKER_ENVS.clear()
+    else:
+        ctx = multiprocessing.get_context("spawn")  # no forked torch or env state
+        with ctx.Pool(workers, initializer=_init_worker, initargs=(agent_list,)) as pool:
+            for result in pool.imap_unordered(_run_task, tasks):
+                results.append(result)
+                bar.update()
+    bar.close()
+    rows = [r for _, _, r in sorted(results, key=lambda x: (x[0], x[1]))]
+
+    names = [a.name for a in agent_list]
+    files = [Path(t.log_path) for t in tasks]
+    write_csv(out / "metrics.csv", rows)
+    summary = summary_markdown(rows, names, suite, vehicle, seed)
+    (out / "summary.md").write_text(summary)
+    files += [out / "metrics.csv", out / "summary.md"]
+    files += write_figures(out, rows, names)
+    run = {
+        "agents": [
+            {"name": a.name, "env_id": a.env_id, "env_config": a.env_config} for a in agent_list
+        ],
+        "suite": suite,
+        "episodes": episodes,
+        "seed": seed,
+        "vehicle": vehicle,
+        "episode_seeds": [s for s, _ in specs],
+    }
+    (out / "run.json").write_text(json.dumps(run, indent=1) + "\n")
+    files.append(out / "run.json")
+    return EvaluationResult(rows, out, files, summary)
+
+
+def write_figures(out: Path, rows: Sequence[dict[str, Any]], agents: Sequence[str]) -> list[Path]:
+    """The three figures of an evaluation, from its logs in ``out``."""
+    from agents.figures import save_outcome_figure, save_paths_figure, save_profiles_figure
+
+    chosen = figure_episodes(rows)
+    logs = [[read_log(log_path(out, a, e)) for a in agents] for e in chosen]
+    paths = [out / "paths.png", out / "profiles.png", out / "outcomes.png"]
+    save_paths_figure(logs, paths[0])
+    save_profiles_figure(logs, paths[1])
+    save_outcome_figure(rows, paths[2])
+    return paths
+
+
+# -- the command -------------------------------------------------------------------------------
+def add_evaluate_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``park-bench evaluate`` (pair with :func:`run_evaluate`)."""
+    parser.add_argument(
+        "--agents",
+        default=None,
+        metavar="LIST",
+        help="comma-separated agents: expert, discontinuous or paths of SB3 policy .zip files "
+        f"(default: {','.join(DEFAULT_AGENTS)} and every {POLICY_DIR}/*.zip)",
+    )
+    parser.add_argument(
+        "--suite", default=DEFAULT_SUITE, help=f"scene suite (default {DEFAULT_SUITE})"
+    )
+    parser.add_argument(
+        "--episodes",
+        type=int,
+        default=DEFAULT_EPISODES,
+        metavar="N",
+        help=f"episodes per agent (default {DEFAULT_EPISODES})",
+    )
+    parser.add_argument(
+        "--seed",
+        type=int,
+        default=0,
+        metavar="S",
+        help="episode i uses eval_seed(S + i) (default 0)",
+    )
+    parser.add_argument(
+        "--vehicle", default=DEFAULT_VEHICLE, help=f"vehicle preset (default {DEFAULT_VEHICLE})"
+    )
+    parser.add_argument(
+        "--out",
+        type=Path,
+        default=DEFAULT_OUT,
+        metavar="DIR",
+        help=f"output directory (default {DEFAULT_OUT})",
+    )
+    parser.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="W",
+        help="worker processes (default min(2, cpu count))",
+    )
+
+
+def run_evaluate(args: argparse.Namespace) -> int:
+    """Run ``park-bench evaluate``; returns the exit code (0 ok, 1 output error, 2 bad input)."""
+    try:
+        specs = default_agent_specs() if args.agents is None else parse_agent_list(args.agents)
+        result = evaluate(
+            specs,
+            suite=args.suite,
+            episodes=args.episodes,
+            seed=args.seed,
+            out_dir=args.out,
+            vehicle=args.vehicle,
+            workers=args.workers,
+        )
+    except ValueError as e:
+        print(f"park-bench: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as e:
+        print(f"park-bench: error: cannot write output: {e}", file=sys.stderr)
+        return EXIT_OUTPUT_ERROR
+    print(f"wrote {len(result.files)} files to {result.out_dir}", file=sys.stderr)
+    print(result.summary)
+    return EXIT_OK
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m agents.evaluate``: the same options as ``park-bench evaluate``."""
+    parser = argparse.ArgumentParser(prog="park-bench evaluate", description=__doc__)
+    add_evaluate_arguments(parser)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:
+        return e.code if isinstance(e.code, int) else EXIT_BAD_INPUT
+    return run_evaluate(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

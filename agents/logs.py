@@ -1,0 +1,155 @@
+"""Trajectory logs: one compressed NumPy file (``.npz``) per evaluated episode.
+
+A log holds, as 1-D ``float64`` arrays of equal length T + 1 (row 0: the initial state, row k:
+the state after control step k):
+
+* ``t`` (s), ``x``, ``y`` (m, rear-axle midpoint), ``heading`` (rad, unwrapped), ``speed`` (m/s,
+  signed), ``steer`` (rad), ``steer_rate`` (rad/s, applied over the step ending at the row,
+  ``Δsteer / dt``; row 0: 0) — :data:`park_env.metrics.LOG_COLUMNS`;
+* ``action_speed``, ``action_steer``: the normalised action applied over the step ending at the
+  row (row 0: 0);
+
+the expert plan's path as ``reference_x``, ``reference_y``, ``reference_heading``,
+``reference_curvature``, ``reference_s``, ``reference_direction`` (the plan file's path fields;
+the reference of the tracking error), and ``meta``: one JSON string with ``format``,
+``agent``, ``env_id``, ``env_config`` (resolved), ``suite``, ``episode``, ``seed``, ``scene``
+and ``vehicle`` (as in the plan file, so :func:`park_env.core.plan_file.scene_of_plan_file`
+rebuilds the scene), ``success_tolerance``, ``disturbance``, ``start_pose``, ``plan`` (outcome, speed, δ, R1, R2, Lp) and ``outcome``
+(terminated, truncated, steps, success, collision and the metrics the env reported).
+
+Read a log with ``numpy.load(path)`` (no pickle needed) or :func:`read_log`;
+:meth:`TrajectoryLog.metrics` recomputes every metric with
+:func:`park_env.metrics.metrics_from_log`.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from park_env.core.path import PATH_FIELDS, PathSamples
+from park_env.core.plan_file import scene_of_plan_file
+from park_env.core.scene import Scene
+from park_env.envs.config import SuccessTolerance
+from park_env.metrics import LOG_COLUMNS, metrics_from_log
+
+LOG_FORMAT = "park_env.trajectory_log/1"
+ACTION_COLUMNS = ("action_speed", "action_steer")
+COLUMNS = (*LOG_COLUMNS, *ACTION_COLUMNS)
+REFERENCE_COLUMNS = tuple(f"reference_{f}" for f in PATH_FIELDS)
+META_KEYS = (
+    "format",
+    "agent",
+    "env_id",
+    "env_config",
+    "suite",
+    "episode",
+    "seed",
+    "scene",
+    "vehicle",
+    "success_tolerance",
+    "disturbance",
+    "start_pose",
+    "plan",
+    "outcome",
+)
+
+
+@dataclass(frozen=True)
+class TrajectoryLog:
+    """One episode: per-step columns, the expert plan's path and the metadata."""
+
+    columns: dict[str, np.ndarray]
+    reference: PathSamples
+    meta: dict[str, Any]
+
+    def __post_init__(self) -> None:
+        missing = [c for c in COLUMNS if c not in self.columns]
+        if missing:
+            raise ValueError(f"log is missing column(s) {missing}; required: {list(COLUMNS)}")
+        rows = {c: np.shape(self.columns[c]) for c in COLUMNS}
+        if len(set(rows.values())) != 1 or len(next(iter(rows.values()))) != 1:
+            raise ValueError(f"log columns must be 1-D and of one length, got shapes {rows}")
+        if len(self.reference) < 1:
+            raise ValueError("the reference path has no samples")
+        absent = [k for k in META_KEYS if k not in self.meta]
+        if absent:
+            raise ValueError(f"log metadata is missing key(s) {absent}")
+
+    def __len__(self) -> int:
+        return len(self.columns["t"])
+
+    def scene(self) -> Scene:
+        """The scene rebuilt from the logged parameters and vehicle."""
+        return scene_of_plan_file(self.meta)
+
+    def tolerance(self) -> SuccessTolerance:
+        return SuccessTolerance(**self.meta["success_tolerance"])
+
+    def metrics(self) -> dict[str, float]:
+        """Every metric recomputed from the log (collisions re-checked on the scene)."""
+        return metrics_from_log(
+            self.columns,
+            self.scene(),
+            tolerance=self.tolerance(),
+            reference_xy=self.reference_xy,
+        )
+
+    @property
+    def reference_xy(self) -> np.ndarray:
+        """``(M, 2)`` rear-axle points of the reference path."""
+        return np.stack([self.reference.x, self.reference.y], axis=1)
+
+
+def write_log(path: str | Path, log: TrajectoryLog) -> None:
+    """Write ``log`` to ``path`` (a ``.npz`` file; parent directories are created)."""
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    arrays: dict[str, Any] = {c: np.asarray(log.columns[c], dtype=float) for c in COLUMNS}
+    for name in PATH_FIELDS:
+        arrays[f"reference_{name}"] = np.asarray(getattr(log.reference, name), dtype=float)
+    meta = json.dumps(json_ready(log.meta), sort_keys=True, allow_nan=False)
+    arrays["meta"] = np.array(meta)
+    with target.open("wb") as f:
+        np.savez_compressed(f, **arrays)
+
+
+def read_log(path: str | Path) -> TrajectoryLog:
+    """The log in ``path``; ``ValueError`` naming the file if it is not one."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {k: data[k] for k in data.files}
+    except (OSError, ValueError) as e:
+        raise ValueError(f"cannot read the trajectory log {str(path)!r}: {e}") from None
+    if "meta" not in arrays:
+        raise ValueError(f"{str(path)!r} is not a trajectory log: no 'meta' entry")
+    meta = json.loads(str(arrays["meta"]))
+    if meta.get("format") != LOG_FORMAT:
+        raise ValueError(
+            f"{str(path)!r}: unknown log format {meta.get('format')!r}; expected {LOG_FORMAT!r}"
+        )
+    missing = [c for c in (*COLUMNS, *REFERENCE_COLUMNS) if c not in arrays]
+    if missing:
+        raise ValueError(f"{str(path)!r} is missing column(s) {missing}")
+    reference = PathSamples(**{f: arrays[f"reference_{f}"] for f in PATH_FIELDS})
+    return TrajectoryLog({c: arrays[c] for c in COLUMNS}, reference, meta)
+
+
+def json_ready(value: Any) -> Any:
+    """``value`` as strict JSON: numpy scalars and arrays as plain values, NaN and ±inf as None."""
+    if isinstance(value, float):
+        return value if np.isfinite(value) else None
+    if isinstance(value, Mapping):
+        return {str(k): json_ready(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [json_ready(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return json_ready(value.tolist())
+    if isinstance(value, np.generic):
+        return json_ready(value.item())
+    return value
