@@ -14,8 +14,9 @@ the expert plan's path as ``reference_x``, ``reference_y``, ``reference_heading`
 the reference of the tracking error), and ``meta``: one JSON string with ``format``,
 ``agent``, ``env_id``, ``env_config`` (resolved), ``suite``, ``episode``, ``seed``, ``scene``
 and ``vehicle`` (as in the plan file, so :func:`park_env.core.plan_file.scene_of_plan_file`
-rebuilds the scene), ``success_tolerance``, ``disturbance``, ``start_pose``, ``plan`` (outcome, speed, δ, R1, R2, Lp) and ``outcome``
-(terminated, truncated, steps, success, collision and the metrics the env reported).
+rebuilds the scene), ``success_tolerance``, ``disturbance``, ``start_pose``, ``plan``
+(outcome, speed, δ, R1, R2, Lp) and ``outcome`` (terminated, truncated, steps, success,
+collision and the metrics the env reported).
 
 Read a log with ``numpy.load(path)`` (no pickle needed) or :func:`read_log`;
 :meth:`TrajectoryLog.metrics` recomputes every metric with
