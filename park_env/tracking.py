@@ -44,7 +44,7 @@ from park_env.sim.kinematics import HEADING, SPEED, STEER, X, Y
 
 IntArray = NDArray[np.int64]
 
-SEARCH_WINDOW = 64  # reference samples ahead of the progress searched each step
+SEARCH_WINDOW = 16  # reference samples (≈ 30 cm) ahead of the progress searched each step
 
 
 @dataclass(frozen=True)
@@ -116,6 +116,55 @@ class ReferenceBatch:
             piece_count=np.array([len(pc) for pc in pieces], dtype=np.int64),
             speed=np.array(speeds, dtype=float),
         )
+
+    def with_rows(
+        self, index: IntArray, paths: list[PathSamples], speeds: ArrayLike
+    ) -> ReferenceBatch:
+        """This batch with rows ``index`` replaced: in place when the new paths fit the padded
+        size, otherwise a new, larger batch (rows not in ``index`` are kept)."""
+        speeds = np.broadcast_to(np.asarray(speeds, dtype=float), (len(paths),))
+        fresh = ReferenceBatch.from_paths(paths, speeds)
+        m, p = self.x.shape[1], self.piece_start.shape[1]
+        if fresh.x.shape[1] > m or fresh.piece_start.shape[1] > p:
+            return _grown(
+                self, max(m, fresh.x.shape[1]), max(p, fresh.piece_start.shape[1])
+            ).with_rows(index, paths, speeds)
+        fresh = _grown(fresh, m, p)
+        for name in (
+            "x",
+            "y",
+            "heading",
+            "curvature",
+            "s",
+            "direction",
+            "piece_start",
+            "piece_end",
+        ):
+            getattr(self, name)[index] = getattr(fresh, name)
+        self.piece_count[index] = fresh.piece_count
+        self.speed[index] = fresh.speed
+        return self
+
+
+def _grown(ref: ReferenceBatch, m: int, p: int) -> ReferenceBatch:
+    """``ref`` padded to M = ``m`` samples and P = ``p`` pieces (repeating the last ones)."""
+
+    def pad(a: NDArray[Any], size: int) -> NDArray[Any]:
+        extra = size - a.shape[1]
+        return a if extra <= 0 else np.concatenate([a, np.repeat(a[:, -1:], extra, axis=1)], 1)
+
+    return ReferenceBatch(
+        x=pad(ref.x, m),
+        y=pad(ref.y, m),
+        heading=pad(ref.heading, m),
+        curvature=pad(ref.curvature, m),
+        s=pad(ref.s, m),
+        direction=pad(ref.direction, m),
+        piece_start=pad(ref.piece_start, p),
+        piece_end=pad(ref.piece_end, p),
+        piece_count=ref.piece_count.copy(),
+        speed=ref.speed.copy(),
+    )
 
 
 def path_pieces(path: PathSamples) -> list[tuple[int, int]]:

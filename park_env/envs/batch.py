@@ -122,6 +122,7 @@ class BatchState:
         self.far_y = np.zeros(n)
         self.scene_features = np.zeros((n, SCENE_FEATURES))
         self.actuators: list[ActuatorParams] = [ActuatorParams.from_vehicle(v)] * n
+        self.actuator_groups = _actuator_groups(self.actuators)
         self.goal_measure = np.zeros(n)
         self.progress = np.zeros(n)  # m, arc length of the reference reached
         self.collided = np.zeros(n, dtype=bool)
@@ -179,13 +180,21 @@ def reset_scenes(
             speed_lag=d.speed_lag,
         )
         state.collided[i] = False
+    state.actuator_groups = _actuator_groups(state.actuators)
+    if state.reference is None or len(index) == state.n:
+        specs = state.episodes
+    else:
+        specs = [state.episodes[i] for i in index.tolist()]
     paths, speeds = [], []
-    for spec in state.episodes:
+    for spec in specs:
         if spec is None or spec.plan.path is None or spec.plan.speed is None:
             raise ValueError("every scene needs an episode with a feasible expert plan")
         paths.append(spec.plan.path)
         speeds.append(spec.plan.speed)
-    state.reference = ReferenceBatch.from_paths(paths, speeds)
+    if state.reference is None or len(index) == state.n:
+        state.reference = ReferenceBatch.from_paths(paths, speeds)
+    else:
+        state.reference = state.reference.with_rows(index, paths, speeds)
     t = state.tracker
     t.index[index] = 0
     t.piece[index] = 0
@@ -212,7 +221,7 @@ def _integrate(
     phi_start = state.kin[:, STEER].copy()
     at_limit = np.zeros(state.n, dtype=bool)
     path = np.empty((task.collision_substeps, state.n, 3))
-    for params, rows in _actuator_groups(state.actuators):
+    for params, rows in state.actuator_groups:
         new, report, poses = kinematics.step_path(
             state.kin[rows],
             speed_cmd[rows],

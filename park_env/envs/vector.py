@@ -1,0 +1,282 @@
+"""Batched vector environments: N parking scenes stepped by one call into the batch functions.
+
+:class:`ParkingVecEnv` is an SB3 ``VecEnv`` and :class:`ParkingVectorEnv` a gymnasium
+``VectorEnv``; both drive one :class:`park_env.envs.batch.ParkingBatch` of N scenes, the same
+object a single env drives with N = 1, so the dynamics, sensors, rewards and metrics have one
+implementation.
+
+Seeding: scene i draws its episodes from its own generator, seeded like a single env's
+``reset(seed=seed_i)`` (gymnasium's ``np_random(seed_i)``) and kept across its autoresets, so
+scene i of a vector env replays exactly the episodes, observations and rewards of a single env
+reset once with ``seed_i`` and then reset without a seed after each episode.
+
+Autoreset: *same step* (gymnasium's ``AutoresetMode.SAME_STEP``, stated in ``metadata``): when
+a scene's episode ends, the observation returned for it is the first of its next episode; the
+last one is in the info (SB3: ``infos[i]["terminal_observation"]``; gymnasium:
+``infos["final_obs"][i]`` with ``infos["final_info"]``).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
+
+from park_env.envs.batch import FREE, RESIDUAL, TRACK, BatchStep, ParkingBatch, Variant
+from park_env.envs.parallel_parking import check_action, draw_episode
+from park_env.render import ParkingRenderer
+from park_env.sim.kinematics import HEADING, STEER, X, Y
+from park_env.suites import EpisodeSpec
+
+VARIANTS = {
+    "park_env/ParallelParking-v0": FREE,
+    "park_env/ParallelParkingTrack-v0": TRACK,
+    "park_env/ParallelParkingResidual-v0": RESIDUAL,
+}
+
+
+def variant_of(env_id: str) -> Variant:
+    try:
+        return VARIANTS[env_id]
+    except KeyError:
+        raise ValueError(
+            f"no batched version of {env_id!r}; choose one of {sorted(VARIANTS)}"
+        ) from None
+
+
+class BatchedScenes:
+    """N scenes with their own episode generators and autoreset, around a ParkingBatch."""
+
+    def __init__(self, env_id: str, num_envs: int, config: dict[str, Any] | None) -> None:
+        if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
+            raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
+        self.env_id = env_id
+        self.variant = variant_of(env_id)
+        self.config = self.variant.config(config)
+        self.batch = ParkingBatch(num_envs, self.variant, self.config)
+        self.rngs: list[np.random.Generator | None] = [None] * num_envs
+        self.episodes: list[EpisodeSpec | None] = [None] * num_envs
+        self.observation_space = gym.spaces.Box(
+            -np.inf, np.inf, (self.batch.observation_size,), dtype=np.float32
+        )
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
+
+    @property
+    def n(self) -> int:
+        return self.batch.n
+
+    def reset(
+        self, seeds: list[int | None], options: list[dict[str, Any]] | None = None
+    ) -> np.ndarray:
+        for i, seed in enumerate(seeds):
+            if seed is not None or self.rngs[i] is None:
+                self.rngs[i] = seeding.np_random(seed)[0]
+        self._start(np.arange(self.n), options)
+        return self.batch.observe()
+
+    def _start(self, index: np.ndarray, options: list[dict[str, Any]] | None = None) -> None:
+        episodes = []
+        for i in index.tolist():
+            rng = self.rngs[i]
+            if rng is None:
+                raise RuntimeError("reset the vector env before stepping it")
+            episodes.append(draw_episode(rng, self.config, options[i] if options else None))
+        for i, ep in zip(index.tolist(), episodes, strict=True):
+            self.episodes[i] = ep
+        self.batch.reset(index, episodes)
+
+    def step(self, actions: Any) -> tuple[np.ndarray, BatchStep, list[dict[str, Any]], np.ndarray]:
+        """Step every scene and autoreset those whose episode ended.
+
+        Returns the observations (after autoreset), the step output, the info of every scene
+        (taken before the autoreset, so an ended episode's info has its metrics) and the
+        final observations of the ended scenes, ``final[i]`` for scene i (zeros elsewhere).
+        """
+        a = check_action(actions)
+        if a.shape != (self.n, 2):
+            raise ValueError(f"actions must have shape ({self.n}, 2), got {a.shape}")
+        out = self.batch.step(a)
+        obs = self.batch.observe()
+        infos = [self.batch.step_info(i, out) for i in range(self.n)]
+        done = np.flatnonzero(out.terminated | out.truncated)
+        final = np.zeros_like(obs)
+        if len(done):
+            final[done] = obs[done]
+            self._start(done)
+            obs = self.batch.observe()
+        return obs, out, infos, final
+
+    def render(self, index: int, renderer: ParkingRenderer) -> np.ndarray | None:
+        ep = self.episodes[index]
+        if ep is None:
+            raise RuntimeError("reset the vector env before rendering")
+        k = self.batch.state.kin[index]
+        path = ep.plan.path
+        reference = None if path is None else np.stack([path.x, path.y], axis=1)
+        return renderer.render(
+            ep.scene,
+            np.array([k[X], k[Y], k[HEADING]]),
+            float(k[STEER]),
+            reference_xy=reference,
+            vehicle=ep.plant_vehicle,
+        )
+
+
+class ParkingVecEnv(VecEnv):
+    """SB3 ``VecEnv`` over N batched scenes (see the module docstring).
+
+    ``render_index`` picks the scene that ``render()`` draws.
+    """
+
+    def __init__(
+        self,
+        env_id: str = "park_env/ParallelParking-v0",
+        num_envs: int = 64,
+        config: dict[str, Any] | None = None,
+        render_mode: str | None = None,
+        render_index: int = 0,
+    ) -> None:
+        self.scenes = BatchedScenes(env_id, num_envs, config)
+        self.render_mode = render_mode
+        if not 0 <= render_index < num_envs:
+            raise ValueError(f"render_index must be in [0, {num_envs}), got {render_index!r}")
+        self.render_index = render_index
+        self._renderer: ParkingRenderer | None = None
+        self._actions: np.ndarray | None = None
+        super().__init__(num_envs, self.scenes.observation_space, self.scenes.action_space)
+        self.metadata: dict[str, Any] = {
+            "render_modes": ["rgb_array"],
+            "autoreset_mode": AutoresetMode.SAME_STEP,
+        }
+
+    def reset(self) -> np.ndarray:
+        options = self._options if any(self._options) else None
+        obs = self.scenes.reset(list(self._seeds), options)
+        self.reset_infos = [
+            {"episode": ep.to_dict(), "plan": ep.plan} if ep is not None else {}
+            for ep in self.scenes.episodes
+        ]
+        self._reset_seeds()
+        self._reset_options()
+        return obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = np.asarray(actions)
+
+    def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict[str, Any]]]:
+        if self._actions is None:
+            raise RuntimeError("step_async must be called before step_wait")
+        obs, out, infos, final = self.scenes.step(self._actions)
+        dones = out.terminated | out.truncated
+        for i in np.flatnonzero(dones).tolist():
+            infos[i]["terminal_observation"] = final[i]
+            infos[i]["TimeLimit.truncated"] = bool(out.truncated[i] and not out.terminated[i])
+        return obs, out.reward.astype(np.float32), dones, infos
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+
+    def get_images(self) -> list[np.ndarray | None]:
+        return [self._frame()]
+
+    def render(self, mode: str | None = None) -> np.ndarray | None:
+        return self._frame()
+
+    def _frame(self) -> np.ndarray | None:
+        if self._renderer is None:
+            c = self.scenes.config
+            self._renderer = ParkingRenderer("rgb_array", c.render_width, c.render_height)
+        return self.scenes.render(self.render_index, self._renderer)
+
+    # The scenes share one object: attributes are those of the batch, the same for all.
+    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
+        if attr_name == "render_mode":
+            return [self.render_mode] * len(list(self._get_indices(indices)))
+        value = getattr(self.scenes, attr_name)
+        return [value] * len(list(self._get_indices(indices)))
+
+    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        raise AttributeError(f"attribute {attr_name!r} of batched scenes cannot be set per scene")
+
+    def env_method(
+        self, method_name: str, *method_args: Any, indices: VecEnvIndices = None, **kwargs: Any
+    ) -> list[Any]:
+        raise AttributeError(f"batched scenes have no per-scene method {method_name!r}")
+
+    def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
+        return [False] * len(list(self._get_indices(indices)))
+
+
+class ParkingVectorEnv(VectorEnv):
+    """Gymnasium ``VectorEnv`` over N batched scenes (see the module docstring)."""
+
+    def __init__(
+        self,
+        env_id: str = "park_env/ParallelParking-v0",
+        num_envs: int = 64,
+        config: dict[str, Any] | None = None,
+        render_mode: str | None = None,
+        render_index: int = 0,
+    ) -> None:
+        self.scenes = BatchedScenes(env_id, num_envs, config)
+        self.num_envs = num_envs
+        self.single_observation_space = self.scenes.observation_space
+        self.single_action_space = self.scenes.action_space
+        self.observation_space = gym.vector.utils.batch_space(
+            self.single_observation_space, num_envs
+        )
+        self.action_space = gym.vector.utils.batch_space(self.single_action_space, num_envs)
+        self.metadata = {
+            "render_modes": ["rgb_array"],
+            "autoreset_mode": AutoresetMode.SAME_STEP,
+        }
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        self.render_mode = render_mode
+        self.render_index = render_index
+        self._renderer: ParkingRenderer | None = None
+
+    def reset(
+        self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        seeds: list[int | None]
+        if isinstance(seed, list):
+            seeds = list(seed)
+        elif seed is None:
+            seeds = [None] * self.num_envs
+        else:
+            seeds = [seed + i for i in range(self.num_envs)]
+        if len(seeds) != self.num_envs:
+            raise ValueError(f"seed list must have {self.num_envs} entries, got {len(seeds)}")
+        per_scene = [dict(options)] * self.num_envs if options else None
+        obs = self.scenes.reset(seeds, per_scene)
+        return obs, {}
+
+    def step(self, actions: Any) -> tuple[np.ndarray, Any, Any, Any, dict[str, Any]]:
+        obs, out, scene_infos, final = self.scenes.step(actions)
+        infos: dict[str, Any] = {
+            "is_success": out.success.copy(),
+            "collided": out.collided.copy(),
+        }
+        mask = out.terminated | out.truncated
+        if mask.any():
+            final_info = [info if mask[i] else {} for i, info in enumerate(scene_infos)]
+            infos.update(final_obs=final, _final_obs=mask, final_info=final_info, _final_info=mask)
+        return obs, out.reward, out.terminated, out.truncated, infos
+
+    def render(self) -> Any:
+        if self.render_mode is None:
+            return None
+        if self._renderer is None:
+            c = self.scenes.config
+            self._renderer = ParkingRenderer("rgb_array", c.render_width, c.render_height)
+        return self.scenes.render(self.render_index, self._renderer)
+
+    def close_extras(self, **kwargs: Any) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
