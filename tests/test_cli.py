@@ -173,3 +173,9 @@ def test_named_scenes_are_romeo_scenes_covering_every_outcome() -> None:
     romeo = vehicle_preset("romeo-4r")
     assert math.isclose(NAMED_SCENES["romeo4r_continuous"].scene().slot_length, 2 * romeo.length)
     assert NAMED_SCENES["romeo4r_continuous"].params == SceneParams()
+
+
+def test_unwritable_output_exits_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    missing = tmp_path / "no-such-dir" / "plan.json"
+    assert main(["plan", "--vehicle", "romeo-3r", "--json", str(missing)]) == 1
+    assert "cannot write" in capsys.readouterr().err
