@@ -215,12 +215,6 @@ def _init_worker(agents: list[Agent]) -> None:
     global _WORKER_AGENTS
     _WORKER_AGENTS = agents
     _WORKER_ENVS.clear()
-    try:  # one thread per worker: the workers are the parallelism
-        import torch
-
-        torch.set_num_threads(1)
-    except ImportError:  # pragma: no cover - torch is a dependency
-        pass
 
 
 def _run_task(task: EpisodeTask) -> tuple[int, int, dict[str, Any]]:

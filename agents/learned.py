@@ -162,6 +162,10 @@ class LearnedAgent(Agent):
     def load(self) -> None:
         """Load the model and check its spaces against the env's (``ValueError`` if they differ)."""
         import stable_baselines3 as sb3
+        import torch
+
+        # Small MLPs run fastest on one thread; an evaluation runs episodes in parallel.
+        torch.set_num_threads(1)
 
         cls: Any = {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[self.algo]
         try:

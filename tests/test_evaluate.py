@@ -1,0 +1,208 @@
+"""The evaluation end to end: files, determinism over workers, logs that re-score, bad input."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from agents.base import Agent
+from agents.evaluate import (
+    CSV_COLUMNS,
+    add_evaluate_arguments,
+    default_agent_specs,
+    evaluate,
+    log_path,
+    read_csv,
+    run_evaluate,
+)
+from agents.logs import read_log
+from agents.report import t_interval, wilson_interval
+from park_env.core.plan_file import scene_of_plan_file
+from park_env.envs.config import SuccessTolerance
+from park_env.metrics import LOG_COLUMNS, METRIC_NAMES, metrics_from_log
+
+VEHICLE = "car"  # the shortest episodes in steps: the test stays quick
+AGENTS = ("expert", "discontinuous")
+EPISODES = 3
+
+
+class ReverseIntoKerbAgent(Agent):
+    """Reverses at full speed with the steering turning towards the kerb: hits the car behind
+    (reversing straight only drives down the empty driving line)."""
+
+    name = "reverse"
+
+    def reset(self, observation, info):
+        pass
+
+    def act(self, observation):
+        return np.array([-1.0, -1.0])
+
+
+@pytest.fixture(scope="module")
+def evaluation(tmp_path_factory):
+    out = tmp_path_factory.mktemp("evaluation")
+    result = evaluate(
+        list(AGENTS), "standard", EPISODES, 0, out, VEHICLE, workers=1, progress=False
+    )
+    return result
+
+
+def same(a, b):
+    return (math.isnan(a) and math.isnan(b)) or np.isclose(a, b, rtol=1e-12, atol=1e-12)
+
+
+def test_every_file_is_written(evaluation):
+    out = evaluation.out_dir
+    expected = [log_path(out, a, i) for a in AGENTS for i in range(EPISODES)]
+    expected += [out / n for n in ("metrics.csv", "summary.md", "run.json")]
+    expected += [out / n for n in ("paths.png", "profiles.png", "outcomes.png")]
+    assert sorted(evaluation.files) == sorted(expected)
+    for path in expected:
+        assert path.is_file() and path.stat().st_size > 0, path
+    for name in ("paths.png", "profiles.png", "outcomes.png"):
+        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    run = json.loads((out / "run.json").read_text())
+    assert run["episodes"] == EPISODES and run["vehicle"] == VEHICLE
+    assert [a["name"] for a in run["agents"]] == list(AGENTS)
+
+
+def test_csv_rows_and_columns(evaluation):
+    rows = read_csv(evaluation.out_dir / "metrics.csv")
+    assert list(rows[0]) == list(CSV_COLUMNS)
+    assert [(r["agent"], r["episode"]) for r in rows] == [
+        (a, i) for a in AGENTS for i in range(EPISODES)
+    ]
+    # The same scene for both agents: the same seed per episode, distinct across episodes.
+    seeds = {(r["agent"], r["episode"]): r["seed"] for r in rows}
+    assert all(seeds[("expert", i)] == seeds[("discontinuous", i)] for i in range(EPISODES))
+    assert len({seeds[("expert", i)] for i in range(EPISODES)}) == EPISODES
+    assert all(r["success"] == 1 and r["collision"] == 0 for r in rows)
+
+
+def test_worker_count_does_not_change_the_results(evaluation, tmp_path):
+    again = evaluate(
+        list(AGENTS), "standard", EPISODES, 0, tmp_path, VEHICLE, workers=2, progress=False
+    )
+    first = (evaluation.out_dir / "metrics.csv").read_bytes()
+    assert (tmp_path / "metrics.csv").read_bytes() == first
+    assert again.summary == evaluation.summary
+    for a in AGENTS:
+        one = read_log(log_path(evaluation.out_dir, a, 1))
+        two = read_log(log_path(tmp_path, a, 1))
+        for c in LOG_COLUMNS:
+            np.testing.assert_array_equal(one.columns[c], two.columns[c])
+
+
+def test_metrics_recomputed_from_the_logs_equal_the_csv(evaluation):
+    rows = read_csv(evaluation.out_dir / "metrics.csv")
+    for row in rows:
+        # Only numpy, the plan-file scene rebuild and metrics_from_log: the format suffices.
+        with np.load(log_path(evaluation.out_dir, row["agent"], row["episode"])) as data:
+            meta = json.loads(str(data["meta"]))
+            arrays = {c: data[c] for c in LOG_COLUMNS}
+            reference = np.stack([data["reference_x"], data["reference_y"]], axis=1)
+        metrics = metrics_from_log(
+            arrays,
+            scene_of_plan_file(meta),
+            tolerance=SuccessTolerance(**meta["success_tolerance"]),
+            reference_xy=reference,
+        )
+        for name in METRIC_NAMES:
+            assert same(float(metrics[name]), float(row[name])), (row["agent"], name)
+        assert meta["agent"] == row["agent"] and meta["seed"] == row["seed"]
+        assert meta["outcome"]["success"] == bool(row["success"])
+
+
+def test_env_metrics_agree_with_the_logs(evaluation):
+    rows = read_csv(evaluation.out_dir / "metrics.csv")
+    assert all(r["env_agrees"] == 1 for r in rows)
+
+
+def test_summary_tables_name_every_metric(evaluation):
+    text = evaluation.summary
+    assert text == (evaluation.out_dir / "summary.md").read_text()
+    for name in METRIC_NAMES:
+        assert f"`{name}`" in text
+    assert "expert − discontinuous" in text
+
+
+def test_a_colliding_run_is_scored_as_a_collision(tmp_path):
+    agent = ReverseIntoKerbAgent(VEHICLE)
+    result = evaluate([agent], "standard", 1, 0, tmp_path, VEHICLE, workers=1, progress=False)
+    (row,) = result.rows
+    assert row["collision"] == 1 and row["success"] == 0
+    log = read_log(log_path(tmp_path, "reverse", 0))
+    assert log.meta["outcome"]["collision"] and log.meta["outcome"]["terminated"]
+    recomputed = log.metrics()
+    assert recomputed["collision"] and not recomputed["success"]
+    assert np.all(log.columns["action_speed"][1:] == -1.0)
+    assert row["env_agrees"] == 1
+
+
+def _run(argv):
+    parser = argparse.ArgumentParser()
+    add_evaluate_arguments(parser)
+    return run_evaluate(parser.parse_args(argv))
+
+
+@pytest.mark.parametrize(
+    ("argv", "named"),
+    [
+        (["--agents", "expert,robot"], "'robot'"),
+        (["--agents", "missing/policy.zip"], "'missing/policy.zip'"),
+        (["--agents", "expert,"], "'expert,'"),
+        (["--suite", "hardest"], "'hardest'"),
+        (["--episodes", "0"], "episodes"),
+        (["--episodes", "-4"], "-4"),
+        (["--vehicle", "bus"], "'bus'"),
+        (["--workers", "0"], "workers"),
+        (["--seed", "-1"], "seed"),
+    ],
+)
+def test_bad_input_exits_2_naming_the_value(argv, named, tmp_path, capsys):
+    code = _run([*argv, "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.startswith("park-bench: error: ") and named in err
+    assert not (tmp_path / "out" / "metrics.csv").exists()
+
+
+def test_default_agents_include_every_policy(tmp_path):
+    assert default_agent_specs(tmp_path) == ["expert", "discontinuous"]
+    for name in ("b.zip", "a.zip", "notes.txt"):
+        (tmp_path / name).write_bytes(b"")
+    assert default_agent_specs(tmp_path) == [
+        "expert",
+        "discontinuous",
+        str(tmp_path / "a.zip"),
+        str(tmp_path / "b.zip"),
+    ]
+
+
+# -- confidence intervals ------------------------------------------------------------------------
+def test_t_interval_by_hand():
+    e = t_interval([1.0, 2.0, 3.0, float("nan")])
+    half = stats.t.ppf(0.975, 2) * 1.0 / math.sqrt(3)  # sd of 1, 2, 3 is 1
+    assert e.n == 3 and e.mean == 2.0
+    assert math.isclose(e.low, 2.0 - half) and math.isclose(e.high, 2.0 + half)
+    assert math.isclose(half, 2.484, abs_tol=1e-3)
+    single = t_interval([5.0])
+    assert single.mean == 5.0 and math.isnan(single.low) and single.n == 1
+    assert t_interval([]).n == 0
+
+
+def test_wilson_interval_by_hand():
+    # Published values: 0 of 10 → [0, 0.2775]; 5 of 10 → [0.2366, 0.7634].
+    zero = wilson_interval(0, 10)
+    assert zero.mean == 0.0 and zero.low == 0.0 and math.isclose(zero.high, 0.2775, abs_tol=1e-4)
+    half = wilson_interval(5, 10)
+    assert math.isclose(half.low, 0.2366, abs_tol=1e-4)
+    assert math.isclose(half.high, 0.7634, abs_tol=1e-4)
+    with pytest.raises(ValueError, match="successes"):
+        wilson_interval(11, 10)
