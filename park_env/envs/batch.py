@@ -37,7 +37,16 @@ from park_env.core.vehicle import VehicleParams
 from park_env.envs.config import EnvConfig, RewardWeights, SuccessTolerance
 from park_env.metrics import MetricsAccumulator, goal_reached, wrap_angle
 from park_env.sim import kinematics
-from park_env.sim.kinematics import HEADING, SPEED, STEER, ActuatorParams, X, Y
+from park_env.sim.kinematics import (
+    HEADING,
+    SPEED,
+    STEER,
+    Actuator,
+    ActuatorArrays,
+    ActuatorParams,
+    X,
+    Y,
+)
 from park_env.sim.sensors import SensorLayout, default_layout, ranges
 from park_env.suites import EpisodeSpec
 from park_env.tracking import (
@@ -122,7 +131,7 @@ class BatchState:
         self.far_y = np.zeros(n)
         self.scene_features = np.zeros((n, SCENE_FEATURES))
         self.actuators: list[ActuatorParams] = [ActuatorParams.from_vehicle(v)] * n
-        self.actuator_groups = _actuator_groups(self.actuators)
+        self.actuator: Actuator = self.actuators[0]
         self.goal_measure = np.zeros(n)
         self.progress = np.zeros(n)  # m, arc length of the reference reached
         self.collided = np.zeros(n, dtype=bool)
@@ -180,7 +189,7 @@ def reset_scenes(
             speed_lag=d.speed_lag,
         )
         state.collided[i] = False
-    state.actuator_groups = _actuator_groups(state.actuators)
+    state.actuator = _shared_actuator(state.actuators)
     if state.reference is None or len(index) == state.n:
         specs = state.episodes
     else:
@@ -219,35 +228,30 @@ def _integrate(
     """Advance every scene by one policy step; returns (applied steering rate, rate at limit,
     collided during the step), checking collisions after every substep (≤ 2 cm of travel)."""
     phi_start = state.kin[:, STEER].copy()
-    at_limit = np.zeros(state.n, dtype=bool)
-    path = np.empty((task.collision_substeps, state.n, 3))
-    for params, rows in state.actuator_groups:
-        new, report, poses = kinematics.step_path(
-            state.kin[rows],
-            speed_cmd[rows],
-            rate_cmd[rows],
-            params,
-            task.dt,
-            task.collision_substeps,
-            steer_command=state.steer_command[rows] if params.steer_lag > 0 else None,
-        )
-        state.kin[rows] = new
-        state.steer_command[rows] = report.steer_command
-        at_limit[rows] = report.rate_at_limit
-        path[:, rows] = poses
+    params = state.actuator
+    lagged = bool(np.any(np.asarray(params.steer_lag) > 0))
+    new, report, path = kinematics.step_path(
+        state.kin,
+        speed_cmd,
+        rate_cmd,
+        params,
+        task.dt,
+        task.collision_substeps,
+        steer_command=state.steer_command if lagged else None,
+    )
+    state.kin[:] = new
+    state.steer_command[:] = report.steer_command
+    at_limit = report.rate_at_limit
     hit: BoolArray = np.asarray(_collides(state, path, task).any(axis=0))
     return (state.kin[:, STEER] - phi_start) / task.dt, at_limit, hit
 
 
-def _actuator_groups(actuators: list[ActuatorParams]) -> list[tuple[ActuatorParams, Any]]:
-    """Scenes sharing actuator parameters, stepped in one call each."""
+def _shared_actuator(actuators: list[ActuatorParams]) -> Actuator:
+    """One actuator for the whole batch when all scenes share it, else per-scene arrays."""
     first = actuators[0]
     if all(a is first or a == first for a in actuators):
-        return [(first, slice(None))]
-    groups: dict[ActuatorParams, list[int]] = {}
-    for i, a in enumerate(actuators):
-        groups.setdefault(a, []).append(i)
-    return [(a, np.array(rows)) for a, rows in groups.items()]
+        return first
+    return ActuatorArrays.stack(actuators)
 
 
 @dataclass(frozen=True)

@@ -128,6 +128,31 @@ class ActuatorParams:
 
 
 @dataclass(frozen=True)
+class ActuatorArrays:
+    """The fields of :class:`ActuatorParams` as ``(N,)`` arrays: one actuator per scene of a
+    batch (e.g. disturbed lags and wheelbases), stepped in one call."""
+
+    wheelbase: FloatArray
+    max_steer: FloatArray
+    max_steer_rate: FloatArray
+    max_speed: FloatArray
+    max_accel: FloatArray
+    steer_lag: FloatArray
+    speed_lag: FloatArray
+
+    @staticmethod
+    def stack(actuators: list[ActuatorParams]) -> ActuatorArrays:
+        """Stack validated :class:`ActuatorParams`, one per scene."""
+        names = [f.name for f in fields(ActuatorParams)]
+        return ActuatorArrays(
+            **{name: np.array([getattr(a, name) for a in actuators]) for name in names}
+        )
+
+
+Actuator = ActuatorParams | ActuatorArrays
+
+
+@dataclass(frozen=True)
 class ActuatorReport:
     """What the actuator did during one control step; arrays of the batch shape ``(...)``."""
 
@@ -185,18 +210,19 @@ def _finite_array(name: str, value: Any, shape: tuple[int, ...] | None = None) -
     return arr
 
 
-def _check_steer_within(name: str, steer: FloatArray, max_steer: float) -> None:
-    over = np.abs(steer) > max_steer * (1 + _LIMIT_TOL)
+def _check_steer_within(name: str, steer: FloatArray, max_steer: float | FloatArray) -> None:
+    over = np.abs(steer) > np.asarray(max_steer) * (1 + _LIMIT_TOL)
     if np.any(over):
         index = tuple(int(i) for i in np.argwhere(over)[0])
+        bound = np.broadcast_to(np.asarray(max_steer, dtype=float), over.shape)[index]
         raise ValueError(
             f"{name} {float(steer[index])!r}{f' at index {index}' if index else ''} "
-            f"exceeds max_steer {max_steer!r}"
+            f"exceeds max_steer {float(bound)!r}"
         )
 
 
 def _advance_speed(
-    v0: FloatArray, target: FloatArray, params: ActuatorParams, h: float
+    v0: FloatArray, target: FloatArray, params: Actuator, h: float
 ) -> tuple[FloatArray, FloatArray]:
     """Speed after h and signed distance travelled, in closed form.
 
@@ -210,20 +236,25 @@ def _advance_speed(
     v1 = v0 + direction * a * t1
     dist = 0.5 * (v0 + v1) * t1
     t2 = h - t1
-    if tau == 0.0:
+    if np.ndim(tau) == 0 and tau == 0.0:
         # Phase 1 ended at the target (or lasted the whole substep, t2 = 0).
         return v1, dist + v1 * t2
+    lagged = np.asarray(tau) > 0
+    safe_tau = np.where(lagged, tau, 1.0)
     err1 = target - v1
-    decay = np.exp(-t2 / tau)
-    dist = dist + target * t2 + err1 * tau * np.expm1(-t2 / tau)
-    return target - err1 * decay, dist
+    decay = np.exp(-t2 / safe_tau)
+    lag_dist = dist + target * t2 + err1 * safe_tau * np.expm1(-t2 / safe_tau)
+    return (
+        np.where(lagged, target - err1 * decay, v1),
+        np.where(lagged, lag_dist, dist + v1 * t2),
+    )
 
 
 def _advance_steer(
     phi0: FloatArray,
     u0: FloatArray | None,
     rate_command: FloatArray,
-    params: ActuatorParams,
+    params: Actuator,
     h: float,
 ) -> tuple[FloatArray, FloatArray | None]:
     """Steering angle (and commanded angle, with a lag) after h."""
@@ -231,11 +262,16 @@ def _advance_steer(
     if u0 is None:
         change = np.clip(rate_command * h, -rate_limit, rate_limit)
         return np.clip(phi0 + change, -limit, limit), None
-    tau = params.steer_lag
+    tau = np.asarray(params.steer_lag)
+    lagged = tau > 0
+    # Without a lag (τ = 0 in a batch) the commanded angle is the angle itself.
+    u0 = np.where(lagged, u0, phi0)
     u1 = np.clip(u0 + rate_command * h, -limit, limit)
     ramp = (u1 - u0) / h
     # Linear lag driven by a ramp: e = u − φ obeys ė = ramp − e/τ.
-    err1 = ramp * tau + (u0 - phi0 - ramp * tau) * math.exp(-h / tau)
+    safe_tau = np.where(lagged, tau, 1.0)
+    memory = np.where(lagged, np.exp(-h / safe_tau), 0.0)
+    err1 = np.where(lagged, ramp * tau, 0.0) + (u0 - phi0 - ramp * tau) * memory
     change = np.clip(u1 - err1 - phi0, -rate_limit, rate_limit)
     return np.clip(phi0 + change, -limit, limit), u1
 
@@ -244,7 +280,7 @@ def step(
     state: ArrayLike,
     speed_command: ArrayLike,
     steer_rate_command: ArrayLike,
-    params: ActuatorParams,
+    params: Actuator,
     dt: float,
     substeps: int = 1,
     steer_command: ArrayLike | None = None,
@@ -263,7 +299,7 @@ def step_path(
     state: ArrayLike,
     speed_command: ArrayLike,
     steer_rate_command: ArrayLike,
-    params: ActuatorParams,
+    params: Actuator,
     dt: float,
     substeps: int = 1,
     steer_command: ArrayLike | None = None,
@@ -295,7 +331,7 @@ def step_path(
     phi = np.clip(phi, -params.max_steer, params.max_steer)  # only rounding-level excess
 
     u: FloatArray | None = None
-    if params.steer_lag > 0:
+    if np.any(np.asarray(params.steer_lag) > 0):
         if steer_command is None:
             raise ValueError(
                 f"steer_command is required with steer_lag={params.steer_lag!r}: start it at "
@@ -342,6 +378,8 @@ __all__ = [
     "SPEED",
     "STATE_SIZE",
     "STEER",
+    "Actuator",
+    "ActuatorArrays",
     "ActuatorParams",
     "ActuatorReport",
     "X",
