@@ -74,11 +74,11 @@ from park_env.suites import EpisodeSpec, sample_episode
 RESET_OPTIONS = ("episode",)
 
 
-def check_action(action: Any, size: int = 2) -> np.ndarray:
-    """The action as a float array, or ``ValueError`` naming what is wrong with it."""
+def check_action(action: Any, shape: tuple[int, ...] = (2,)) -> np.ndarray:
+    """The action as a float array of ``shape``, or ``ValueError`` naming what is wrong."""
     a = np.asarray(action, dtype=float)
-    if a.shape[-1:] != (size,):
-        raise ValueError(f"action must have shape ({size},), got {a.shape}: {action!r}")
+    if a.shape != shape:
+        raise ValueError(f"action must have shape {shape}, got {a.shape}: {action!r}")
     if not np.all(np.isfinite(a)):
         raise ValueError(f"action must be finite, got {action!r}")
     if np.any(np.abs(a) > 1.0):

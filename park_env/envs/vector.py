@@ -96,9 +96,7 @@ class BatchedScenes:
         (taken before the autoreset, so an ended episode's info has its metrics) and the
         final observations of the ended scenes, ``final[i]`` for scene i (zeros elsewhere).
         """
-        a = check_action(actions)
-        if a.shape != (self.n, 2):
-            raise ValueError(f"actions must have shape ({self.n}, 2), got {a.shape}")
+        a = check_action(actions, (self.n, 2))
         out = self.batch.step(a)
         obs = self.batch.observe()
         infos = [self.batch.step_info(i, out) for i in range(self.n)]
