@@ -4,7 +4,8 @@ Everything runs in one process, one env at a time, with uniformly random actions
 generator. Every env simulates 0.1 s per step: ours at ``policy_frequency`` 10 (the default),
 ``parking-v0`` configured to ``policy_frequency`` 10 with ``simulation_frequency`` 10 (one
 simulation step per policy step, its cheapest setting: the baseline of the ratio column) and,
-for comparison, 50 (five simulation steps per policy step, as many as our default substeps).
+for comparison, 50 (five simulation steps per policy step). The table also lists the
+integration steps per env step (ours: the substeps that keep each under 2 cm of travel).
 
 Measurement: each env is warmed up for one short episode, then stepped in ``--rounds``
 round-robin rounds of ``--seconds / --rounds`` wall-clock seconds each, so that load from other
@@ -56,6 +57,7 @@ class Bench:
     make: Callable[[], gym.Env]
     env: gym.Env = field(init=False)
     dt: float = field(init=False)
+    substeps: int = field(init=False)
     rates: list[float] = field(default_factory=list)
     reset_times: list[float] = field(default_factory=list)
     steps: int = 0
@@ -63,7 +65,7 @@ class Bench:
 
     def __post_init__(self) -> None:
         self.env = self.make()
-        self.dt = simulated_seconds_per_step(self.env)
+        self.dt, self.substeps = step_timing(self.env)
         self._reset(SEED)
 
     def _reset(self, seed: int | None = None) -> None:
@@ -92,11 +94,13 @@ class Bench:
             self.steps += steps
 
 
-def simulated_seconds_per_step(env: gym.Env) -> float:
+def step_timing(env: gym.Env) -> tuple[float, int]:
+    """Simulated seconds per env step and integration steps per env step."""
     u: Any = env.unwrapped
     if isinstance(u, ParallelParkingEnv):
-        return u.task.dt
-    return 1.0 / float(u.config["policy_frequency"])
+        return u.task.dt, u.task.collision_substeps
+    policy, simulation = u.config["policy_frequency"], u.config["simulation_frequency"]
+    return 1.0 / float(policy), int(simulation // policy)
 
 
 def parking_v0(simulation_frequency: int) -> Callable[[], gym.Env]:
@@ -130,14 +134,15 @@ def measure(items: list[Bench], seconds: float, rounds: int) -> None:
 def table(items: list[Bench]) -> str:
     base = statistics.median(next(b for b in items if b.name == BASELINE).rates)
     lines = [
-        "| env | simulated s/step | steps/s | ratio to parking-v0 | resets timed | mean reset ms |",
-        "|---|---:|---:|---:|---:|---:|",
+        "| env | simulated s/step | integration steps/step | steps/s | ratio to parking-v0 "
+        "| resets timed | mean reset ms |",
+        "|---|---:|---:|---:|---:|---:|---:|",
     ]
     for b in items:
         rate = statistics.median(b.rates)
         reset_ms = 1e3 * statistics.fmean(b.reset_times) if b.reset_times else float("nan")
         lines.append(
-            f"| `{b.name}` | {b.dt:.2f} | {rate:,.0f} | {rate / base:.1f}× "
+            f"| `{b.name}` | {b.dt:.2f} | {b.substeps} | {rate:,.0f} | {rate / base:.1f}× "
             f"| {len(b.reset_times)} | {reset_ms:.1f} |"
         )
     return "\n".join(lines)

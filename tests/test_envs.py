@@ -292,6 +292,7 @@ def test_bad_config_raises_naming_it(config, named):
             np.zeros((1, 2)),
             r"shape \(2,\)",
             marks=pytest.mark.xfail(
+                raises=AssertionError,
                 strict=True,
                 reason="check_action accepts (..., 2) for the vector env; the single env passes "
                 "a (1, 2) action on and kinematics rejects speed_command of shape (1, 1)",
@@ -433,6 +434,7 @@ def test_metrics_from_the_logged_states_equal_the_info(vehicle):
 
 
 @pytest.mark.xfail(
+    raises=AssertionError,
     strict=True,
     reason="the env reports |lateral error| to the tracker's reference sample (batch.advance), "
     "docs/metrics.md and metrics_from_log the distance to the reference polyline; they differ "
