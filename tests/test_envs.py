@@ -288,16 +288,7 @@ def test_bad_config_raises_naming_it(config, named):
         (np.array([1.5, 0.0]), r"\[-1, 1\]"),
         (np.array([0.0, -1.01]), r"\[-1, 1\]"),
         (np.zeros(3), r"shape \(2,\)"),
-        pytest.param(
-            np.zeros((1, 2)),
-            r"shape \(2,\)",
-            marks=pytest.mark.xfail(
-                raises=AssertionError,
-                strict=True,
-                reason="check_action accepts (..., 2) for the vector env; the single env passes "
-                "a (1, 2) action on and kinematics rejects speed_command of shape (1, 1)",
-            ),
-        ),
+        (np.zeros((1, 2)), r"shape \(2,\)"),
     ],
 )
 def test_bad_action_raises_naming_it(env_id, action, named):
