@@ -264,12 +264,15 @@ def _agents(agents: Sequence[Agent | str], vehicle: str) -> list[Agent]:
 
 
 def figure_episodes(rows: Sequence[dict[str, Any]], count: int = FIGURE_EPISODES) -> list[int]:
-    """Episodes to draw: the first of each expert-plan outcome, then the lowest others."""
+    """Episodes to draw: the first of each expert-plan outcome, then more β-spline episodes
+    (where the agents differ), then the lowest others."""
+    ordered = sorted({(int(r["episode"]), str(r["plan_outcome"])) for r in rows})
     first: dict[str, int] = {}
-    for r in sorted(rows, key=lambda r: r["episode"]):
-        first.setdefault(str(r["plan_outcome"]), int(r["episode"]))
+    for episode, outcome in ordered:
+        first.setdefault(outcome, episode)
     chosen = sorted(first.values())[:count]
-    for e in sorted({int(r["episode"]) for r in rows}):
+    spline = [e for e, o in ordered if o != "discontinuous"]
+    for e in [*spline, *(e for e, _ in ordered)]:
         if len(chosen) >= count:
             break
         if e not in chosen:

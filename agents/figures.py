@@ -91,18 +91,15 @@ def draw_executed_path(ax: Axes, log: TrajectoryLog, agent_index: int) -> None:
 def save_paths_figure(episodes: Sequence[Sequence[TrajectoryLog]], path: str | Path) -> None:
     """One row per episode, one column per agent (each row: the same episode's logs)."""
     rows, cols = len(episodes), max(len(e) for e in episodes)
-    fig = _figure(4.2 * cols, 2.6 * rows + 0.4)
-    grid = fig.subplots(rows, cols, squeeze=False)
+    fig = _figure(4.6 * cols, 2.3 * rows)
+    subfigs = fig.subfigures(rows, 1, squeeze=False)[:, 0]
     for r, logs in enumerate(episodes):
+        subfigs[r].suptitle(_episode_title(logs[0]), fontsize=9, fontweight="bold")
+        axes = subfigs[r].subplots(1, cols, squeeze=False)[0]
         for c, log in enumerate(logs):
-            draw_executed_path(grid[r][c], log, c)
-        grid[r][0].annotate(
-            _episode_title(logs[0]),
-            (0, 1.18),
-            xycoords="axes fraction",
-            fontsize=9,
-            fontweight="bold",
-        )
+            draw_executed_path(axes[c], log, c)
+        if r == 0:
+            axes[0].legend(fontsize=7, loc="upper left")
     fig.savefig(path, dpi=110)
 
 
