@@ -3,6 +3,8 @@
 Subcommands are registered in :func:`build_parser`, one ``add_<name>_parser`` and one
 ``cmd_<name>`` function each; ``cmd_<name>(args) -> int`` returns the exit code.
 
+``park-bench evaluate`` scores agents on a suite (:mod:`agents.evaluate`).
+
 ``park-bench plan`` plans a one-shot parallel-parking manoeuvre for one scene and writes the
 plan file of the benchmark contract (``--json PATH``, ``-`` for stdout) and, with ``--plot``, a
 figure. A one-line summary goes to stderr. Exit codes: 0 for a plan (also an infeasible one,
@@ -122,6 +124,25 @@ def cmd_plan(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> None:
+    from agents.evaluate import add_evaluate_arguments  # agents pull in gymnasium and torch
+
+    p = subparsers.add_parser(
+        "evaluate",
+        help="score agents on a suite: trajectory logs, metrics CSV, tables and figures",
+        description="Run each agent on the same seeded scenes of a suite and write trajectory "
+        "logs, per-episode metrics, a table of means with 95%% confidence intervals and figures.",
+    )
+    add_evaluate_arguments(p)
+    p.set_defaults(func=cmd_evaluate)
+
+
+def cmd_evaluate(args: argparse.Namespace) -> int:
+    from agents.evaluate import run_evaluate
+
+    return run_evaluate(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog=PROG,
@@ -129,6 +150,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     add_plan_parser(subparsers)
+    add_evaluate_parser(subparsers)
     return parser
 
 
