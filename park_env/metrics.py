@@ -38,6 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from park_env.core.geometry import BoolArray, FloatArray
+from park_env.core.path import PathSamples
 from park_env.core.scene import Scene
 from park_env.envs.config import SuccessTolerance
 
@@ -340,6 +341,7 @@ def metrics_from_log(
     scene: Scene,
     *,
     tolerance: SuccessTolerance | None = None,
+    reference: PathSamples | None = None,
     reference_xy: ArrayLike | None = None,
     wheelbase: float | None = None,
     max_steer_rate: float | None = None,
@@ -349,8 +351,11 @@ def metrics_from_log(
     ``arrays`` holds the columns :data:`LOG_COLUMNS` (row 0: the initial state; row k: the state
     after control step k; ``steer_rate`` of row k: the rate applied over step k, row 0 unused),
     and optionally ``track_err``. ``scene`` rebuilds the obstacles (and carries the vehicle,
-    whose wheelbase and steering-rate limit are the defaults). With ``reference_xy`` ``(M, 2)``
-    the tracking error is recomputed as :func:`distance_to_path`; else a ``track_err`` column is
+    whose wheelbase and steering-rate limit are the defaults). With ``reference`` (the expert's
+    path) the tracking error is recomputed as the envs compute it: the lateral error to the
+    reference sample reached by :func:`park_env.tracking.follow_progress`; with ``reference_xy``
+    ``(M, 2)`` it is the distance to that polyline (:func:`distance_to_path`, which can be
+    smaller where the path passes near itself); else a ``track_err`` column is
     used if present.
     """
     missing = [c for c in LOG_COLUMNS if c not in arrays]
@@ -371,8 +376,13 @@ def metrics_from_log(
 
     poses = np.stack([cols["x"], cols["y"], cols["heading"]], axis=-1)
     collided = step_collisions(scene, poses)
-    if reference_xy is not None:
-        track: FloatArray | None = distance_to_path(poses[:, :2], reference_xy)
+    if reference is not None:
+        from park_env.tracking import progress_errors  # the envs' definition of progress
+
+        rest = (tolerance or SuccessTolerance()).stopped_speed
+        track: FloatArray | None = progress_errors(reference, poses, cols["speed"], rest)
+    elif reference_xy is not None:
+        track = distance_to_path(poses[:, :2], reference_xy)
     elif "track_err" in arrays:
         track = np.asarray(arrays["track_err"], dtype=float)
         if track.shape != (rows,):

@@ -211,18 +211,18 @@ def _rows(a: NDArray[Any], idx: IntArray) -> Any:
     return a[np.arange(len(idx)), idx]
 
 
-def nearest_ahead(
-    ref: ReferenceBatch, tstate: TrackerState, xy: FloatArray
-) -> tuple[IntArray, TrackingErrors]:
-    """New progress index (never behind the old one, never past the piece end) and the errors."""
+def nearest_ahead(ref: ReferenceBatch, tstate: TrackerState, xy: FloatArray) -> IntArray:
+    """New progress index: the nearest reference sample at or ahead of the current one, within
+    ``SEARCH_WINDOW`` samples and never past the current piece's end."""
     n = len(tstate.index)
-    end = _rows(ref.piece_end, tstate.piece)
+    rows = np.arange(n)
+    end = ref.piece_end[rows, tstate.piece]
     window = np.minimum(tstate.index[:, None] + np.arange(SEARCH_WINDOW)[None, :], end[:, None])
-    rx = np.take_along_axis(ref.x, window, axis=1)
-    ry = np.take_along_axis(ref.y, window, axis=1)
-    d2 = (rx - xy[:, 0:1]) ** 2 + (ry - xy[:, 1:2]) ** 2
-    best = window[np.arange(n), np.argmin(d2, axis=1)]
-    return best, errors_at(ref, best, xy, None)
+    d2 = (ref.x[rows[:, None], window] - xy[:, 0:1]) ** 2 + (
+        ref.y[rows[:, None], window] - xy[:, 1:2]
+    ) ** 2
+    best: IntArray = window[rows, np.argmin(d2, axis=1)]
+    return best
 
 
 def errors_at(
@@ -255,7 +255,7 @@ def track(
     """
     n = state.shape[0]
     xy = state[:, [X, Y]]
-    index, _ = nearest_ahead(ref, tstate, xy)
+    index = nearest_ahead(ref, tstate, xy)
     err = errors_at(ref, index, xy, state[:, HEADING])
     piece = tstate.piece
     end = _rows(ref.piece_end, piece)
@@ -312,8 +312,8 @@ def track(
 
 def follow_progress(
     ref: ReferenceBatch, tstate: TrackerState, xy: FloatArray, speed: FloatArray, rest_speed: float
-) -> tuple[TrackerState, TrackingErrors]:
-    """Progress of any driver (not only the tracker) along the reference, and its errors.
+) -> TrackerState:
+    """Progress of any driver (not only the tracker) along the reference.
 
     The nearest sample is searched ahead within the current piece. The next piece takes over
     once the vehicle moves in that piece's direction and either has reached the end of the
@@ -350,5 +350,20 @@ def follow_progress(
         & ((here >= end) | (d_there < d_here))
     )
     index = np.where(switch, there, here)
-    new_state = TrackerState(index, np.where(switch, next_piece, piece), tstate.done)
-    return new_state, errors_at(ref, index, xy, None)
+    return TrackerState(index, np.where(switch, next_piece, piece), tstate.done)
+
+
+def progress_errors(
+    path: PathSamples, poses: FloatArray, speeds: FloatArray, rest_speed: float
+) -> FloatArray:
+    """|lateral error| to ``path`` of each logged pose ``(T, 3)``, replaying
+    :func:`follow_progress` from the start as the envs do (entry 0: the start pose)."""
+    ref = ReferenceBatch.from_paths([path], [0.0])
+    tstate = TrackerState.start(1)
+    out = np.empty(len(poses))
+    for k in range(len(poses)):
+        xy = poses[k : k + 1, :2]
+        if k > 0:
+            tstate = follow_progress(ref, tstate, xy, speeds[k : k + 1], rest_speed)
+        out[k] = abs(float(errors_at(ref, tstate.index, xy, None).lateral[0]))
+    return out

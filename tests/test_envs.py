@@ -406,12 +406,11 @@ LOG_METRICS_EXCEPT_TRACKING = (
 
 def _from_log(vehicle: str) -> tuple[dict[str, float], dict[str, float]]:
     log, info, episode = expert_episode(vehicle, eval_seed(0))
-    path = episode.plan.path
     recomputed = metrics_from_log(
         log,
         episode.scene,
         tolerance=get_suite("standard").success,
-        reference_xy=np.stack([path.x, path.y], axis=1),
+        reference=episode.plan.path,
     )
     return info["metrics"], recomputed
 
@@ -424,17 +423,10 @@ def test_metrics_from_the_logged_states_equal_the_info(vehicle):
         assert recomputed[name] == pytest.approx(reported[name], rel=1e-9, abs=1e-12), name
 
 
-@pytest.mark.xfail(
-    raises=AssertionError,
-    strict=True,
-    reason="the env reports |lateral error| to the tracker's reference sample (batch.advance), "
-    "docs/metrics.md and metrics_from_log the distance to the reference polyline; they differ "
-    "where the vehicle stands beyond a piece end, e.g. a few mm short of the goal",
-)
 def test_tracking_error_from_the_log_equals_the_info():
     reported, recomputed = _from_log("romeo-4r")
     for name in ("track_err_max", "track_err_rms"):
-        assert recomputed[name] == pytest.approx(reported[name], rel=1e-6), name
+        assert recomputed[name] == pytest.approx(reported[name], rel=1e-9, abs=1e-12), name
 
 
 def test_collision_terminates_with_the_penalty():

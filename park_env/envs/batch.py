@@ -56,7 +56,6 @@ from park_env.tracking import (
     TrackingErrors,
     errors_at,
     follow_progress,
-    nearest_ahead,
     track,
 )
 
@@ -137,7 +136,8 @@ class BatchState:
         self.collided = np.zeros(n, dtype=bool)
         self.episodes: list[EpisodeSpec | None] = [None] * n
         self.reference: ReferenceBatch | None = None
-        self.tracker = TrackerState.start(n)
+        self.tracker = TrackerState.start(n)  # progress of whoever drives (follow_progress)
+        self.expert_tracker = TrackerState.start(n)  # the expert controller's own progress
         self.errors = TrackingErrors(np.zeros(n), np.zeros(n), np.zeros(n))
         self.metrics = MetricsAccumulator(n, v.wheelbase, v.max_steer_rate, task.success)
 
@@ -204,12 +204,12 @@ def reset_scenes(
         state.reference = ReferenceBatch.from_paths(paths, speeds)
     else:
         state.reference = state.reference.with_rows(index, paths, speeds)
-    t = state.tracker
-    t.index[index] = 0
-    t.piece[index] = 0
-    t.done[index] = False
+    for t in (state.tracker, state.expert_tracker):
+        t.index[index] = 0
+        t.piece[index] = 0
+        t.done[index] = False
     poses = state.poses
-    state.errors = errors_at(state.reference, t.index, poses[:, :2], poses[:, 2])
+    state.errors = errors_at(state.reference, state.tracker.index, poses[:, :2], poses[:, 2])
     state.goal_measure[index] = goal_measure(poses[index], task.vehicle.length)
     state.progress[index] = 0.0
     state.metrics.reset(index, poses[index], 0.0, 0.0, False)
@@ -271,7 +271,6 @@ def advance(
     task: TaskParams,
     progress_along_reference: bool,
     reference_shaping: bool,
-    expert_drives: bool = False,
 ) -> StepResult:
     """One policy step of every scene under the commands (m/s, rad/s), with its reward.
 
@@ -286,19 +285,15 @@ def advance(
     state.steps += 1
     poses = state.poses
     assert state.reference is not None
-    # Progress along the reference. When the expert drives, its tracker owns the pieces.
-    if expert_drives:
-        index, _ = nearest_ahead(state.reference, state.tracker, poses[:, :2])
-        state.tracker = TrackerState(index, state.tracker.piece, state.tracker.done)
-    else:
-        state.tracker, _ = follow_progress(
-            state.reference,
-            state.tracker,
-            poses[:, :2],
-            state.kin[:, SPEED],
-            task.success.stopped_speed,
-        )
-        index = state.tracker.index
+    # Progress along the reference, the same for every driver (so a log replays it).
+    state.tracker = follow_progress(
+        state.reference,
+        state.tracker,
+        poses[:, :2],
+        state.kin[:, SPEED],
+        task.success.stopped_speed,
+    )
+    index = state.tracker.index
     state.errors = errors_at(state.reference, index, poses[:, :2], poses[:, 2])
     track_error = np.abs(state.errors.lateral)
     state.metrics.update(
@@ -343,14 +338,14 @@ def expert_commands(state: BatchState, task: TaskParams) -> tuple[FloatArray, Fl
     speed, rate, tracker, _ = track(
         state.kin,
         state.reference,
-        state.tracker,
+        state.expert_tracker,
         v.wheelbase,
         v.max_steer,
         v.max_steer_rate,
         accel,
         task.tracker,
     )
-    state.tracker = tracker
+    state.expert_tracker = tracker
     return speed, rate
 
 
@@ -492,7 +487,6 @@ class ParkingBatch:
             self.task,
             progress_along_reference=self.variant.progress_along_reference,
             reference_shaping=self.config.reward.reference_shaping > 0,
-            expert_drives=self.variant.expert_drives,
         )
         if self.variant.expert_drives:
             self._update_expert_action()  # the expert acts on the state it now observes
