@@ -51,9 +51,15 @@ def variant_of(env_id: str) -> Variant:
 class BatchedScenes:
     """N scenes with their own episode generators and autoreset, around a ParkingBatch."""
 
-    def __init__(self, env_id: str, num_envs: int, config: dict[str, Any] | None) -> None:
+    def __init__(
+        self, env_id: str, num_envs: int, config: dict[str, Any] | None, render_index: int = 0
+    ) -> None:
         if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
+        if not 0 <= render_index < num_envs:
+            raise ValueError(f"render_index must be in [0, {num_envs}), got {render_index!r}")
+        self.render_index = render_index
+        self._renderer: ParkingRenderer | None = None
         self.env_id = env_id
         self.variant = variant_of(env_id)
         self.config = self.variant.config(config)
@@ -108,20 +114,29 @@ class BatchedScenes:
             obs = self.batch.observe()
         return obs, out, infos, final
 
-    def render(self, index: int, renderer: ParkingRenderer) -> np.ndarray | None:
-        ep = self.episodes[index]
+    def frame(self) -> np.ndarray | None:
+        """An rgb frame of scene ``render_index``."""
+        ep = self.episodes[self.render_index]
         if ep is None:
             raise RuntimeError("reset the vector env before rendering")
-        k = self.batch.state.kin[index]
+        if self._renderer is None:
+            c = self.config
+            self._renderer = ParkingRenderer("rgb_array", c.render_width, c.render_height)
+        k = self.batch.state.kin[self.render_index]
         path = ep.plan.path
         reference = None if path is None else np.stack([path.x, path.y], axis=1)
-        return renderer.render(
+        return self._renderer.render(
             ep.scene,
             np.array([k[X], k[Y], k[HEADING]]),
             float(k[STEER]),
             reference_xy=reference,
             vehicle=ep.plant_vehicle,
         )
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
 
 
 class ParkingVecEnv(VecEnv):
@@ -138,12 +153,8 @@ class ParkingVecEnv(VecEnv):
         render_mode: str | None = None,
         render_index: int = 0,
     ) -> None:
-        self.scenes = BatchedScenes(env_id, num_envs, config)
+        self.scenes = BatchedScenes(env_id, num_envs, config, render_index)
         self.render_mode = render_mode
-        if not 0 <= render_index < num_envs:
-            raise ValueError(f"render_index must be in [0, {num_envs}), got {render_index!r}")
-        self.render_index = render_index
-        self._renderer: ParkingRenderer | None = None
         self._actions: np.ndarray | None = None
         super().__init__(num_envs, self.scenes.observation_space, self.scenes.action_space)
         self.metadata: dict[str, Any] = {
@@ -175,21 +186,18 @@ class ParkingVecEnv(VecEnv):
             infos[i]["TimeLimit.truncated"] = bool(out.truncated[i] and not out.terminated[i])
         return obs, out.reward.astype(np.float32), dones, infos
 
+    @property
+    def render_index(self) -> int:
+        return self.scenes.render_index
+
     def close(self) -> None:
-        if self._renderer is not None:
-            self._renderer.close()
+        self.scenes.close()
 
     def get_images(self) -> list[np.ndarray | None]:
-        return [self._frame()]
+        return [self.scenes.frame()]
 
     def render(self, mode: str | None = None) -> np.ndarray | None:
-        return self._frame()
-
-    def _frame(self) -> np.ndarray | None:
-        if self._renderer is None:
-            c = self.scenes.config
-            self._renderer = ParkingRenderer("rgb_array", c.render_width, c.render_height)
-        return self.scenes.render(self.render_index, self._renderer)
+        return self.scenes.frame()
 
     # The scenes share one object: attributes are those of the batch, the same for all.
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
@@ -221,7 +229,7 @@ class ParkingVectorEnv(VectorEnv):
         render_mode: str | None = None,
         render_index: int = 0,
     ) -> None:
-        self.scenes = BatchedScenes(env_id, num_envs, config)
+        self.scenes = BatchedScenes(env_id, num_envs, config, render_index)
         self.num_envs = num_envs
         self.single_observation_space = self.scenes.observation_space
         self.single_action_space = self.scenes.action_space
@@ -236,8 +244,6 @@ class ParkingVectorEnv(VectorEnv):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
-        self.render_index = render_index
-        self._renderer: ParkingRenderer | None = None
 
     def reset(
         self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
@@ -267,14 +273,12 @@ class ParkingVectorEnv(VectorEnv):
             infos.update(final_obs=final, _final_obs=mask, final_info=final_info, _final_info=mask)
         return obs, out.reward, out.terminated, out.truncated, infos
 
+    @property
+    def render_index(self) -> int:
+        return self.scenes.render_index
+
     def render(self) -> Any:
-        if self.render_mode is None:
-            return None
-        if self._renderer is None:
-            c = self.scenes.config
-            self._renderer = ParkingRenderer("rgb_array", c.render_width, c.render_height)
-        return self.scenes.render(self.render_index, self._renderer)
+        return None if self.render_mode is None else self.scenes.frame()
 
     def close_extras(self, **kwargs: Any) -> None:
-        if self._renderer is not None:
-            self._renderer.close()
+        self.scenes.close()
