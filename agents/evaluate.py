@@ -58,7 +58,15 @@ DEFAULT_SUITE = "standard"
 DEFAULT_EPISODES = 50
 DEFAULT_OUT = Path("results/standard")
 BASELINE = "discontinuous"
-CSV_COLUMNS = ("agent", "episode", "seed", "plan_outcome", *METRIC_NAMES, "env_agrees")
+CSV_COLUMNS = (
+    "agent",
+    "episode",
+    "seed",
+    "plan_outcome",
+    "plan_spline_rejections",
+    *METRIC_NAMES,
+    "env_agrees",
+)
 # The env's tracking error is to its progress sample, the CSV's to the plan polyline.
 ENV_CHECKED_METRICS = tuple(m for m in METRIC_NAMES if not m.startswith("track_err"))
 FIGURE_EPISODES = 3  # episodes drawn: the first of each plan outcome, then the first others
@@ -158,7 +166,10 @@ def run_episode(
         "success_tolerance": config.success.to_dict(),
         "disturbance": spec.disturbance.to_dict(),
         "start_pose": list(spec.start_pose),
-        "plan": {k: summary[k] for k in ("outcome", "speed", "delta", "R1", "R2", "Lp")},
+        "plan": {
+            **{k: summary[k] for k in ("outcome", "speed", "delta", "R1", "R2", "Lp")},
+            "spline_rejections": sum(r.split(" ")[1] == "spline" for r in plan.exact_rejections),
+        },
         "outcome": {
             "terminated": bool(terminated),
             "truncated": bool(truncated),
@@ -188,6 +199,7 @@ def csv_row(log: TrajectoryLog, metrics: dict[str, float]) -> dict[str, Any]:
         "episode": log.meta["episode"],
         "seed": log.meta["seed"],
         "plan_outcome": log.meta["plan"]["outcome"],
+        "plan_spline_rejections": log.meta["plan"]["spline_rejections"],
     }
     for name in METRIC_NAMES:
         value = metrics[name]
@@ -324,12 +336,20 @@ def summary_markdown(
             "",
             paired,
         ]
+    plans = {int(r["episode"]): r for r in rows}.values()
+    fallbacks = [r for r in plans if r["plan_outcome"] == "discontinuous"]
+    rejected = sum(1 for r in fallbacks if int(r["plan_spline_rejections"]) > 0)
     parts += [
         "",
         "## By the expert plan's outcome",
         "",
         "Where the planner falls back to the two-arc manoeuvre (`discontinuous`), the expert "
-        "drives the same path as the discontinuous baseline.",
+        "drives the same path as the discontinuous baseline. "
+        f"{len(fallbacks)} of {episodes} expert plans fall back; in {rejected} of them a "
+        "design that section 3.8 accepted (continuous or at a reduced speed) was dropped "
+        "because its β-spline failed the planner's curvature or collision check "
+        "(`plan_spline_rejections` in the CSV), in the others every design's speed cut "
+        "reached v_thr.",
         "",
         by_outcome_table(rows, agents),
         "",
@@ -358,7 +378,8 @@ def write_csv(path: Path, rows: Sequence[dict[str, Any]]) -> None:
 
 def read_csv(path: str | Path) -> list[dict[str, Any]]:
     """The rows of a ``metrics.csv`` with numbers parsed (ints for the integer columns)."""
-    ints = {"episode", "seed", "success", "collision", "stops", "env_agrees"}
+    ints = {"episode", "seed", "plan_spline_rejections", "success", "collision", "stops"}
+    ints.add("env_agrees")
     out = []
     with Path(path).open(newline="") as f:
         for r in csv.DictReader(f):
