@@ -67,8 +67,6 @@ CSV_COLUMNS = (
     *METRIC_NAMES,
     "env_agrees",
 )
-# The env's tracking error is to its progress sample, the CSV's to the plan polyline.
-ENV_CHECKED_METRICS = tuple(m for m in METRIC_NAMES if not m.startswith("track_err"))
 FIGURE_EPISODES = 3  # episodes drawn: the first of each plan outcome, then the first others
 EXIT_OK, EXIT_OUTPUT_ERROR, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -185,7 +183,7 @@ def run_episode(
 
 def metrics_agree(env_metrics: dict[str, Any], log_metrics: dict[str, float]) -> bool:
     """Whether the env's end-of-episode metrics equal those recomputed from the log."""
-    for name in ENV_CHECKED_METRICS:
+    for name in METRIC_NAMES:
         a = env_metrics.get(name)
         a = math.nan if a is None else float(a)  # the log's JSON holds NaN as null
         if not np.isclose(a, float(log_metrics[name]), rtol=1e-6, atol=1e-9, equal_nan=True):
@@ -313,7 +311,8 @@ def summary_markdown(
         f"{math.degrees(tolerance.heading):.1f}° heading, stopped below "
         f"{tolerance.stopped_speed} m/s (the contract's defaults). Metrics are recomputed from "
         "the trajectory logs with `park_env.metrics.metrics_from_log`; `track_err_*` is the "
-        "distance to the expert plan's path for every agent.",
+        "lateral error to the expert plan's path (progress as in `docs/metrics.md`) for every "
+        "agent.",
         "",
         "## Means with 95 % confidence intervals",
         "",
@@ -357,7 +356,7 @@ def summary_markdown(
         "",
         (
             "The env's own end-of-episode metrics agree with the log recomputation in every "
-            "episode (all metrics but `track_err_*`)."
+            "episode (every metric)."
             if not disagreements
             else "The env's end-of-episode metrics differ from the log recomputation in: "
             + ", ".join(disagreements)

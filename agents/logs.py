@@ -26,6 +26,7 @@ Read a log with ``numpy.load(path)`` (no pickle needed) or :func:`read_log`;
 from __future__ import annotations
 
 import json
+import zipfile
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,6 +41,7 @@ from park_env.envs.config import SuccessTolerance
 from park_env.metrics import LOG_COLUMNS, metrics_from_log
 
 LOG_FORMAT = "park_env.trajectory_log/1"
+ZIP_DATE = (1980, 1, 1, 0, 0, 0)  # the earliest a zip file can record
 ACTION_COLUMNS = ("action_speed", "action_steer")
 COLUMNS = (*LOG_COLUMNS, *ACTION_COLUMNS)
 REFERENCE_COLUMNS = tuple(f"reference_{f}" for f in PATH_FIELDS)
@@ -98,7 +100,7 @@ class TrajectoryLog:
             self.columns,
             self.scene(),
             tolerance=self.tolerance(),
-            reference_xy=self.reference_xy,
+            reference=self.reference,
         )
 
     @property
@@ -116,8 +118,13 @@ def write_log(path: str | Path, log: TrajectoryLog) -> None:
         arrays[f"reference_{name}"] = np.asarray(getattr(log.reference, name), dtype=float)
     meta = json.dumps(json_ready(log.meta), sort_keys=True, allow_nan=False)
     arrays["meta"] = np.array(meta)
-    with target.open("wb") as f:
-        np.savez_compressed(f, **arrays)
+    # As numpy.savez_compressed, with a fixed time stamp: the same log gives the same bytes.
+    with zipfile.ZipFile(target, "w", compression=zipfile.ZIP_DEFLATED) as z:
+        for name, array in arrays.items():
+            info = zipfile.ZipInfo(f"{name}.npy", date_time=ZIP_DATE)
+            info.compress_type = zipfile.ZIP_DEFLATED
+            with z.open(info, "w", force_zip64=True) as f:
+                np.lib.format.write_array(f, np.asanyarray(array), allow_pickle=False)
 
 
 def read_log(path: str | Path) -> TrajectoryLog:

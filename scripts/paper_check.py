@@ -473,9 +473,9 @@ def report(results: list[tuple[Case, Search, list[Run]]]) -> str:
         f"those within {100 * MATCH_TOLERANCE:.0f} % the scene nearest the default was taken. "
         "Lengths in m, speeds in m/s; δ bounds at v_ini; vmax is eq. 26 at δf = δ_col for the "
         "plan's design, *fastest design's vmax* the largest over every design the closed forms "
-        "admit (R1 on the planner's ladder). `track err` is the distance to the expert plan's "
-        "path, so for the discontinuous baseline it measures how far the two-arc path lies from "
-        "the β-spline.",
+        "admit (R1 on the planner's ladder). `track err` is the lateral error to the expert "
+        "plan's path, so for the discontinuous baseline it measures how far the two-arc path "
+        "lies from the β-spline.",
         "",
     ]
     for case, found, runs in results:

@@ -22,6 +22,7 @@ from agents.evaluate import (
 )
 from agents.logs import read_log
 from agents.report import t_interval, wilson_interval
+from park_env.core.path import PATH_FIELDS, PathSamples
 from park_env.core.plan_file import scene_of_plan_file
 from park_env.envs.config import SuccessTolerance
 from park_env.metrics import LOG_COLUMNS, METRIC_NAMES, metrics_from_log
@@ -93,10 +94,9 @@ def test_worker_count_does_not_change_the_results(evaluation, tmp_path):
     assert (tmp_path / "metrics.csv").read_bytes() == first
     assert again.summary == evaluation.summary
     for a in AGENTS:
-        one = read_log(log_path(evaluation.out_dir, a, 1))
-        two = read_log(log_path(tmp_path, a, 1))
-        for c in LOG_COLUMNS:
-            np.testing.assert_array_equal(one.columns[c], two.columns[c])
+        for i in range(EPISODES):
+            one = log_path(evaluation.out_dir, a, i).read_bytes()
+            assert log_path(tmp_path, a, i).read_bytes() == one, (a, i)
 
 
 def test_metrics_recomputed_from_the_logs_equal_the_csv(evaluation):
@@ -106,12 +106,12 @@ def test_metrics_recomputed_from_the_logs_equal_the_csv(evaluation):
         with np.load(log_path(evaluation.out_dir, row["agent"], row["episode"])) as data:
             meta = json.loads(str(data["meta"]))
             arrays = {c: data[c] for c in LOG_COLUMNS}
-            reference = np.stack([data["reference_x"], data["reference_y"]], axis=1)
+            reference = PathSamples(**{f: data[f"reference_{f}"] for f in PATH_FIELDS})
         metrics = metrics_from_log(
             arrays,
             scene_of_plan_file(meta),
             tolerance=SuccessTolerance(**meta["success_tolerance"]),
-            reference_xy=reference,
+            reference=reference,
         )
         for name in METRIC_NAMES:
             assert same(float(metrics[name]), float(row[name])), (row["agent"], name)
