@@ -1,0 +1,257 @@
+"""Behaviour-cloning warm start of an SB3 policy from the expert tracker (with DAgger rounds).
+
+The expert is the path tracker of :mod:`park_env.tracking` following the episode's plan, the
+same controller that drives the residual env and :class:`agents.expert.ExpertAgent`. Here it
+runs beside a batched env of the training task (:class:`park_env.envs.vector.ParkingVecEnv`)
+with its own tracker progress, so it can label any state with its action: the states of its
+own rollouts (round 0) and, in the DAgger rounds, the states that the cloned policy visits when
+it drives.
+
+After each round the policy's deterministic action is fitted to the expert's by mean squared
+error on everything collected so far (a short supervised loop with Adam). For PPO the value
+net is then fitted to the discounted returns of the collected episodes, so that RL
+fine-tuning starts with a critic of roughly the warm-started policy.
+
+:func:`warm_start` does all of it and returns a record of the rounds (samples, losses, the
+driven episodes' success and collision rates) for the run record.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import torch
+
+from agents.train_config import BCConfig
+from park_env.envs.vector import ParkingVecEnv
+from park_env.tracking import TrackerParams, TrackerState, track
+
+
+class ExpertLabeller:
+    """The expert tracker's normalised action for every scene of a batched env."""
+
+    def __init__(self, env: ParkingVecEnv, params: TrackerParams | None = None) -> None:
+        self.env = env
+        self.params = params or TrackerParams()
+        self.tracker = TrackerState.start(env.num_envs)
+
+    def restart(self, index: np.ndarray) -> None:
+        """New episodes in the scenes ``index``: their trackers start at the path's beginning."""
+        self.tracker.index[index] = 0
+        self.tracker.piece[index] = 0
+        self.tracker.done[index] = False
+
+    def actions(self) -> np.ndarray:
+        """``(N, 2)`` expert actions in [−1, 1] for the current states (advances the trackers)."""
+        batch = self.env.scenes.batch
+        state, task = batch.state, batch.task
+        assert state.reference is not None, "reset the env first"
+        v = task.vehicle
+        accel = np.array([a.max_accel for a in state.actuators])
+        speed, rate, self.tracker, _ = track(
+            state.kin,
+            state.reference,
+            self.tracker,
+            v.wheelbase,
+            v.max_steer,
+            v.max_steer_rate,
+            accel,
+            self.params,
+        )
+        action = np.stack([speed / task.max_speed, rate / v.max_steer_rate], axis=1)
+        return np.clip(action, -1.0, 1.0)
+
+
+@dataclass
+class Rollouts:
+    """Labelled states of completed episodes."""
+
+    observations: np.ndarray  # (T, D)
+    expert_actions: np.ndarray  # (T, 2)
+    returns: np.ndarray  # (T,) discounted return from each state
+    episodes: int
+    success_rate: float
+    collision_rate: float
+
+
+def collect(
+    env: ParkingVecEnv,
+    episodes: int,
+    gamma: float,
+    policy: Any | None = None,
+    expert_share: float = 1.0,
+    rng: np.random.Generator | None = None,
+) -> Rollouts:
+    """Run complete episodes in every scene until ``episodes`` have ended.
+
+    Each step, each scene applies the expert's action with probability ``expert_share`` and
+    otherwise the policy's deterministic one (the expert alone when ``policy`` is None); the
+    expert labels every state either way. Episodes still running at the end are dropped.
+    """
+    if policy is not None and rng is None:
+        raise ValueError("a policy-driven collection needs a random generator for the mixing")
+    labeller = ExpertLabeller(env)
+    obs = env.reset()
+    n = env.num_envs
+    current: list[list[tuple[np.ndarray, np.ndarray, float]]] = [[] for _ in range(n)]
+    done_obs: list[np.ndarray] = []
+    done_act: list[np.ndarray] = []
+    done_ret: list[np.ndarray] = []
+    successes = collisions = ended = 0
+    while ended < episodes:
+        expert = labeller.actions()
+        if policy is None:
+            action = expert
+        else:
+            assert rng is not None
+            learned, _ = policy.predict(obs, deterministic=True)
+            learned = np.clip(np.asarray(learned, dtype=float), -1.0, 1.0)
+            by_expert = rng.random(n) < expert_share
+            action = np.where(by_expert[:, None], expert, learned)
+        next_obs, rewards, dones, infos = env.step(action)
+        for i in range(n):
+            current[i].append((obs[i], expert[i], float(rewards[i])))
+        finished = np.flatnonzero(dones)
+        for i in finished.tolist():
+            steps = current[i]
+            ret = np.zeros(len(steps))
+            g = 0.0
+            for t in range(len(steps) - 1, -1, -1):
+                g = steps[t][2] + gamma * g
+                ret[t] = g
+            done_obs.append(np.stack([s[0] for s in steps]))
+            done_act.append(np.stack([s[1] for s in steps]))
+            done_ret.append(ret)
+            successes += bool(infos[i]["success"])
+            collisions += bool(infos[i]["collision"])
+            ended += 1
+            current[i] = []
+        labeller.restart(finished)
+        obs = np.asarray(next_obs)
+    return Rollouts(
+        np.concatenate(done_obs).astype(np.float32),
+        np.concatenate(done_act).astype(np.float32),
+        np.concatenate(done_ret).astype(np.float32),
+        ended,
+        successes / ended,
+        collisions / ended,
+    )
+
+
+def _batches(rng: np.random.Generator, size: int, batch_size: int) -> list[np.ndarray]:
+    order = rng.permutation(size)
+    return [order[i : i + batch_size] for i in range(0, size, batch_size)]
+
+
+def fit_actions(
+    policy: Any,
+    observations: np.ndarray,
+    actions: np.ndarray,
+    config: BCConfig,
+    rng: np.random.Generator,
+) -> list[float]:
+    """Fit the policy's deterministic action to ``actions`` by MSE; the loss of each epoch."""
+    obs_t = torch.as_tensor(observations, device=policy.device)
+    act_t = torch.as_tensor(actions, device=policy.device)
+    optimiser = torch.optim.Adam(policy.parameters(), lr=config.learning_rate)
+    policy.set_training_mode(True)
+    losses = []
+    for _ in range(config.epochs):
+        total = 0.0
+        for idx in _batches(rng, len(obs_t), config.batch_size):
+            index = torch.as_tensor(idx, device=policy.device)
+            predicted = policy._predict(obs_t[index], deterministic=True)
+            loss = torch.nn.functional.mse_loss(predicted, act_t[index])
+            optimiser.zero_grad()
+            loss.backward()
+            optimiser.step()
+            total += float(loss.detach()) * len(idx)
+        losses.append(total / len(obs_t))
+    policy.set_training_mode(False)
+    return losses
+
+
+def fit_values(
+    policy: Any,
+    observations: np.ndarray,
+    returns: np.ndarray,
+    config: BCConfig,
+    rng: np.random.Generator,
+) -> list[float]:
+    """Fit an actor-critic policy's value net to ``returns`` by MSE; the loss of each epoch."""
+    obs_t = torch.as_tensor(observations, device=policy.device)
+    ret_t = torch.as_tensor(returns, device=policy.device)
+    optimiser = torch.optim.Adam(policy.parameters(), lr=config.learning_rate)
+    policy.set_training_mode(True)
+    losses = []
+    for _ in range(config.value_epochs):
+        total = 0.0
+        for idx in _batches(rng, len(obs_t), config.batch_size):
+            index = torch.as_tensor(idx, device=policy.device)
+            values = policy.predict_values(obs_t[index]).flatten()
+            loss = torch.nn.functional.mse_loss(values, ret_t[index])
+            optimiser.zero_grad()
+            loss.backward()
+            optimiser.step()
+            total += float(loss.detach()) * len(idx)
+        losses.append(total / len(obs_t))
+    policy.set_training_mode(False)
+    return losses
+
+
+def warm_start(
+    model: Any,
+    config: BCConfig,
+    env_id: str,
+    env_config: dict[str, Any],
+    scene_seed: int,
+    gamma: float,
+    rng: np.random.Generator,
+) -> dict[str, Any]:
+    """Clone the expert into ``model.policy`` (see the module docstring); the round record.
+
+    ``scene_seed``: scene i of the collection env is seeded with ``scene_seed + i``, once (its
+    episodes then follow from its own generator across the rounds).
+    """
+    env = ParkingVecEnv(env_id, config.n_envs, env_config)
+    env.seed(scene_seed)
+    observations: list[np.ndarray] = []
+    actions: list[np.ndarray] = []
+    returns: list[np.ndarray] = []
+    rounds = []
+    try:
+        for r in range(config.dagger_rounds + 1):
+            driver = None if r == 0 else model.policy
+            share = config.expert_share_decay**r
+            data = collect(env, config.episodes, gamma, driver, share, rng)
+            observations.append(data.observations)
+            actions.append(data.expert_actions)
+            returns.append(data.returns)
+            obs_all, act_all = np.concatenate(observations), np.concatenate(actions)
+            action_losses = fit_actions(model.policy, obs_all, act_all, config, rng)
+            rounds.append(
+                {
+                    "round": r,
+                    "expert_share": share,
+                    "episodes": data.episodes,
+                    "samples": len(data.observations),
+                    "driver_success_rate": data.success_rate,
+                    "driver_collision_rate": data.collision_rate,
+                    "dataset_size": len(obs_all),
+                    "action_mse": action_losses,
+                }
+            )
+        value_losses: list[float] = []
+        if config.value_epochs and hasattr(model.policy, "predict_values"):
+            value_losses = fit_values(
+                model.policy, np.concatenate(observations), np.concatenate(returns), config, rng
+            )
+    finally:
+        env.close()
+    return {
+        "rounds": rounds,
+        "value_mse": value_losses,
+        "env_steps": int(sum(len(o) for o in observations)),
+    }

@@ -1,0 +1,536 @@
+"""Train a stable-baselines3 policy on a park_env task from a YAML config.
+
+    park-bench train --config configs/residual_ppo.yaml [--seed S] [--total-steps N] [--out DIR]
+    python -m agents.train --config configs/residual_ppo.yaml ...
+
+One run, top to bottom (:func:`train`):
+
+1. Seeding. ``torch``, ``numpy`` and ``random`` from the run seed S (SB3's
+   ``set_random_seed``); training scene i is ``reset(seed=train_seed(S · 10⁶ + i))``,
+   behaviour-cloning scene i ``train_seed(S · 10⁶ + 500 000 + i)``, evaluation scene i
+   ``validation_seed(i)`` — the same validation scenes at every evaluation and for every seed.
+2. Envs. ``vectorised: batched`` steps the ``n_envs`` scenes in one
+   :class:`park_env.envs.vector.ParkingVecEnv`; ``subproc`` / ``dummy`` make SB3 vector envs of
+   single ``gym.make`` envs (needed for the goal-conditioned envs).
+3. Model. PPO, SAC or TD3 (HER replay on the goal envs) with an MLP of ``policy.net_arch``.
+   ``policy.zero_init_action`` zeroes the actor's last layer: the initial deterministic action
+   is 0, which in the residual env is the expert.
+4. Optional behaviour-cloning warm start from the expert (:mod:`agents.bc`).
+5. ``model.learn`` with a progress bar, TensorBoard logs (when ``tensorboard`` is installed)
+   and, every ``eval_freq`` env steps and once before training, a deterministic evaluation
+   on the validation scenes (SB3's ``EvalCallback``; best model by mean return).
+6. Output in ``--out`` (default ``runs``), for run ``<name>_seed<S>``:
+   ``<run>.zip`` (the best evaluated model, else the final one), ``<run>.json`` (the sidecar
+   the evaluation reads: ``algo``, ``env_id``, ``env_config``), ``<run>.run.json`` (the run
+   record: config, command line, git SHA, seed, versions, evaluations, wall time) and
+   ``<run>/`` (final and best models, ``evaluations.npz``, TensorBoard logs).
+
+Exit codes of the command: 0 done, 1 output error, 2 bad input (the message names it).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import shutil
+import subprocess
+import sys
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from importlib import metadata
+from importlib.util import find_spec
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch
+from stable_baselines3 import PPO, SAC, TD3, HerReplayBuffer
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalCallback
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.noise import NormalActionNoise
+from stable_baselines3.common.utils import set_random_seed
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecMonitor
+from tqdm import tqdm
+
+import park_env  # noqa: F401  (registers the env ids)
+from agents.train_config import TrainConfig, load_config
+from park_env.envs.vector import ParkingVecEnv
+from park_env.suites import train_seed, validation_seed
+
+ALGORITHM_CLASSES: dict[str, type[BaseAlgorithm]] = {"ppo": PPO, "sac": SAC, "td3": TD3}
+ACTIVATIONS: dict[str, type[torch.nn.Module]] = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}
+SEED_STRIDE = 1_000_000  # train seeds per run seed: scene i of seed S is S · stride + i
+BC_SEED_OFFSET = 500_000  # behaviour-cloning scenes, disjoint from the RL scenes of a seed
+DEFAULT_OUT = Path("runs")
+FROZEN_LOG_STD = -20.0  # a frozen action's noise: e^-20 of the range, nothing in float32 terms
+EXIT_OK, EXIT_OUTPUT_ERROR, EXIT_BAD_INPUT = 0, 1, 2
+VERSIONED_PACKAGES = ("park_env", "stable_baselines3", "torch", "gymnasium", "highway-env", "numpy")
+
+
+# -- seeds and envs ----------------------------------------------------------------------------
+def run_name(config: TrainConfig) -> str:
+    return f"{config.name}_seed{config.seed}"
+
+
+def scene_seed_base(seed: int, offset: int = 0) -> int:
+    """The ``reset`` seed of scene 0 of run seed ``seed`` (scene i adds i)."""
+    if not 0 <= seed < 1000:
+        raise ValueError(f"seed must be in [0, 1000), got {seed!r}")
+    return train_seed(seed * SEED_STRIDE + offset)
+
+
+def make_env(config: TrainConfig, n_envs: int, vectorised: str) -> VecEnv:
+    """The vector env of the config's task with a monitor (episode returns for the logs)."""
+    env_config = dict(config.env_config)
+    if vectorised == "batched":
+        return VecMonitor(ParkingVecEnv(config.env_id, n_envs, env_config))
+    vec_cls = SubprocVecEnv if vectorised == "subproc" else DummyVecEnv
+    return make_vec_env(
+        config.env_id, n_envs=n_envs, env_kwargs={"config": env_config}, vec_env_cls=vec_cls
+    )
+
+
+def make_eval_env(config: TrainConfig) -> VecEnv:
+    """Evaluation scenes in one process: batched where the task allows it."""
+    batched = "batched" if config.vectorised == "batched" else "dummy"
+    return make_env(config, config.eval_envs, batched)
+
+
+# -- the model ---------------------------------------------------------------------------------
+def build_model(config: TrainConfig, env: VecEnv, tensorboard_dir: Path | None) -> BaseAlgorithm:
+    """The SB3 model of the config (policy network, hyper-parameters, HER, initial action)."""
+    p = config.policy
+    policy_kwargs: dict[str, Any] = {
+        "net_arch": list(p.net_arch),
+        "activation_fn": ACTIVATIONS[p.activation],
+    }
+    kwargs: dict[str, Any] = dict(vars(config.hyperparams))
+    if config.algo == "ppo":
+        kwargs["batch_size"] = min(kwargs["batch_size"], kwargs["n_steps"] * env.num_envs)
+        if p.log_std_init is not None:
+            policy_kwargs["log_std_init"] = p.log_std_init
+    if config.algo == "td3":
+        std = kwargs.pop("action_noise_std")
+        if std > 0:
+            kwargs["action_noise"] = NormalActionNoise(np.zeros(2), std * np.ones(2))
+    if config.her is not None:
+        kwargs["replay_buffer_class"] = HerReplayBuffer
+        kwargs["replay_buffer_kwargs"] = {
+            "n_sampled_goal": config.her.n_sampled_goal,
+            "goal_selection_strategy": config.her.goal_selection_strategy,
+        }
+    dict_obs = isinstance(env.observation_space, gym.spaces.Dict)
+    cls = ALGORITHM_CLASSES[config.algo]
+    model = cls(
+        "MultiInputPolicy" if dict_obs else "MlpPolicy",
+        env,
+        policy_kwargs=policy_kwargs,
+        seed=config.seed,
+        device="cpu",
+        verbose=0,
+        tensorboard_log=None if tensorboard_dir is None else str(tensorboard_dir),
+        **kwargs,
+    )
+    initialise_actor(model, config)
+    return model
+
+
+@torch.no_grad()
+def initialise_actor(model: BaseAlgorithm, config: TrainConfig) -> None:
+    """Zero the actor's output layer (``zero_init_action``) and set SAC's initial log-std."""
+    p = config.policy
+    policy: Any = model.policy
+    if config.algo == "ppo":
+        if p.zero_init_action:
+            policy.action_net.weight.zero_()
+            policy.action_net.bias.zero_()
+        if p.frozen_actions:
+            freeze_actions(policy, p.frozen_actions)
+        return
+    actor = policy.actor
+    if config.algo == "sac":
+        if p.zero_init_action:
+            actor.mu.weight.zero_()
+            actor.mu.bias.zero_()
+        if p.log_std_init is not None:  # SAC's log-std is a layer: a constant start
+            actor.log_std.weight.zero_()
+            actor.log_std.bias.fill_(p.log_std_init)
+        return
+    if p.zero_init_action:  # TD3: mu is Linear layers ending in Tanh
+        last = [m for m in actor.mu if isinstance(m, torch.nn.Linear)][-1]
+        last.weight.zero_()
+        last.bias.zero_()
+        policy.actor_target.load_state_dict(actor.state_dict())
+
+
+def freeze_actions(policy: Any, dims: Sequence[int]) -> None:
+    """Hold PPO's action components ``dims`` at exactly 0: zero output rows, no noise, no
+    gradient (the rows stay zero in the saved model, so the loaded policy acts the same)."""
+    mask = torch.ones(policy.action_net.bias.shape)
+    mask[list(dims)] = 0.0
+    with torch.no_grad():
+        policy.action_net.weight[list(dims)] = 0.0
+        policy.action_net.bias[list(dims)] = 0.0
+        policy.log_std[list(dims)] = FROZEN_LOG_STD
+    policy.action_net.weight.register_hook(lambda g: g * mask[:, None])
+    policy.action_net.bias.register_hook(lambda g: g * mask)
+    policy.log_std.register_hook(lambda g: g * mask)
+
+
+# -- callbacks ---------------------------------------------------------------------------------
+class ProgressBarCallback(BaseCallback):
+    """A tqdm bar over env steps (SB3's own bar needs ``rich``)."""
+
+    def __init__(self, total: int, enabled: bool = True) -> None:
+        super().__init__()
+        self.total = total
+        self.enabled = enabled
+        self.bar: Any = None
+
+    def _on_training_start(self) -> None:
+        interactive = sys.stderr.isatty()
+        self.bar = tqdm(
+            total=self.total,
+            unit="step",
+            unit_scale=True,
+            disable=not self.enabled,
+            mininterval=0.5 if interactive else 30.0,
+        )
+
+    def _on_step(self) -> bool:
+        self.bar.update(self.training_env.num_envs)
+        return True
+
+    def _on_training_end(self) -> None:
+        self.bar.close()
+
+
+class ValidationCallback(EvalCallback):
+    """SB3's ``EvalCallback`` on fixed validation scenes, also once before training.
+
+    Every evaluation re-seeds the eval env with ``scene_seed`` (scene i: ``scene_seed + i``),
+    so every checkpoint is scored on the same episodes; besides SB3's success rate it records
+    the collision rate and the mean episode time of the contract's metrics.
+    """
+
+    def __init__(self, eval_env: VecEnv, scene_seed: int, **kwargs: Any) -> None:
+        super().__init__(eval_env, **kwargs)
+        self.scene_seed = scene_seed
+        self.history: list[dict[str, Any]] = []
+        self._ended: list[dict[str, Any]] = []
+
+    def _due(self) -> bool:
+        return self.eval_freq > 0 and self.n_calls % self.eval_freq == 0
+
+    def _on_training_start(self) -> None:
+        calls, self.n_calls = self.n_calls, 0  # 0 % freq == 0: evaluate the initial policy
+        self._on_step()
+        self.n_calls = calls
+
+    def _log_success_callback(self, locals_: dict[str, Any], globals_: dict[str, Any]) -> None:
+        super()._log_success_callback(locals_, globals_)
+        if locals_["done"]:
+            info = locals_["info"]
+            self._ended.append(
+                {k: info.get(k) for k in ("success", "collision", "time", "max_curv_rate")}
+            )
+
+    def _on_step(self) -> bool:
+        if not self._due():
+            return True
+        self.eval_env.seed(self.scene_seed)
+        self._ended = []
+        keep_going = super()._on_step()
+        rewards = self.evaluations_results[-1] if self.evaluations_results else []
+        ended = self._ended
+        record = {
+            "timesteps": int(self.num_timesteps),
+            "mean_reward": float(np.mean(rewards)) if len(rewards) else None,
+            "episodes": len(ended),
+            "success_rate": _share(ended, "success"),
+            "collision_rate": _share(ended, "collision"),
+            "mean_time": _mean(ended, "time"),
+            "wall_time_s": None,
+        }
+        self.history.append(record)
+        self.logger.record("eval/collision_rate", record["collision_rate"])
+        return keep_going
+
+
+def _share(rows: list[dict[str, Any]], key: str) -> float | None:
+    values = [bool(r[key]) for r in rows if r.get(key) is not None]
+    return float(np.mean(values)) if values else None
+
+
+def _mean(rows: list[dict[str, Any]], key: str) -> float | None:
+    values = [float(r[key]) for r in rows if r.get(key) is not None]
+    return float(np.mean(values)) if values else None
+
+
+class WallClock(BaseCallback):
+    """Stamps each validation record with the wall time since the run started."""
+
+    def __init__(self, validation: ValidationCallback, start: float) -> None:
+        super().__init__()
+        self.validation = validation
+        self.start = start
+
+    def _stamp(self) -> None:
+        for record in self.validation.history:
+            if record["wall_time_s"] is None:
+                record["wall_time_s"] = round(time.monotonic() - self.start, 1)
+
+    def _on_training_start(self) -> None:
+        self._stamp()
+
+    def _on_step(self) -> bool:
+        self._stamp()
+        return True
+
+
+# -- the run record ----------------------------------------------------------------------------
+def git_sha() -> str | None:
+    """The repository's HEAD commit (``+dirty`` with uncommitted changes), if in a repo."""
+    here = Path(__file__).resolve().parent
+    try:
+        sha = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, check=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=here,
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    return sha + ("+dirty" if dirty else "")
+
+
+def versions() -> dict[str, str | None]:
+    out: dict[str, str | None] = {"python": platform.python_version()}
+    for name in VERSIONED_PACKAGES:
+        try:
+            out[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            out[name] = None
+    return out
+
+
+def resolved_env_config(config: TrainConfig) -> dict[str, Any]:
+    env = gym.make(config.env_id, config=dict(config.env_config))
+    try:
+        return dict(env.unwrapped.config.resolved().to_dict())  # type: ignore[attr-defined]
+    finally:
+        env.close()
+
+
+def sidecar(config: TrainConfig) -> dict[str, Any]:
+    """What the evaluation needs to rebuild the policy's env (``docs/evaluation.md``)."""
+    return {
+        "algo": config.algo,
+        "env_id": config.env_id,
+        "env_config": json.loads(json.dumps(dict(config.env_config))),
+    }
+
+
+# -- one run -----------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class TrainResult:
+    policy: Path  # the shipped model: best on validation, else final
+    sidecar: Path
+    record: Path
+    run_dir: Path
+    run: dict[str, Any]  # the run record's content
+
+
+def train(
+    config: TrainConfig,
+    out_dir: str | Path = DEFAULT_OUT,
+    command: Sequence[str] | None = None,
+    progress: bool = True,
+) -> TrainResult:
+    """Train one run of ``config`` and write its files (see the module docstring)."""
+    start = time.monotonic()
+    name = run_name(config)
+    out = Path(out_dir)
+    run_dir = out / name
+    run_dir.mkdir(parents=True, exist_ok=True)
+    torch.set_num_threads(config.torch_threads)
+    set_random_seed(config.seed)
+    if find_spec("tensorboard") is not None:
+        tensorboard_dir: Path | None = run_dir / "tensorboard"
+    else:
+        tensorboard_dir = None
+        print("tensorboard is not installed: no TensorBoard logs", file=sys.stderr)
+
+    train_base = scene_seed_base(config.seed)
+    env = make_env(config, config.n_envs, config.vectorised)
+    model = build_model(config, env, tensorboard_dir)
+    env.seed(train_base)  # the model's seeding reseeded the env with the bare run seed
+
+    bc_record = None
+    bc_time = 0.0
+    if config.bc is not None:
+        from agents.bc import warm_start
+
+        t0 = time.monotonic()
+        gamma = float(getattr(config.hyperparams, "gamma", 0.99))
+        bc_record = warm_start(
+            model,
+            config.bc,
+            config.env_id,
+            dict(config.env_config),
+            scene_seed_base(config.seed, BC_SEED_OFFSET),
+            gamma,
+            np.random.default_rng(config.seed),
+        )
+        bc_time = time.monotonic() - t0
+
+    callbacks: list[BaseCallback] = [ProgressBarCallback(config.total_timesteps, progress)]
+    validation = None
+    if config.eval_freq > 0:
+        eval_env = make_eval_env(config)
+        validation = ValidationCallback(
+            eval_env,
+            validation_seed(0),
+            n_eval_episodes=config.eval_episodes,
+            eval_freq=max(1, config.eval_freq // config.n_envs),
+            log_path=str(run_dir),
+            best_model_save_path=str(run_dir),
+            deterministic=True,
+            warn=False,
+        )
+        callbacks += [validation, WallClock(validation, start)]
+    t0 = time.monotonic()
+    model.learn(config.total_timesteps, callback=CallbackList(callbacks), tb_log_name=name)
+    rl_time = time.monotonic() - t0
+    model.save(run_dir / "final_model.zip")
+    env.close()
+
+    best = run_dir / "best_model.zip"
+    chosen = best if best.is_file() else run_dir / "final_model.zip"
+    policy = out / f"{name}.zip"
+    shutil.copyfile(chosen, policy)
+    sidecar_file = out / f"{name}.json"
+    sidecar_file.write_text(json.dumps(sidecar(config), indent=1) + "\n")
+    history = validation.history if validation is not None else []
+    best_eval = max(history, key=lambda r: r["mean_reward"]) if history else None
+    run = {
+        "name": name,
+        "config": config.to_dict(),
+        "command": list(command) if command is not None else list(sys.argv),
+        "git_sha": git_sha(),
+        "seed": config.seed,
+        "scene_seeds": {
+            "train": f"train_seed({config.seed} * {SEED_STRIDE} + i) = {train_base} + i",
+            "bc": (
+                f"{scene_seed_base(config.seed, BC_SEED_OFFSET)} + i"
+                if config.bc is not None
+                else None
+            ),
+            "validation": f"validation_seed(i) = {validation_seed(0)} + i",
+        },
+        "versions": versions(),
+        "resolved_env_config": resolved_env_config(config),
+        "torch_threads": config.torch_threads,
+        "env_steps": int(model.num_timesteps),
+        "bc": bc_record,
+        "evaluations": history,
+        "best_evaluation": best_eval,
+        "policy": policy.name,
+        "selected": "best" if chosen == best else "final",
+        "tensorboard": None if tensorboard_dir is None else str(tensorboard_dir),
+        "wall_time_s": {
+            "bc": round(bc_time, 1),
+            "rl": round(rl_time, 1),
+            "total": round(time.monotonic() - start, 1),
+        },
+    }
+    record = out / f"{name}.run.json"
+    record.write_text(json.dumps(run, indent=1) + "\n")
+    return TrainResult(policy, sidecar_file, record, run_dir, run)
+
+
+# -- the command -------------------------------------------------------------------------------
+def add_train_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``park-bench train`` (pair with :func:`run_train`)."""
+    parser.add_argument("--config", required=True, type=Path, help="YAML training config")
+    parser.add_argument("--seed", type=int, default=None, help="run seed (default: the config's)")
+    parser.add_argument(
+        "--total-steps",
+        type=int,
+        default=None,
+        metavar="N",
+        help="env steps of RL training (default: the config's total_timesteps)",
+    )
+    parser.add_argument(
+        "--out",
+        type=Path,
+        default=DEFAULT_OUT,
+        metavar="DIR",
+        help=f"output directory (default {DEFAULT_OUT})",
+    )
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a config entry, e.g. --set hyperparams.n_steps=64 (value read as YAML)",
+    )
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def config_from_args(args: argparse.Namespace) -> TrainConfig:
+    config = load_config(args.config, args.overrides)
+    changes: dict[str, Any] = {}
+    if args.seed is not None:
+        changes["seed"] = args.seed
+    if args.total_steps is not None:
+        changes["total_timesteps"] = args.total_steps
+    return replace(config, **changes) if changes else config
+
+
+def run_train(args: argparse.Namespace) -> int:
+    """Run ``park-bench train``; returns the exit code (0 ok, 1 output error, 2 bad input)."""
+    try:
+        config = config_from_args(args)
+        scene_seed_base(config.seed)  # checks the seed range before any work
+    except ValueError as e:
+        print(f"park-bench: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    try:
+        result = train(config, args.out, command=sys.argv, progress=not args.no_progress)
+    except OSError as e:
+        print(f"park-bench: error: cannot write output: {e}", file=sys.stderr)
+        return EXIT_OUTPUT_ERROR
+    best = result.run["best_evaluation"]
+    summary = f"wrote {result.policy}, {result.sidecar.name}, {result.record.name}"
+    if best is not None:
+        summary += (
+            f"; best validation at {best['timesteps']} steps: success "
+            f"{best['success_rate']}, collision {best['collision_rate']}"
+        )
+    print(summary, file=sys.stderr)
+    return EXIT_OK
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m agents.train``: the same options as ``park-bench train``."""
+    parser = argparse.ArgumentParser(prog="park-bench train", description=__doc__)
+    add_train_arguments(parser)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:
+        return e.code if isinstance(e.code, int) else EXIT_BAD_INPUT
+    return run_train(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,470 @@
+"""Typed training configurations, read from YAML (rl-baselines3-zoo style, one run per file).
+
+A config file holds one mapping::
+
+    name: residual_ppo                 # run name: files are <out>/<name>_seed<S>.*
+    algo: ppo                          # ppo, sac or td3
+    env_id: park_env/ParallelParkingResidual-v0
+    env_config: {suite: disturbed}     # EnvConfig overrides (validated by EnvConfig)
+    n_envs: 64
+    vectorised: batched                # batched (ParkingVecEnv), subproc or dummy
+    total_timesteps: 3000000
+    seed: 0
+    torch_threads: 1
+    policy: {net_arch: [64, 64], activation: tanh, log_std_init: -3.0, zero_init_action: true}
+    hyperparams: {learning_rate: 1.0e-4, n_steps: 128, ...}   # the algorithm's, see below
+    her: null                          # {n_sampled_goal, goal_selection_strategy} (SAC/TD3)
+    eval_freq: 200000                  # env steps between evaluations (0: none)
+    eval_episodes: 32
+    eval_envs: 16
+    bc: null                           # behaviour-cloning warm start, see BCConfig
+
+Every section is a frozen dataclass; :func:`load_config` reads a file with ``yaml.safe_load``
+and builds them. An unknown key, algorithm, env id or vectorisation, or a value of the wrong
+type raises ``ValueError`` naming it; nothing is coerced except an integer for a float field.
+(YAML 1.1 reads ``1e-4`` as a string: write ``1.0e-4``.)
+"""
+
+from __future__ import annotations
+
+import math
+import types
+import typing
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass, field, fields, replace
+from pathlib import Path
+from typing import Any, Literal, Union
+
+import yaml
+
+from agents.base import check_env_id
+from park_env.envs.config import EnvConfig
+
+ALGORITHMS = ("ppo", "sac", "td3")
+ACTION_SIZE = 2  # every park_env env: (speed, steering rate)
+VECTORISATIONS = ("batched", "subproc", "dummy")
+GOAL_ENV_IDS = ("park_env/ParallelParkingGoal-v0", "park_env/ParallelParkingTrackGoal-v0")
+BATCHED_ENV_IDS = (
+    "park_env/ParallelParking-v0",
+    "park_env/ParallelParkingTrack-v0",
+    "park_env/ParallelParkingResidual-v0",
+)
+
+
+# -- field checking ------------------------------------------------------------------------------
+def _check_value(where: str, value: Any, hint: Any) -> Any:
+    """``value`` checked against the type ``hint``; ``ValueError`` naming ``where`` if wrong."""
+    origin = typing.get_origin(hint)
+    if origin in (Union, types.UnionType):
+        args = typing.get_args(hint)
+        if value is None and type(None) in args:
+            return None
+        errors = []
+        for arg in (a for a in args if a is not type(None)):
+            try:
+                return _check_value(where, value, arg)
+            except ValueError as e:
+                errors.append(str(e))
+        raise ValueError(" or ".join(errors))
+    if origin is Literal:
+        choices = typing.get_args(hint)
+        if value not in choices:
+            raise ValueError(f"{where} must be one of {list(choices)}, got {value!r}")
+        return value
+    if origin is tuple:
+        (inner, _) = typing.get_args(hint)
+        if not isinstance(value, (list, tuple)):
+            raise ValueError(f"{where} must be a list, got {value!r}")
+        return tuple(_check_value(f"{where}[{i}]", v, inner) for i, v in enumerate(value))
+    if hint is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            hint_text = " (YAML reads 1e-4 as text: write 1.0e-4)" if isinstance(value, str) else ""
+            raise ValueError(f"{where} must be a number, got {value!r}{hint_text}")
+        if not math.isfinite(value):
+            raise ValueError(f"{where} must be finite, got {value!r}")
+        return float(value)
+    if hint is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ValueError(f"{where} must be an integer, got {value!r}")
+        return value
+    if hint is bool:
+        if not isinstance(value, bool):
+            raise ValueError(f"{where} must be true or false, got {value!r}")
+        return value
+    if hint is str:
+        if not isinstance(value, str):
+            raise ValueError(f"{where} must be a string, got {value!r}")
+        return value
+    raise TypeError(f"unsupported field type {hint!r} for {where}")  # a bug here, not input
+
+
+def _check_fields(obj: Any, section: str) -> None:
+    hints = typing.get_type_hints(type(obj))
+    for f in fields(obj):
+        if f.name in ("env_config",):
+            continue
+        value = getattr(obj, f.name)
+        if hasattr(type(value), "__dataclass_fields__"):
+            continue  # nested sections check themselves
+        object.__setattr__(obj, f.name, _check_value(f"{section}.{f.name}", value, hints[f.name]))
+
+
+def _positive(obj: Any, section: str, names: Sequence[str], strict: bool = True) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        if value is None:
+            continue
+        if (value <= 0) if strict else (value < 0):
+            raise ValueError(f"{section}.{name} must be {'>' if strict else '>='} 0, got {value!r}")
+
+
+def _build(cls: type, values: Any, section: str) -> Any:
+    """An instance of the dataclass ``cls`` from a mapping, rejecting unknown keys."""
+    if values is None:
+        values = {}
+    if not isinstance(values, Mapping):
+        raise ValueError(f"{section} must be a mapping, got {values!r}")
+    known = [f.name for f in fields(cls)]
+    unknown = sorted(set(values) - set(known))
+    if unknown:
+        raise ValueError(f"unknown key(s) {unknown} in {section}; known: {known}")
+    return cls(**dict(values))
+
+
+# -- sections ------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class PolicyConfig:
+    """The policy network.
+
+    * ``net_arch``: hidden layer sizes, the same for the actor and the critic(s).
+    * ``activation``: ``tanh`` or ``relu``.
+    * ``log_std_init``: PPO: initial log standard deviation of the Gaussian; SAC: initial
+      bias of the actor's log-std layer (weights zeroed); ``None``: the algorithm's default.
+    * ``zero_init_action``: zero the actor's last layer so the initial deterministic action is
+      0 (for the residual env: the initial policy is the expert).
+    * ``frozen_actions``: PPO: action components held at exactly 0 for good (their output row
+      zeroed and frozen, their exploration noise off). In the residual env ``[0]`` leaves the
+      speed to the expert: its tracker waits at a stop until |v| < 1 mm/s, so any deterministic
+      speed residual above about 1 % of the residual range stalls it there.
+    """
+
+    net_arch: tuple[int, ...] = (64, 64)
+    activation: Literal["tanh", "relu"] = "tanh"
+    log_std_init: float | None = None
+    zero_init_action: bool = False
+    frozen_actions: tuple[int, ...] = ()
+
+    def __post_init__(self) -> None:
+        _check_fields(self, "policy")
+        if not self.net_arch or any(n < 1 for n in self.net_arch):
+            raise ValueError(f"policy.net_arch must be layer sizes >= 1, got {self.net_arch!r}")
+        bad = [d for d in self.frozen_actions if not 0 <= d < ACTION_SIZE]
+        if bad or len(set(self.frozen_actions)) != len(self.frozen_actions):
+            raise ValueError(
+                f"policy.frozen_actions must be distinct action indices in [0, {ACTION_SIZE}), "
+                f"got {list(self.frozen_actions)}"
+            )
+        if len(self.frozen_actions) == ACTION_SIZE:
+            raise ValueError("policy.frozen_actions must leave at least one action free")
+
+
+@dataclass(frozen=True)
+class PPOParams:
+    """PPO's hyper-parameters (SB3 names and meanings)."""
+
+    learning_rate: float = 3e-4
+    n_steps: int = 128
+    batch_size: int = 1024
+    n_epochs: int = 10
+    gamma: float = 0.99
+    gae_lambda: float = 0.95
+    clip_range: float = 0.2
+    ent_coef: float = 0.0
+    vf_coef: float = 0.5
+    max_grad_norm: float = 0.5
+    target_kl: float | None = None
+
+    def __post_init__(self) -> None:
+        _check_fields(self, "hyperparams")
+        _positive(self, "hyperparams", ("learning_rate", "n_steps", "batch_size", "n_epochs"))
+        _positive(self, "hyperparams", ("clip_range", "max_grad_norm", "target_kl"))
+        _positive(self, "hyperparams", ("ent_coef", "vf_coef"), strict=False)
+        _unit_interval(self, ("gamma", "gae_lambda"))
+
+
+@dataclass(frozen=True)
+class SACParams:
+    """SAC's hyper-parameters; ``ent_coef`` is a number or ``auto`` / ``auto_<init>``."""
+
+    learning_rate: float = 3e-4
+    buffer_size: int = 300_000
+    learning_starts: int = 5_000
+    batch_size: int = 256
+    tau: float = 0.005
+    gamma: float = 0.99
+    train_freq: int = 1
+    gradient_steps: int = 1
+    ent_coef: float | str = "auto"
+
+    def __post_init__(self) -> None:
+        _check_fields(self, "hyperparams")
+        _positive(self, "hyperparams", ("learning_rate", "buffer_size", "batch_size"))
+        _positive(self, "hyperparams", ("train_freq", "gradient_steps", "tau"))
+        _positive(self, "hyperparams", ("learning_starts",), strict=False)
+        _unit_interval(self, ("gamma", "tau"))
+        e = self.ent_coef
+        if isinstance(e, str) and not (e == "auto" or e.startswith("auto_")):
+            raise ValueError(
+                f"hyperparams.ent_coef must be a number, 'auto' or 'auto_<x>', got {e!r}"
+            )
+
+
+@dataclass(frozen=True)
+class TD3Params:
+    """TD3's hyper-parameters; ``action_noise_std`` is Gaussian exploration noise (× range)."""
+
+    learning_rate: float = 1e-3
+    buffer_size: int = 300_000
+    learning_starts: int = 5_000
+    batch_size: int = 256
+    tau: float = 0.005
+    gamma: float = 0.99
+    train_freq: int = 1
+    gradient_steps: int = 1
+    policy_delay: int = 2
+    target_policy_noise: float = 0.2
+    target_noise_clip: float = 0.5
+    action_noise_std: float = 0.1
+
+    def __post_init__(self) -> None:
+        _check_fields(self, "hyperparams")
+        _positive(self, "hyperparams", ("learning_rate", "buffer_size", "batch_size"))
+        _positive(self, "hyperparams", ("train_freq", "gradient_steps", "tau", "policy_delay"))
+        _positive(self, "hyperparams", ("learning_starts", "action_noise_std"), strict=False)
+        _positive(self, "hyperparams", ("target_policy_noise", "target_noise_clip"), strict=False)
+        _unit_interval(self, ("gamma", "tau"))
+
+
+def _unit_interval(obj: Any, names: Sequence[str]) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        if not 0 < value <= 1:
+            raise ValueError(f"hyperparams.{name} must be in (0, 1], got {value!r}")
+
+
+HYPERPARAMS: dict[str, type] = {"ppo": PPOParams, "sac": SACParams, "td3": TD3Params}
+Hyperparams = PPOParams | SACParams | TD3Params
+
+
+@dataclass(frozen=True)
+class HERConfig:
+    """Hindsight experience replay (SAC/TD3 on a goal-conditioned env)."""
+
+    n_sampled_goal: int = 4
+    goal_selection_strategy: Literal["future", "final", "episode"] = "future"
+
+    def __post_init__(self) -> None:
+        _check_fields(self, "her")
+        _positive(self, "her", ("n_sampled_goal",))
+
+
+@dataclass(frozen=True)
+class BCConfig:
+    """Behaviour-cloning warm start from the expert tracker (:mod:`agents.bc`).
+
+    * ``n_envs``: scenes collected in parallel (a batched env of the training env's task).
+    * ``episodes``: episodes collected per round, at least.
+    * ``dagger_rounds``: further rounds in which the cloned policy drives and the expert labels
+      the states it visits (DAgger); 0: expert rollouts only.
+    * ``expert_share_decay``: β; in DAgger round k each step applies the expert's action with
+      probability β^k and the cloned policy's otherwise (β = 0: the policy alone).
+    * ``epochs``, ``batch_size``, ``learning_rate``: the supervised fit after each round (MSE
+      between the policy's deterministic action and the expert's).
+    * ``value_epochs``: PPO: epochs fitting the value net to the collected discounted returns
+      (so that fine-tuning does not start from an untrained critic); 0: none.
+    """
+
+    n_envs: int = 64
+    episodes: int = 128
+    dagger_rounds: int = 2
+    expert_share_decay: float = 0.5
+    epochs: int = 10
+    batch_size: int = 256
+    learning_rate: float = 1e-3
+    value_epochs: int = 5
+
+    def __post_init__(self) -> None:
+        _check_fields(self, "bc")
+        _positive(self, "bc", ("n_envs", "episodes", "epochs", "batch_size", "learning_rate"))
+        _positive(self, "bc", ("dagger_rounds", "value_epochs"), strict=False)
+        if not 0 <= self.expert_share_decay <= 1:
+            raise ValueError(
+                f"bc.expert_share_decay must be in [0, 1], got {self.expert_share_decay!r}"
+            )
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """One training run (see the module docstring)."""
+
+    name: str
+    algo: Literal["ppo", "sac", "td3"]
+    env_id: str
+    env_config: Mapping[str, Any] = field(default_factory=dict)
+    n_envs: int = 64
+    vectorised: Literal["batched", "subproc", "dummy"] = "batched"
+    total_timesteps: int = 1_000_000
+    seed: int = 0
+    torch_threads: int = 1
+    policy: PolicyConfig = field(default_factory=PolicyConfig)
+    hyperparams: Hyperparams = field(default_factory=PPOParams)
+    her: HERConfig | None = None
+    eval_freq: int = 100_000
+    eval_episodes: int = 32
+    eval_envs: int = 16
+    bc: BCConfig | None = None
+
+    def __post_init__(self) -> None:
+        if self.algo not in ALGORITHMS:
+            raise ValueError(f"unknown algorithm {self.algo!r}; choose one of {list(ALGORITHMS)}")
+        if self.vectorised not in VECTORISATIONS:
+            raise ValueError(
+                f"unknown vectorisation {self.vectorised!r}; choose one of {list(VECTORISATIONS)}"
+            )
+        _check_fields(self, "config")
+        if not self.name or "/" in self.name or self.name.startswith("."):
+            raise ValueError(f"config.name must be a plain file name, got {self.name!r}")
+        check_env_id(self.env_id)
+        if not isinstance(self.env_config, Mapping):
+            raise ValueError(f"config.env_config must be a mapping, got {self.env_config!r}")
+        EnvConfig.from_overrides(None, dict(self.env_config))  # names an unknown key or value
+        object.__setattr__(self, "env_config", types.MappingProxyType(dict(self.env_config)))
+        _positive(self, "config", ("n_envs", "total_timesteps", "torch_threads"))
+        _positive(self, "config", ("eval_episodes", "eval_envs"))
+        _positive(self, "config", ("seed", "eval_freq"), strict=False)
+        expected = HYPERPARAMS[self.algo]
+        if not isinstance(self.hyperparams, expected):
+            raise ValueError(
+                f"hyperparams must be {expected.__name__} for {self.algo}, "
+                f"got {type(self.hyperparams).__name__}"
+            )
+        if self.vectorised == "batched" and self.env_id not in BATCHED_ENV_IDS:
+            raise ValueError(
+                f"vectorised: batched needs one of {list(BATCHED_ENV_IDS)}, got {self.env_id!r}; "
+                "use subproc or dummy"
+            )
+        if self.her is not None:
+            if self.algo == "ppo":
+                raise ValueError("her needs an off-policy algorithm (sac or td3), got ppo")
+            if self.env_id not in GOAL_ENV_IDS:
+                raise ValueError(
+                    f"her needs a goal-conditioned env ({list(GOAL_ENV_IDS)}), got {self.env_id!r}"
+                )
+        elif self.env_id in GOAL_ENV_IDS and self.algo == "ppo":
+            pass  # PPO on a Dict observation: MultiInputPolicy, fine
+        if self.bc is not None and self.env_id not in BATCHED_ENV_IDS[:2]:
+            raise ValueError(
+                f"bc warm start needs the free or the tracking env, got {self.env_id!r} "
+                "(the residual env starts from the expert already)"
+            )
+        if self.algo == "td3" and self.policy.log_std_init is not None:
+            raise ValueError("policy.log_std_init does not apply to td3 (a deterministic actor)")
+        if self.policy.frozen_actions and self.algo != "ppo":
+            raise ValueError(f"policy.frozen_actions is implemented for ppo only, not {self.algo}")
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain-dict form, the same keys as the YAML file (for run records)."""
+        out: dict[str, Any] = {}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            out[f.name] = asdict(value) if hasattr(value, "__dataclass_fields__") else value
+        out["env_config"] = _plain(self.env_config)
+        out["policy"]["net_arch"] = list(self.policy.net_arch)
+        return out
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
+
+
+TOP_LEVEL_KEYS = tuple(f.name for f in fields(TrainConfig))
+
+
+def config_from_dict(values: Any, where: str = "config") -> TrainConfig:
+    """A :class:`TrainConfig` from the mapping of a YAML file."""
+    if not isinstance(values, Mapping):
+        raise ValueError(f"{where} must hold a mapping, got {values!r}")
+    unknown = sorted(set(values) - set(TOP_LEVEL_KEYS))
+    if unknown:
+        raise ValueError(f"unknown key(s) {unknown} in {where}; known: {list(TOP_LEVEL_KEYS)}")
+    for required in ("name", "algo", "env_id"):
+        if required not in values:
+            raise ValueError(f"{where} needs the key {required!r}")
+    algo = values["algo"]
+    if not isinstance(algo, str) or algo.lower() not in ALGORITHMS:
+        raise ValueError(f"unknown algorithm {algo!r} in {where}; choose one of {list(ALGORITHMS)}")
+    algo = algo.lower()
+    kwargs = dict(values)
+    kwargs["algo"] = algo
+    kwargs["policy"] = _build(PolicyConfig, values.get("policy"), "policy")
+    kwargs["hyperparams"] = _build(HYPERPARAMS[algo], values.get("hyperparams"), "hyperparams")
+    for key, cls in (("her", HERConfig), ("bc", BCConfig)):
+        if values.get(key) is not None:
+            kwargs[key] = _build(cls, values[key], key)
+    if kwargs.get("env_config") is None:
+        kwargs["env_config"] = {}
+    return TrainConfig(**kwargs)
+
+
+def parse_override(text: str) -> tuple[list[str], Any]:
+    """``section.key=value`` (value read as YAML) as a key path and a value."""
+    key, sep, raw = text.partition("=")
+    if not sep or not key.strip():
+        raise ValueError(f"an override must look like key=value or section.key=value, got {text!r}")
+    return key.strip().split("."), yaml.safe_load(raw)
+
+
+def apply_overrides(values: Mapping[str, Any], overrides: Sequence[str]) -> dict[str, Any]:
+    """The YAML mapping with ``section.key=value`` overrides applied (keys checked later)."""
+    out = _plain(values)
+    for text in overrides:
+        path, value = parse_override(text)
+        target = out
+        for part in path[:-1]:
+            if target.get(part) is None:
+                target[part] = {}
+            if not isinstance(target[part], dict):
+                raise ValueError(f"override {text!r}: {part!r} is not a section")
+            target = target[part]
+        target[path[-1]] = value
+    return dict(out)
+
+
+def read_yaml(path: str | Path) -> dict[str, Any]:
+    """The mapping in a YAML config file (``yaml.safe_load``: plain data only)."""
+    try:
+        text = Path(path).read_text()
+    except OSError as e:
+        raise ValueError(f"cannot read the config {str(path)!r}: {e}") from None
+    try:
+        values = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        raise ValueError(f"config {str(path)!r} is not valid YAML: {e}") from None
+    if not isinstance(values, dict):
+        raise ValueError(f"config {str(path)!r} must hold a mapping, got {values!r}")
+    return values
+
+
+def load_config(path: str | Path, overrides: Sequence[str] = ()) -> TrainConfig:
+    """The :class:`TrainConfig` of a YAML file, with ``section.key=value`` overrides."""
+    values = apply_overrides(read_yaml(path), overrides)
+    return config_from_dict(values, f"config {str(path)!r}")
+
+
+def with_changes(config: TrainConfig, **changes: Any) -> TrainConfig:
+    """A copy with top-level fields replaced (re-validated)."""
+    return replace(config, **changes)

@@ -1,0 +1,127 @@
+"""Learning curves of free parking with and without expert reference shaping.
+
+Reads the run records ``<run>.run.json`` that ``park-bench train`` wrote for the configs
+``shaping_on_ppo`` (``reward.reference_shaping`` = 1) and ``shaping_off_ppo`` (= 0, the free
+env's default), one per seed, and draws the validation success rate and mean return against
+env steps: the mean over seeds with the range (min–max) shaded. Writes the figure and a CSV of
+every evaluation.
+
+    python scripts/learning_curves.py [--runs results/learned/shaping]
+                                      [--out results/learned/shaping_curves]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+from collections import defaultdict
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+SETTINGS = {
+    "shaping_on_ppo": ("reference shaping 1.0", "#d62728"),
+    "shaping_off_ppo": ("no shaping (default)", "#1f77b4"),
+}
+CSV_COLUMNS = (
+    "setting",
+    "seed",
+    "timesteps",
+    "success_rate",
+    "collision_rate",
+    "mean_reward",
+    "mean_time",
+    "wall_time_s",
+)
+
+
+def read_runs(runs: Path) -> dict[str, dict[int, list[dict[str, Any]]]]:
+    """``{config name: {seed: evaluations}}`` of the shaping runs under ``runs``."""
+    out: dict[str, dict[int, list[dict[str, Any]]]] = defaultdict(dict)
+    for path in sorted(runs.glob("*.run.json")):
+        record = json.loads(path.read_text())
+        name = record["config"]["name"]
+        if name in SETTINGS:
+            out[name][int(record["seed"])] = record["evaluations"]
+    if not out:
+        raise ValueError(f"no run records of {sorted(SETTINGS)} under {str(runs)!r}")
+    return dict(out)
+
+
+def curve(evaluations: dict[int, list[dict[str, Any]]], key: str) -> tuple[np.ndarray, ...]:
+    """Steps and the mean, min and max over seeds of ``key`` at the evaluations all share."""
+    steps = sorted(set.intersection(*({e["timesteps"] for e in ev} for ev in evaluations.values())))
+    table = np.array(
+        [
+            [next(e[key] for e in ev if e["timesteps"] == t) for t in steps]
+            for ev in evaluations.values()
+        ],
+        dtype=float,
+    )
+    return np.array(steps), table.mean(axis=0), table.min(axis=0), table.max(axis=0)
+
+
+def save_figure(runs: dict[str, dict[int, list[dict[str, Any]]]], path: Path) -> None:
+    fig = Figure(figsize=(10, 3.8), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(1, 2)
+    for name, (label, colour) in SETTINGS.items():
+        if name not in runs:
+            continue
+        seeds = len(runs[name])
+        for ax, key in zip(axes, ("success_rate", "mean_reward"), strict=True):
+            steps, mean, low, high = curve(runs[name], key)
+            ax.plot(steps, mean, color=colour, label=f"{label} ({seeds} seeds)")
+            ax.fill_between(steps, low, high, color=colour, alpha=0.2, linewidth=0)
+    axes[0].set_ylabel("validation success rate")
+    axes[0].set_ylim(-0.02, 1.02)
+    axes[1].set_ylabel("validation mean return")
+    for ax in axes:
+        ax.set_xlabel("env steps")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8, loc="upper left")
+    fig.suptitle(
+        "Free parking (ParallelParking-v0, PPO): mean over seeds, min–max shaded; "
+        "deterministic policy on the validation scenes",
+        fontsize=9,
+    )
+    fig.savefig(path, dpi=110)
+
+
+def write_csv(runs: dict[str, dict[int, list[dict[str, Any]]]], path: Path) -> None:
+    with path.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(CSV_COLUMNS), lineterminator="\n")
+        writer.writeheader()
+        for name, by_seed in runs.items():
+            for seed, evaluations in sorted(by_seed.items()):
+                for e in evaluations:
+                    writer.writerow(
+                        {"setting": name, "seed": seed, **{k: e[k] for k in CSV_COLUMNS[2:]}}
+                    )
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--runs", type=Path, default=Path("results/learned/shaping"))
+    parser.add_argument("--out", type=Path, default=Path("results/learned/shaping_curves"))
+    args = parser.parse_args(argv)
+    try:
+        runs = read_runs(args.runs)
+    except ValueError as e:
+        print(f"learning_curves: error: {e}", file=sys.stderr)
+        return 2
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    save_figure(runs, args.out.with_suffix(".png"))
+    write_csv(runs, args.out.with_suffix(".csv"))
+    print(f"wrote {args.out.with_suffix('.png')} and {args.out.with_suffix('.csv')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

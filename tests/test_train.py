@@ -1,0 +1,248 @@
+"""Training: typed configs and their errors, the residual's zero start, seeded determinism, a
+smoke run of every config (slow) that trains, saves, reloads and evaluates."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from stable_baselines3 import PPO, SAC
+
+from agents.evaluate import evaluate
+from agents.learned import LearnedAgent
+from agents.train import (
+    add_train_arguments,
+    build_model,
+    make_env,
+    run_train,
+    scene_seed_base,
+    train,
+)
+from agents.train_config import (
+    TrainConfig,
+    apply_overrides,
+    config_from_dict,
+    load_config,
+    read_yaml,
+    with_changes,
+)
+from park_env.envs.vector import ParkingVecEnv
+from park_env.suites import validation_seed
+
+CONFIG_DIR = Path(__file__).resolve().parents[1] / "configs"
+CONFIGS = sorted(CONFIG_DIR.glob("*.yaml"))
+RESIDUAL = CONFIG_DIR / "residual_ppo.yaml"
+TRACKING = CONFIG_DIR / "tracking_ppo_bc.yaml"
+
+# A few hundred steps on the shortest vehicle: enough to run every part of a run.
+TINY = (
+    "env_config.vehicle=car",
+    "n_envs=4",
+    "eval_freq=128",
+    "eval_episodes=2",
+    "eval_envs=2",
+)
+TINY_BY_ALGO = {
+    "ppo": ("hyperparams.n_steps=64", "hyperparams.batch_size=64", "hyperparams.n_epochs=1"),
+    "sac": ("hyperparams.learning_starts=64", "hyperparams.gradient_steps=1"),
+    "td3": ("hyperparams.learning_starts=64", "hyperparams.gradient_steps=1"),
+}
+TINY_BC = ("bc.n_envs=4", "bc.episodes=2", "bc.dagger_rounds=1", "bc.epochs=1", "bc.value_epochs=1")
+
+
+def tiny_config(path: Path, *extra: str, steps: int = 256) -> TrainConfig:
+    algo = read_yaml(path)["algo"]
+    overrides = [*TINY, *TINY_BY_ALGO[algo], *extra, f"total_timesteps={steps}"]
+    if read_yaml(path).get("bc") is not None:
+        overrides += TINY_BC
+    return load_config(path, overrides)
+
+
+def write_yaml(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "config.yaml"
+    path.write_text(text)
+    return path
+
+
+MINIMAL = "name: t\nalgo: ppo\nenv_id: park_env/ParallelParkingTrack-v0\n"
+
+
+# -- configs -------------------------------------------------------------------------------------
+@pytest.mark.parametrize("path", CONFIGS, ids=lambda p: p.stem)
+def test_every_shipped_config_loads(path):
+    config = load_config(path)
+    assert config.name == path.stem
+    assert config.to_dict()["algo"] == config.algo
+    assert config_from_dict(config.to_dict()) == config  # the record's form rebuilds the config
+
+
+def test_minimal_config_takes_the_defaults(tmp_path):
+    config = load_config(write_yaml(tmp_path, MINIMAL))
+    assert config.algo == "ppo" and config.vectorised == "batched"
+    assert config.policy.net_arch == (64, 64)
+
+
+@pytest.mark.parametrize(
+    "text, named",
+    [
+        (MINIMAL + "n_env: 8\n", "n_env"),
+        (MINIMAL + "hyperparams: {learning_rat: 0.001}\n", "learning_rat"),
+        (MINIMAL + "policy: {net: [64]}\n", "net"),
+        (MINIMAL + "bc: {epoch: 3}\n", "epoch"),
+        (MINIMAL + "env_config: {suit: standard}\n", "suit"),
+        (MINIMAL.replace("ppo", "a2c"), "a2c"),
+        (MINIMAL.replace("ParallelParkingTrack", "Parking"), "park_env/Parking-v0"),
+        (MINIMAL + "vectorised: threads\n", "threads"),
+        (MINIMAL + "hyperparams: {learning_rate: 1e-4}\n", "1e-4"),
+        (MINIMAL + "n_envs: 0\n", "n_envs"),
+        (MINIMAL + "n_envs: true\n", "n_envs"),
+        (MINIMAL + "policy: {frozen_actions: [2]}\n", "frozen_actions"),
+        (MINIMAL + "her: {n_sampled_goal: 4}\n", "her"),
+        (MINIMAL + "env_config: {suite: rainy}\n", "rainy"),
+        ("name: t\nalgo: sac\nenv_id: park_env/ParallelParkingGoal-v0\n", "batched"),
+        (
+            "name: t\nalgo: sac\nenv_id: park_env/ParallelParkingTrack-v0\npolicy: "
+            "{frozen_actions: [0]}\n",
+            "frozen_actions",
+        ),
+    ],
+)
+def test_bad_config_raises_naming_the_culprit(tmp_path, text, named):
+    with pytest.raises(ValueError, match=named.replace(".", r"\.").replace("[", r"\[")):
+        load_config(write_yaml(tmp_path, text))
+
+
+def test_config_must_be_plain_yaml_data(tmp_path):
+    # safe_load refuses Python objects: the text is never executed.
+    path = write_yaml(tmp_path, MINIMAL + "seed: !!python/object/apply:os.getpid []\n")
+    with pytest.raises(ValueError, match="not valid YAML"):
+        load_config(path)
+
+
+def test_overrides_reach_nested_sections(tmp_path):
+    values = apply_overrides(read_yaml(RESIDUAL), ["hyperparams.n_steps=32", "seed=3"])
+    assert values["hyperparams"]["n_steps"] == 32 and values["seed"] == 3
+    with pytest.raises(ValueError, match="key=value"):
+        apply_overrides({}, ["n_steps"])
+
+
+def test_seed_ranges_of_runs_are_disjoint():
+    assert scene_seed_base(1) - scene_seed_base(0) >= 1_000_000
+    with pytest.raises(ValueError, match="seed"):
+        scene_seed_base(1000)
+
+
+def test_cli_reports_bad_config_with_exit_code_2(tmp_path, capsys):
+    parser = argparse.ArgumentParser()
+    add_train_arguments(parser)
+    args = parser.parse_args(["--config", str(write_yaml(tmp_path, MINIMAL + "n_env: 8\n"))])
+    assert run_train(args) == 2
+    assert "n_env" in capsys.readouterr().err
+
+
+# -- the residual starts at the expert ---------------------------------------------------------
+def test_untrained_residual_policy_is_the_expert():
+    config = load_config(RESIDUAL, ["n_envs=4"])
+    env = make_env(config, 4, "batched")
+    model = build_model(config, env, None)
+    probe = ParkingVecEnv(config.env_id, 8, dict(config.env_config))
+    probe.seed(validation_seed(0))
+    obs = probe.reset()
+    for _ in range(20):  # states along the expert's episodes, not only the first
+        action, _ = model.predict(obs, deterministic=True)
+        assert np.array_equal(action, np.zeros_like(action))
+        obs, *_ = probe.step(action)
+    std = model.policy.log_std.exp().detach().numpy()
+    assert std[1] == pytest.approx(np.exp(config.policy.log_std_init))
+    assert std[0] < 1e-8  # the frozen speed residual has no noise either
+
+
+def test_frozen_speed_residual_stays_zero_through_training(tmp_path):
+    config = tiny_config(RESIDUAL, "eval_freq=0")
+    result = train(config, tmp_path, command=["test"], progress=False)
+    model = PPO.load(result.policy, device="cpu")
+    weight = model.policy.action_net.weight.detach().numpy()
+    bias = model.policy.action_net.bias.detach().numpy()
+    assert np.all(weight[0] == 0) and bias[0] == 0
+    assert np.any(weight[1] != 0)  # the steering row did learn
+
+
+# -- determinism -------------------------------------------------------------------------------
+def test_same_seed_same_policy(tmp_path):
+    config = load_config(
+        TRACKING,
+        [
+            "env_config.vehicle=car",
+            "n_envs=4",
+            "hyperparams.n_steps=32",
+            "hyperparams.batch_size=64",
+            "hyperparams.n_epochs=2",
+            "total_timesteps=256",
+            "eval_freq=0",
+            "bc=null",
+            "policy.log_std_init=-0.5",
+        ],
+    )
+    probe = ParkingVecEnv(config.env_id, 8, dict(config.env_config))
+    probe.seed(validation_seed(0))
+    obs = probe.reset()
+    actions = []
+    for run in ("a", "b"):
+        result = train(config, tmp_path / run, command=["test"], progress=False)
+        model = PPO.load(result.policy, device="cpu")
+        actions.append(model.predict(obs, deterministic=True)[0])
+    assert torch.get_num_threads() == 1
+    assert np.array_equal(actions[0], actions[1])
+    # A different seed trains a different policy (the comparison above can fail).
+    other = train(with_changes(config, seed=1), tmp_path / "c", progress=False)
+    different = PPO.load(other.policy, device="cpu").predict(obs, deterministic=True)[0]
+    assert not np.array_equal(actions[0], different)
+
+
+# -- policies and their envs -------------------------------------------------------------------
+def test_policy_for_another_envs_spaces_is_refused_naming_it(tmp_path):
+    config = load_config(TRACKING, ["env_config.vehicle=car", "n_envs=2", "bc=null"])
+    model = build_model(config, make_env(config, 2, "batched"), None)
+    policy = tmp_path / "tracking.zip"
+    model.save(policy)
+    sidecar = {"algo": "ppo", "env_id": "park_env/ParallelParkingResidual-v0", "env_config": {}}
+    policy.with_suffix(".json").write_text(json.dumps(sidecar))
+    agent = LearnedAgent(policy, "car")
+    with pytest.raises(ValueError, match=r"ParallelParkingResidual-v0.*observation space"):
+        agent.check()
+
+
+# -- smoke runs of every config ----------------------------------------------------------------
+@pytest.mark.slow
+@pytest.mark.parametrize("path", CONFIGS, ids=lambda p: p.stem)
+def test_config_trains_saves_reloads_and_evaluates(tmp_path, path):
+    config = tiny_config(path)
+    result = train(config, tmp_path, command=["test"], progress=False)
+    record = json.loads(result.record.read_text())
+    assert record["env_steps"] >= config.total_timesteps
+    assert record["evaluations"] and record["evaluations"][0]["timesteps"] == 0
+    assert record["versions"]["stable_baselines3"]
+    assert json.loads(result.sidecar.read_text())["env_id"] == config.env_id
+    if config.bc is not None:
+        assert record["bc"]["rounds"][0]["driver_success_rate"] == 1.0  # the expert parks
+    if config.her is not None:
+        # SB3 needs an env to load a HER model (agents/learned.py loads without one).
+        model = SAC.load(result.policy, env=make_env(config, 1, "dummy"), device="cpu")
+        assert model.policy is not None
+        return
+    summary = evaluate(
+        ["expert", str(result.policy)], "standard", 1, 0, tmp_path / "eval", "car", 1, False
+    )
+    assert {r["agent"] for r in summary.rows} == {"expert", result.policy.stem}
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="agents/learned.py loads SB3 models without an env")
+def test_her_policy_loads_for_the_evaluation(tmp_path):
+    config = tiny_config(CONFIG_DIR / "goal_her_sac.yaml", "eval_freq=0")
+    result = train(config, tmp_path, command=["test"], progress=False)
+    LearnedAgent(result.policy, "car").check()
