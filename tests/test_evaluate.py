@@ -6,6 +6,7 @@ import argparse
 import json
 import math
 
+import gymnasium as gym
 import numpy as np
 import pytest
 from scipy import stats
@@ -206,3 +207,37 @@ def test_wilson_interval_by_hand():
     assert math.isclose(half.high, 0.7634, abs_tol=1e-4)
     with pytest.raises(ValueError, match="successes"):
         wilson_interval(11, 10)
+
+
+# -- learned policies through the command ---------------------------------------------------------
+@pytest.fixture(scope="module")
+def policy_file(tmp_path_factory):
+    from stable_baselines3 import PPO
+
+    env = gym.make("park_env/ParallelParking-v0", config={"vehicle": VEHICLE})
+    model = PPO("MlpPolicy", env, n_steps=16, batch_size=16, n_epochs=1, seed=0, device="cpu")
+    model.learn(16)
+    path = tmp_path_factory.mktemp("policies") / "tiny_ppo.zip"
+    model.save(path)
+    return path
+
+
+def test_a_policy_file_is_an_agent(policy_file, tmp_path):
+    out = tmp_path / "out"
+    argv = ["--agents", f"expert,{policy_file}", "--episodes", "1", "--vehicle", VEHICLE]
+    assert _run([*argv, "--workers", "1", "--out", str(out)]) == 0
+    rows = read_csv(out / "metrics.csv")
+    assert [r["agent"] for r in rows] == ["expert", "tiny_ppo"]
+    assert log_path(out, "tiny_ppo", 0).is_file()
+
+
+def test_a_policy_for_another_env_exits_2(policy_file, tmp_path, capsys):
+    sidecar = policy_file.with_suffix(".json")
+    sidecar.write_text(json.dumps({"env_id": "park_env/ParallelParkingTrack-v0"}))
+    try:
+        argv = ["--agents", str(policy_file), "--vehicle", VEHICLE, "--out", str(tmp_path)]
+        assert _run(argv) == 2
+    finally:
+        sidecar.unlink()
+    err = capsys.readouterr().err
+    assert "observation space mismatch" in err and str(policy_file) in err
