@@ -1,0 +1,482 @@
+"""Batched vector env throughput: env steps per second and SB3 PPO training steps per second.
+
+Env steps per second, all in this one process: highway-env's ``parking-v0``, the single env
+``park_env/ParallelParking-v0`` and :class:`park_env.envs.vector.ParkingVecEnv` with N scenes
+(``--sizes``, default 1, 64, 1024, 8192). Every env simulates 0.1 s per step: ours at
+``policy_frequency`` 10 (the default), ``parking-v0`` configured to ``policy_frequency`` 10 and
+``simulation_frequency`` 10. Actions are uniform in [-1, 1] from a seeded generator. Only the
+step calls are timed: the reset at construction is excluded (and reported: a reset plans every
+scene), the resets after an episode end (autoresets, inside the vector env's step) are
+included. Each env is stepped in ``--repeats`` round-robin rounds of ``--seconds`` of stepping
+each, so that load from other jobs on the machine spreads over all envs alike; the best round
+is reported.
+
+PPO training steps per second: SB3 ``PPO("MlpPolicy")`` (default network, two hidden layers of
+64 for policy and value) on the single env under ``SubprocVecEnv`` (one worker process per env;
+``--subproc-envs``, default 2 and 8) against PPO on ``ParkingVecEnv`` (``--ppo-vec-envs``,
+default 64 scenes), with the same samples per update ``n_envs × n_steps`` (``--samples``,
+default 2048), the same minibatch size (``--batch-sizes``, default SB3's 64) and epochs (SB3's
+10), for ``--ppo-timesteps`` timesteps (default 20480, ten updates). The wall time of
+``learn()`` is measured (construction excluded), and, by a callback, the part spent collecting
+rollouts (env steps and policy inference); the rest is the gradient updates, which are the same
+work for every set-up. Best of ``--ppo-repeats`` round-robin runs.
+
+Run from the repository root: ``python scripts/bench_vector.py`` (writes ``results/vector/``:
+``bench.md``, ``env_steps.csv``, ``ppo.csv``); about 4-5 minutes with the defaults on two cores.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import platform
+import subprocess
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import highway_env  # registers parking-v0; its version goes into the report
+import numpy as np
+import stable_baselines3
+import torch
+from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.vec_env import SubprocVecEnv, VecEnv
+
+import park_env  # noqa: F401  (registers the env ids)
+from park_env.envs.parallel_parking import ParallelParkingEnv
+from park_env.envs.vector import ParkingVecEnv
+
+FREE = "park_env/ParallelParking-v0"
+SEED = 2008
+HIGHWAY_CONFIG = {"policy_frequency": 10, "simulation_frequency": 10}
+BASELINE = "highway-env parking-v0"
+SINGLE = f"{FREE} (single env)"
+TARGET_ENV_RATIO = 1000.0  # ParkingVecEnv at N = TARGET_N against parking-v0
+TARGET_N = 1024
+TARGET_PPO_RATIO = 3.0  # PPO on ParkingVecEnv against PPO on SubprocVecEnv
+
+
+# -- env steps per second ------------------------------------------------------------------------
+@dataclass
+class EnvBench:
+    """One env under measurement: ``step_fn(env, actions)`` steps it with actions ``(n, 2)``
+    and returns the number of episodes that ended (and were reset) in the step."""
+
+    name: str
+    n: int
+    dt: float  # simulated s per step
+    episode_steps: int  # the episode limit, steps
+    env: Any
+    step_fn: Callable[[Any, np.ndarray], int]
+    reset_seconds: float  # the reset at construction (every scene)
+    rounds: list[tuple[float, int, int]] = field(default_factory=list)  # steps/s, steps, ends
+    rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(SEED))
+
+    def run(self, seconds: float, record: bool = True) -> None:
+        """Step for about ``seconds`` of timed stepping; record the rate (env steps per s)."""
+        stepping, steps, ends = 0.0, 0, 0
+        while stepping < seconds:
+            actions = self.rng.uniform(-1.0, 1.0, (self.n, 2)).astype(np.float32)
+            start = time.perf_counter()
+            ends += self.step_fn(self.env, actions)
+            stepping += time.perf_counter() - start
+            steps += self.n
+        if record:
+            self.rounds.append((steps / stepping, steps, ends))
+
+    @property
+    def best_round(self) -> tuple[float, int, int]:
+        return max(self.rounds)
+
+    @property
+    def best(self) -> float:
+        return self.best_round[0]
+
+    @property
+    def amortised(self) -> float:
+        """Steps/s if every scene also paid one reset (as timed at construction) per episode
+        limit: what a long run converges to when episodes run to the limit."""
+        reset_per_step = self.reset_seconds / self.n / self.episode_steps
+        return 1.0 / (1.0 / self.best + reset_per_step)
+
+    def release(self) -> None:
+        """Drop the env (a vector env of many scenes holds much memory)."""
+        self.env.close()
+        self.env = None
+
+
+def single_env_bench(name: str, env: gym.Env) -> EnvBench:
+    start = time.perf_counter()
+    env.reset(seed=SEED)
+    reset_seconds = time.perf_counter() - start
+    u: Any = env.unwrapped
+    if isinstance(u, ParallelParkingEnv):
+        dt, limit = u.task.dt, u.task.max_episode_steps
+    else:  # highway-env: the episode lasts "duration" simulated seconds
+        dt = 1.0 / float(u.config["policy_frequency"])
+        limit = round(float(u.config["duration"]) / dt)
+    return EnvBench(name, 1, dt, limit, env, single_step, reset_seconds)
+
+
+def single_step(env: gym.Env, actions: np.ndarray) -> int:
+    _, _, terminated, truncated, _ = env.step(actions[0])
+    if terminated or truncated:
+        env.reset()
+        return 1
+    return 0
+
+
+def vec_step(venv: ParkingVecEnv, actions: np.ndarray) -> int:
+    return int(venv.step(actions)[2].sum())
+
+
+def vec_env_bench(n: int) -> EnvBench:
+    venv = ParkingVecEnv(FREE, n)
+    venv.seed(SEED)
+    start = time.perf_counter()
+    venv.reset()
+    reset_seconds = time.perf_counter() - start
+    task = venv.scenes.batch.task
+    name = f"ParkingVecEnv N = {n}"
+    return EnvBench(name, n, task.dt, task.max_episode_steps, venv, vec_step, reset_seconds)
+
+
+def env_benches(sizes: list[int]) -> list[EnvBench]:
+    # The suite's one-shot limit is computed once per vehicle and cached; a throw-away reset
+    # fills the cache so that no timed reset pays for it.
+    gym.make(FREE).reset(seed=0)
+    out = [
+        single_env_bench(BASELINE, gym.make("parking-v0", config=HIGHWAY_CONFIG)),
+        single_env_bench(SINGLE, gym.make(FREE)),
+    ]
+    for n in sizes:
+        out.append(vec_env_bench(n))
+        print(f"{out[-1].name}: reset {out[-1].reset_seconds:.2f} s", flush=True)
+    return out
+
+
+def measure_envs(items: list[EnvBench], seconds: float, repeats: int) -> None:
+    for b in items:
+        b.run(0.2, record=False)  # warm-up: caches, first-call costs
+    for r in range(repeats):
+        for b in items:
+            b.run(seconds)
+        print(f"env round {r + 1}/{repeats}: " + ", ".join(f"{b.best:,.0f}" for b in items))
+
+
+# -- PPO training steps per second --------------------------------------------------------------
+class PhaseTimer(BaseCallback):
+    """Wall time spent collecting rollouts (env steps and policy inference)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.rollout_seconds = 0.0
+        self._start = 0.0
+
+    def _on_rollout_start(self) -> None:
+        self._start = time.perf_counter()
+
+    def _on_rollout_end(self) -> None:
+        self.rollout_seconds += time.perf_counter() - self._start
+
+    def _on_step(self) -> bool:
+        return True
+
+
+def make_single_env() -> gym.Env:
+    return gym.make(FREE)
+
+
+@dataclass
+class PPOBench:
+    setup: str  # "SubprocVecEnv" or "ParkingVecEnv"
+    n_envs: int
+    n_steps: int
+    batch_size: int
+    runs: list[tuple[float, float, int]] = field(default_factory=list)  # learn s, rollout s, steps
+
+    def make_env(self) -> VecEnv:
+        if self.setup == "SubprocVecEnv":
+            return SubprocVecEnv([make_single_env] * self.n_envs, start_method="fork")
+        return ParkingVecEnv(FREE, self.n_envs)
+
+    def run(self, timesteps: int, seed: int) -> None:
+        env = self.make_env()
+        env.seed(seed)
+        model = PPO(
+            "MlpPolicy",
+            env,
+            n_steps=self.n_steps,
+            batch_size=self.batch_size,
+            seed=seed,
+            device="cpu",
+        )
+        timer = PhaseTimer()
+        start = time.perf_counter()
+        model.learn(timesteps, callback=timer)
+        seconds = time.perf_counter() - start
+        env.close()
+        self.runs.append((seconds, timer.rollout_seconds, model.num_timesteps))
+
+    @property
+    def name(self) -> str:
+        return f"{self.setup} × {self.n_envs}"
+
+    @property
+    def best(self) -> tuple[float, float, int]:
+        return min(self.runs, key=lambda r: r[0] / r[2])
+
+    @property
+    def rate(self) -> float:
+        seconds, _, steps = self.best
+        return steps / seconds
+
+    @property
+    def rollout_rate(self) -> float:
+        _, rollout, steps = self.best
+        return steps / rollout
+
+
+def ppo_benches(
+    subproc_envs: list[int], vec_envs: list[int], samples: int, batch_sizes: list[int]
+) -> list[PPOBench]:
+    out = []
+    for batch in batch_sizes:
+        for n in subproc_envs:
+            out.append(PPOBench("SubprocVecEnv", n, samples // n, batch))
+        for n in vec_envs:
+            out.append(PPOBench("ParkingVecEnv", n, samples // n, batch))
+    for b in out:
+        if b.n_envs * b.n_steps != samples:
+            raise ValueError(f"--samples {samples} is not a multiple of n_envs {b.n_envs}")
+    return out
+
+
+def measure_ppo(items: list[PPOBench], timesteps: int, repeats: int) -> None:
+    for r in range(repeats):
+        for b in items:
+            b.run(timesteps, seed=r)
+            seconds, rollout, steps = b.runs[-1]
+            print(
+                f"PPO round {r + 1}/{repeats} {b.name} batch {b.batch_size}: "
+                f"{steps / seconds:,.0f} steps/s (rollouts {rollout:.1f} of {seconds:.1f} s)",
+                flush=True,
+            )
+
+
+# -- report -------------------------------------------------------------------------------------
+def env_table(items: list[EnvBench]) -> str:
+    base = next(b for b in items if b.name == BASELINE).best
+    single = next(b for b in items if b.name == SINGLE).best
+    lines = [
+        "| env | scenes per call | reset at construction, s | episode limit, steps "
+        "| env steps/s (best round) | episode ends in that round | × parking-v0 | × single env "
+        "| env steps/s, resets amortised |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for b in items:
+        _, _, ends = b.best_round
+        lines.append(
+            f"| {b.name} | {b.n} | {b.reset_seconds:.3g} | {b.episode_steps} | {b.best:,.0f} "
+            f"| {ends:,} | {b.best / base:,.1f}× | {b.best / single:,.1f}× | {b.amortised:,.0f} |"
+        )
+    return "\n".join(lines)
+
+
+def ppo_table(items: list[PPOBench]) -> str:
+    lines = [
+        "| set-up | n_envs × n_steps | batch size | learn() s (best) | of which rollouts, s "
+        "| training steps/s | rollout steps/s | × best SubprocVecEnv |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for b in items:
+        seconds, rollout, _ = b.best
+        base = best_subproc(items, b.batch_size).rate
+        lines.append(
+            f"| {b.name} | {b.n_envs} × {b.n_steps} | {b.batch_size} | {seconds:.1f} "
+            f"| {rollout:.1f} | {b.rate:,.0f} | {b.rollout_rate:,.0f} | {b.rate / base:.2f}× |"
+        )
+    return "\n".join(lines)
+
+
+def best_subproc(items: list[PPOBench], batch_size: int) -> PPOBench:
+    return max(
+        (b for b in items if b.setup == "SubprocVecEnv" and b.batch_size == batch_size),
+        key=lambda b: b.rate,
+    )
+
+
+def verdicts(envs: list[EnvBench], ppo: list[PPOBench]) -> list[str]:
+    out = []
+    base = next(b for b in envs if b.name == BASELINE).best
+    target = next((b for b in envs if b.n == TARGET_N and b.name != SINGLE), None)
+    if target is not None:
+        ratio = target.best / base
+        met = "meets" if ratio >= TARGET_ENV_RATIO else "does not meet"
+        out.append(
+            f"* Env steps: `ParkingVecEnv` at N = {TARGET_N} runs {ratio:,.0f}× highway-env "
+            f"`parking-v0` in one process: it {met} the target of {TARGET_ENV_RATIO:,.0f}×."
+        )
+    for batch in sorted({b.batch_size for b in ppo}):
+        base_ppo = best_subproc(ppo, batch)
+        for b in ppo:
+            if b.setup != "ParkingVecEnv" or b.batch_size != batch:
+                continue
+            ratio = b.rate / base_ppo.rate
+            met = "meets" if ratio >= TARGET_PPO_RATIO else "does not meet"
+            out.append(
+                f"* PPO, batch size {batch}: {b.name} trains at {ratio:.2f}× the faster "
+                f"SubprocVecEnv set-up ({base_ppo.name}): it {met} the target of "
+                f"{TARGET_PPO_RATIO:g}×. Rollouts alone: "
+                f"{b.rollout_rate / base_ppo.rollout_rate:.1f}×."
+            )
+    return out
+
+
+def git_commit() -> str:
+    try:
+        return subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
+        ).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def report(
+    envs: list[EnvBench],
+    ppo: list[PPOBench],
+    args: argparse.Namespace,
+    load: tuple[tuple[float, ...], tuple[float, ...]],
+    command: str,
+) -> str:
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    lines = [
+        "# Batched vector env throughput",
+        "",
+        f"Generated by `{command}`.",
+        "",
+        "## Env steps per second (one process)",
+        "",
+        "Every env simulates 0.1 s per step: park_env at its default `policy_frequency` 10",
+        "(romeo-4r, `standard` suite, default episode limit), highway-env `parking-v0`",
+        "configured to `policy_frequency` = 10 and `simulation_frequency` = 10. Uniformly",
+        "random actions in [-1, 1] from a seeded generator. One env step is one scene advanced",
+        "by 0.1 s, so a vector step of N scenes counts N.",
+        "",
+        "Only step calls are timed. The reset at construction is excluded (its own column: a",
+        "reset plans every scene). Resets after an episode end are included: the vector env",
+        "autoresets inside `step`, the single envs are reset inside the timed loop; the episode",
+        "ends column says how many fell into the reported round. Random actions seldom end an",
+        "episode before its limit, and all scenes of a vector env start together, so a vector",
+        "env's autoresets come in one burst at the limit that a short round mostly misses; the",
+        "last column charges every scene one reset (as timed at construction) per episode limit,",
+        "what a long run converges to.",
+        "",
+        f"Best of {args.repeats} round-robin rounds of {args.seconds:g} s of stepping per env",
+        "(the machine is shared with other jobs; every round is in `env_steps.csv`).",
+        "",
+        env_table(envs),
+        "",
+    ]
+    if ppo:
+        lines += [
+            "## PPO training steps per second",
+            "",
+            'SB3 `PPO("MlpPolicy")` with its default network (64-64 for policy and value), on',
+            f"`{FREE}` at its defaults; the single env under `SubprocVecEnv` (one worker process",
+            "per env, fork) against `ParkingVecEnv` in the training process, with the same",
+            f"samples per update (n_envs × n_steps = {args.samples}), minibatch size and SB3's",
+            f'other defaults (10 epochs); {args.ppo_timesteps} timesteps per run, `device="cpu"`,',
+            f"{args.torch_threads} torch thread(s). Wall time of `learn()` (its initial reset",
+            "included, construction excluded); rollouts = env steps and policy inference, the",
+            "rest is the gradient updates, the same work in every set-up. Best of",
+            f"{args.ppo_repeats} round-robin runs.",
+            "",
+            ppo_table(ppo),
+            "",
+        ]
+    lines += ["## Targets", "", *verdicts(envs, ppo), ""]
+    lines += [
+        "## Machine",
+        "",
+        f"{platform.processor() or platform.machine()}, {os.cpu_count()} CPUs ({cores} usable "
+        f"by this process), shared with other jobs: load average (1, 5, 15 min) "
+        f"{', '.join(f'{x:.1f}' for x in load[0])} at the start and "
+        f"{', '.join(f'{x:.1f}' for x in load[1])} at the end. Python "
+        f"{platform.python_version()}, numpy {np.__version__}, torch {torch.__version__}, "
+        f"gymnasium {gym.__version__}, highway-env {highway_env.__version__}, "
+        f"stable-baselines3 {stable_baselines3.__version__}; commit {git_commit()}.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def write_csvs(out: Path, envs: list[EnvBench], ppo: list[PPOBench]) -> None:
+    with (out / "env_steps.csv").open("w", newline="") as f:
+        w = csv.writer(f)
+        head = ["env", "scenes", "sim_dt_s", "episode_limit", "reset_s", "round"]
+        w.writerow([*head, "steps_per_s", "timed_steps", "episode_ends"])
+        for e in envs:
+            for i, (rate, steps, ends) in enumerate(e.rounds):
+                row: list[Any] = [e.name, e.n, e.dt, e.episode_steps, f"{e.reset_seconds:.4f}"]
+                w.writerow([*row, i + 1, f"{rate:.1f}", steps, ends])
+    if not ppo:
+        return
+    with (out / "ppo.csv").open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(
+            ["setup", "n_envs", "n_steps", "batch_size", "run", "learn_s", "rollout_s", "steps"]
+        )
+        for b in ppo:
+            for i, (seconds, rollout, steps) in enumerate(b.runs):
+                times = [f"{seconds:.3f}", f"{rollout:.3f}"]
+                w.writerow([b.setup, b.n_envs, b.n_steps, b.batch_size, i + 1, *times, steps])
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
+    parser.add_argument("--out", type=Path, default=Path("results/vector"))
+    parser.add_argument("--sizes", type=int, nargs="+", default=[1, 64, 1024, 8192])
+    parser.add_argument("--seconds", type=float, default=1.5, help="stepping per env per round")
+    parser.add_argument("--repeats", type=int, default=3, help="env rounds (best kept)")
+    parser.add_argument("--ppo-timesteps", type=int, default=20480)
+    parser.add_argument("--ppo-repeats", type=int, default=2, help="PPO runs (best kept)")
+    parser.add_argument("--subproc-envs", type=int, nargs="+", default=[2, 8])
+    parser.add_argument("--ppo-vec-envs", type=int, nargs="+", default=[64])
+    parser.add_argument("--samples", type=int, default=2048, help="n_envs × n_steps per update")
+    parser.add_argument("--batch-sizes", type=int, nargs="+", default=[64])
+    parser.add_argument("--torch-threads", type=int, default=1)
+    parser.add_argument("--no-ppo", action="store_true", help="env steps only")
+    args = parser.parse_args(argv)
+    for name in ("seconds", "repeats", "ppo_timesteps", "ppo_repeats", "samples", "torch_threads"):
+        if getattr(args, name) <= 0:
+            parser.error(f"--{name.replace('_', '-')} must be > 0, got {getattr(args, name)}")
+    torch.set_num_threads(args.torch_threads)
+    args.out.mkdir(parents=True, exist_ok=True)
+    command = " ".join(["python scripts/bench_vector.py", *(argv or [])])
+    load_start = os.getloadavg()
+
+    envs = env_benches(args.sizes)
+    measure_envs(envs, args.seconds, args.repeats)
+    for b in envs:
+        b.release()
+    ppo: list[PPOBench] = []
+    if not args.no_ppo:
+        ppo = ppo_benches(args.subproc_envs, args.ppo_vec_envs, args.samples, args.batch_sizes)
+        measure_ppo(ppo, args.ppo_timesteps, args.ppo_repeats)
+
+    text = report(envs, ppo, args, (load_start, os.getloadavg()), command)
+    (args.out / "bench.md").write_text(text)
+    write_csvs(args.out, envs, ppo)
+    print(text)
+
+
+if __name__ == "__main__":
+    import sys
+
+    main(sys.argv[1:])
