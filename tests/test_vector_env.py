@@ -261,13 +261,6 @@ def test_gymnasium_vector_env_replays_the_single_envs(case):
     venv.close()
 
 
-@pytest.mark.xfail(
-    raises=AssertionError,
-    strict=True,
-    reason="ParkingVectorEnv.step returns final_info as a list of per-scene dicts and its "
-    "top-level entries without `_key` masks; gymnasium's SAME_STEP layout (SyncVectorEnv) is "
-    "a dict of arrays with masks, e.g. infos['final_info']['success'][infos['_final_info']]",
-)
 def test_gymnasium_vector_env_infos_have_the_layout_of_sync_vector_env():
     case = Case(FREE, (("max_episode_steps", 5),), "uniform", n=2, steps=5)
     sync = SyncVectorEnv(
@@ -489,14 +482,7 @@ def test_render_index_outside_the_batch_raises(cls, render_index):
 @pytest.mark.parametrize(
     "cls",
     [
-        pytest.param(
-            ParkingVecEnv,
-            marks=pytest.mark.xfail(
-                raises=pytest.fail.Exception,
-                strict=True,
-                reason="ParkingVecEnv accepts any render_mode; ParkingVectorEnv checks it",
-            ),
-        ),
+        ParkingVecEnv,
         ParkingVectorEnv,
     ],
 )
@@ -505,12 +491,6 @@ def test_unsupported_render_mode_raises(cls):
         cls(FREE, 2, render_mode="human")
 
 
-@pytest.mark.xfail(
-    raises=AssertionError,
-    strict=True,
-    reason="BatchedScenes.step does not check that the scenes were reset: stepping first hits "
-    "`assert state.reference is not None` in batch.advance instead of a clear error",
-)
 @pytest.mark.parametrize("cls", VEC_CLASSES)
 def test_step_before_reset_raises_a_clear_error(cls):
     venv = cls(FREE, 2)

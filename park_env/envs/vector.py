@@ -102,6 +102,8 @@ class BatchedScenes:
         (taken before the autoreset, so an ended episode's info has its metrics) and the
         final observations of the ended scenes, ``final[i]`` for scene i (zeros elsewhere).
         """
+        if any(ep is None for ep in self.episodes):
+            raise RuntimeError("reset the vector env before stepping it")
         a = check_action(actions, (self.n, 2))
         out = self.batch.step(a)
         obs = self.batch.observe()
@@ -113,6 +115,13 @@ class BatchedScenes:
             self._start(done)
             obs = self.batch.observe()
         return obs, out, infos, final
+
+    def reset_info(self, i: int) -> dict[str, Any]:
+        """What a single env's ``reset`` returns in its info for scene ``i``'s episode."""
+        ep = self.episodes[i]
+        if ep is None:
+            raise RuntimeError("reset the vector env first")
+        return {"episode": ep.to_dict(), "plan": ep.plan}
 
     def frame(self) -> np.ndarray | None:
         """An rgb frame of scene ``render_index``."""
@@ -153,6 +162,8 @@ class ParkingVecEnv(VecEnv):
         render_mode: str | None = None,
         render_index: int = 0,
     ) -> None:
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.scenes = BatchedScenes(env_id, num_envs, config, render_index)
         self.render_mode = render_mode
         self._actions: np.ndarray | None = None
@@ -165,10 +176,7 @@ class ParkingVecEnv(VecEnv):
     def reset(self) -> np.ndarray:
         options = self._options if any(self._options) else None
         obs = self.scenes.reset(list(self._seeds), options)
-        self.reset_infos = [
-            {"episode": ep.to_dict(), "plan": ep.plan} if ep is not None else {}
-            for ep in self.scenes.episodes
-        ]
+        self.reset_infos = [self.scenes.reset_info(i) for i in range(self.num_envs)]
         self._reset_seeds()
         self._reset_options()
         return obs
@@ -259,18 +267,38 @@ class ParkingVectorEnv(VectorEnv):
             raise ValueError(f"seed list must have {self.num_envs} entries, got {len(seeds)}")
         per_scene = [dict(options)] * self.num_envs if options else None
         obs = self.scenes.reset(seeds, per_scene)
-        return obs, {}
+        infos: dict[str, Any] = {}
+        for i in range(self.num_envs):
+            infos = self._add_info(infos, {"is_success": False, **self.scenes.reset_info(i)}, i)
+        return obs, infos
 
     def step(self, actions: Any) -> tuple[np.ndarray, Any, Any, Any, dict[str, Any]]:
+        """One step of every scene; infos in gymnasium's layout (dict of arrays with ``_key``
+        masks), as ``SyncVectorEnv`` in same-step mode gives them: a scene whose episode ended
+        has ``final_obs`` and ``final_info`` and, at top level, its new episode's reset info."""
         obs, out, scene_infos, final = self.scenes.step(actions)
+        everyone = np.ones(self.num_envs, dtype=bool)
         infos: dict[str, Any] = {
             "is_success": out.success.copy(),
+            "_is_success": everyone,
             "collided": out.collided.copy(),
+            "_collided": everyone.copy(),
         }
-        mask = out.terminated | out.truncated
-        if mask.any():
-            final_info = [info if mask[i] else {} for i, info in enumerate(scene_infos)]
-            infos.update(final_obs=final, _final_obs=mask, final_info=final_info, _final_info=mask)
+        if out.expert_action is not None and out.residual_clipped is not None:
+            infos.update(
+                expert_action=out.expert_action.copy(),
+                _expert_action=everyone.copy(),
+                residual_clipped=out.residual_clipped.copy(),
+                _residual_clipped=everyone.copy(),
+            )
+        for i in np.flatnonzero(out.terminated | out.truncated).tolist():
+            infos = self._add_info(infos, {"final_obs": final[i], "final_info": scene_infos[i]}, i)
+            # The scene was reset: its top-level info is that of the reset.
+            infos["is_success"][i] = False
+            for key in ("collided", "expert_action", "residual_clipped"):
+                if f"_{key}" in infos:
+                    infos[f"_{key}"][i] = False
+            infos = self._add_info(infos, self.scenes.reset_info(i), i)
         return obs, out.reward, out.terminated, out.truncated, infos
 
     @property
