@@ -3,7 +3,8 @@
 Subcommands are registered in :func:`build_parser`, one ``add_<name>_parser`` and one
 ``cmd_<name>`` function each; ``cmd_<name>(args) -> int`` returns the exit code.
 
-``park-bench evaluate`` scores agents on a suite (:mod:`agents.evaluate`).
+``park-bench evaluate`` scores agents on a suite (:mod:`agents.evaluate`); ``park-bench train``
+trains an SB3 policy from a YAML config (:mod:`agents.train`).
 
 ``park-bench plan`` plans a one-shot parallel-parking manoeuvre for one scene and writes the
 plan file of the benchmark contract (``--json PATH``, ``-`` for stdout) and, with ``--plot``, a
@@ -143,6 +144,25 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     return run_evaluate(args)
 
 
+def add_train_parser(subparsers: argparse._SubParsersAction) -> None:
+    from agents.train import add_train_arguments  # SB3 and torch load on demand
+
+    p = subparsers.add_parser(
+        "train",
+        help="train an SB3 policy from a YAML config, with evaluations and a run record",
+        description="Train a Stable-Baselines3 policy on a park_env environment from a YAML "
+        "config (configs/), with periodic evaluation on held-out scenes and a run record.",
+    )
+    add_train_arguments(p)
+    p.set_defaults(func=cmd_train)
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    from agents.train import run_train
+
+    return run_train(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog=PROG,
@@ -151,6 +171,7 @@ def build_parser() -> argparse.ArgumentParser:
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     add_plan_parser(subparsers)
     add_evaluate_parser(subparsers)
+    add_train_parser(subparsers)
     return parser
 
 
