@@ -519,9 +519,9 @@ def report(results: list[tuple[Case, Search, list[Run]]]) -> str:
         "- **Tracking.** The seed's vehicles ran pure-pursuit, predictive or fuzzy trackers on "
         "real actuators; ours is a curvature feed-forward plus lateral/heading feedback "
         "tracker on the ideal kinematic plant with the rate limit, braking to a creep speed "
-        "before each stop. Its error against the plan is millimetres, so the seed's visible "
-        "lag at the uncut speed appears here only as a larger tracking error and more time "
-        "at the rate limit.",
+        "before each stop. Its error against the plan stays within a few centimetres, so the "
+        "seed's visible lag at the uncut speed appears here only as a larger tracking error "
+        "and more time at the rate limit.",
         "",
         "Figure: `paper_check.png` (executed path, curvature against arc length and time).",
         "",
