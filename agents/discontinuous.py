@@ -12,24 +12,15 @@ agent and the expert drive the same path.
 from __future__ import annotations
 
 from agents.expert import TrackingAgent
-from park_env.core.path import PathSamples, concatenate, straight
-from park_env.core.planner import Plan
-
-
-def approach_straight(plan: Plan) -> PathSamples:
-    """The straight along the driving line from the scene's start pose to P2 = (Lp, Δy)."""
-    assert plan.manoeuvre is not None
-    scene = plan.scene
-    distance = plan.manoeuvre.lp - scene.start_x
-    direction = 1 if distance >= 0 else -1
-    return straight(scene.start_x, scene.lateral_offset, 0.0, abs(distance), direction)
+from park_env.core.path import PathSamples, concatenate
+from park_env.core.planner import Plan, approach_path
 
 
 def two_arc_reference(plan: Plan) -> PathSamples:
     """Approach straight then the plan's two-arc manoeuvre, as one path from the start pose."""
     if plan.manoeuvre is None or plan.two_arc_path is None:
         raise ValueError(f"the plan has no two-arc manoeuvre: {plan.reason}")
-    return concatenate(approach_straight(plan), plan.two_arc_path)
+    return concatenate(approach_path(plan.scene, plan.manoeuvre.lp), plan.two_arc_path)
 
 
 class DiscontinuousAgent(TrackingAgent):

@@ -26,7 +26,8 @@ feed-forward φ̇_ff follows the reference curvature's change at the current spe
 The speed target is d · min(v_plan, sqrt(2 a_b r)) for a remaining distance r to the piece end
 (never below a creep speed until the end is reached), then 0. At a piece end the vehicle waits
 at rest while it steers to the next piece's initial curvature (dry steering: only where the
-plan has a curvature jump), then drives on. After the last piece it holds still.
+plan has a curvature jump), then drives on; while it rolls to rest at a piece end it holds the
+steering. After the last piece it holds still.
 """
 
 from __future__ import annotations
@@ -285,6 +286,9 @@ def track(
     kappa = np.where(arrived & ~last_piece, kappa_next, kappa)
     kappa = np.where(arrived & last_piece, kappa_ref, kappa)
     phi_target = np.clip(np.arctan(kappa * wheelbase_m), -phi_max, phi_max)
+    # At a piece end, hold the steering until the vehicle is at rest: steering while it rolls
+    # its last millimetres would be a curvature jump along the path.
+    phi_target = np.where(arrived & ~at_rest, phi, phi_target)
     # Feed-forward: the reference curvature's rate of change at the current speed.
     ahead = np.minimum(index + 1, end)
     ds = np.maximum(_rows(ref.s, ahead) - _rows(ref.s, index), 1e-9)

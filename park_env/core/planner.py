@@ -175,7 +175,7 @@ def parking_spline(manoeuvre: TwoArc, delta: float) -> tuple[PathSamples, FloatA
     return sample_reverse_spline(vertices), vertices
 
 
-def _approach(scene: Scene, lp: float) -> PathSamples:
+def approach_path(scene: Scene, lp: float) -> PathSamples:
     """The straight along the driving line from the start pose to P2 = (lp, Δy)."""
     distance = lp - scene.start_x
     direction = 1 if distance >= 0 else -1
@@ -261,7 +261,7 @@ def plan_parking(scene: Scene, config: PlannerConfig | None = None) -> Plan:
         speed: float,
         reason: str,
     ) -> Plan:
-        approach = _approach(scene, c.manoeuvre.lp)
+        approach = approach_path(scene, c.manoeuvre.lp)
         problem = timed("exact_check", _path_problem, scene, approach)
         path = concatenate(approach, manoeuvre_path)
         if problem is not None:  # the approach straight itself is blocked
@@ -324,12 +324,15 @@ def plan_parking(scene: Scene, config: PlannerConfig | None = None) -> Plan:
         if arc_problem is not None:
             rejections.append(f"R1={c.forms.r1:.3f} two-arc: {arc_problem}")
             continue
-        reason = c.choice.reason
-        if c.choice.outcome is not Outcome.DISCONTINUOUS:
+        splines_rejected = sum("spline" in r for r in rejections)
+        if splines_rejected:
             reason = (
-                "every beta-spline failed the exact check; stop-and-steer two-arc "
-                "manoeuvre at v_ini"
+                f"{splines_rejected} beta-spline design(s) failed the exact check (see "
+                f"exact_rejections); stop-and-steer two-arc manoeuvre with R1={c.forms.r1:.3f} m "
+                "at v_ini"
             )
+        else:
+            reason = c.choice.reason
         return finish(
             c,
             Outcome.DISCONTINUOUS,

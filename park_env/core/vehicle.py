@@ -7,7 +7,7 @@ the rectangle ``length × width`` that reaches ``rear_overhang`` behind the rear
 Presets
 -------
 ROMEO-3R and ROMEO-4R come from the seed paper's section 4. The paper gives no overhangs, so we
-choose them (documented in ``docs/vehicles.md``):
+choose them:
 
 * ROMEO-3R (1.34 m long, wheelbase 0.94 m): rear overhang 0.20 m, front reach 1.14 m.
 * ROMEO-4R (2.10 m long, wheelbase 1.64 m): rear overhang 0.20 m, front reach 1.90 m.
