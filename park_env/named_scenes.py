@@ -59,9 +59,10 @@ NAMED_SCENES: dict[str, NamedScene] = {
         NamedScene(
             "romeo4r_discontinuous",
             "romeo-4r",
-            SceneParams(slot_length=3.78),
+            SceneParams(slot_length=3.633, lateral_offset=1.296, street_width=2.496),
             Outcome.DISCONTINUOUS,
-            "ROMEO-4R, slot 1.8 L: vmax(δ_col) ≤ v_thr, two-arc manoeuvre with stops "
+            "ROMEO-4R, slot 1.73 L, driving line 0.08 W beside the parked cars, street gap "
+            "0.5 W: every design's vmax(δ_col) ≤ v_thr, two-arc manoeuvre with stops "
             "(cf. seed Fig. 19(b))",
         ),
     )
