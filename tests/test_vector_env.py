@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache
-from typing import Any
+from typing import Any, cast
 
 import gymnasium as gym
 import numpy as np
@@ -20,6 +20,7 @@ import pytest
 from gymnasium.vector import AutoresetMode, SyncVectorEnv
 
 import park_env  # noqa: F401  (registers the env ids)
+from park_env.envs.parallel_parking import ParallelParkingEnv
 from park_env.envs.vector import ParkingVecEnv, ParkingVectorEnv
 from park_env.render import EGO, PARKED
 
@@ -184,10 +185,7 @@ def unbatched(infos: dict[str, Any], i: int) -> dict[str, Any]:
 
 
 def scene_final_info(infos: dict[str, Any], i: int) -> dict[str, Any]:
-    final = infos["final_info"]
-    # gymnasium's layout is a dict of arrays with masks; a list of per-scene dicts also carries
-    # the content compared here (the layout itself is checked by its own test below).
-    return unbatched(final, i) if isinstance(final, dict) else final[i]
+    return unbatched(infos["final_info"], i)
 
 
 # -- equivalence -------------------------------------------------------------------------------
@@ -261,23 +259,49 @@ def test_gymnasium_vector_env_replays_the_single_envs(case):
     venv.close()
 
 
-def test_gymnasium_vector_env_infos_have_the_layout_of_sync_vector_env():
-    case = Case(FREE, (("max_episode_steps", 5),), "uniform", n=2, steps=5)
+def assert_same_vector_info(expected: dict[str, Any], got: dict[str, Any], where: str) -> None:
+    """gymnasium vector infos: the same keys and masks, the same values where a mask is set
+    (entries outside a mask carry no meaning)."""
+    assert set(got) == set(expected), f"{where}: {sorted(set(got) ^ set(expected))}"
+    for key, value in expected.items():
+        if isinstance(value, dict):
+            assert_same_vector_info(value, got[key], f"{where}[{key!r}]")
+            continue
+        want, have = np.asarray(value), np.asarray(got[key])
+        assert have.shape == want.shape and have.dtype == want.dtype, f"{where}[{key!r}]"
+        if key.startswith("_"):
+            np.testing.assert_array_equal(have, want, err_msg=f"{where}[{key!r}]")
+            continue
+        mask = np.asarray(expected.get(f"_{key}", np.ones(len(want), dtype=bool)))
+        for i in np.flatnonzero(mask).tolist():
+            if key == "plan":  # a plan is a scene's: same scene, same path
+                assert have[i].scene == want[i].scene, f"{where}[{key!r}][{i}]"
+                np.testing.assert_array_equal(have[i].path.x, want[i].path.x)
+            else:
+                np.testing.assert_equal(have[i], want[i], err_msg=f"{where}[{key!r}][{i}]")
+
+
+LAYOUT_CASES = [c for c in CASES if c.actions == "zero" or "steady" in c.actions][::3]
+
+
+@pytest.mark.parametrize("case", LAYOUT_CASES, ids=str)
+def test_gymnasium_vector_env_infos_are_those_of_sync_vector_env(case):
+    # gymnasium's own same-step vector env over the single envs gives the reference layout:
+    # dict of arrays with `_key` masks, final_obs / final_info of the ended scenes, and at top
+    # level the reset info of their new episodes.
     sync = SyncVectorEnv(
-        [lambda: gym.make(FREE, config=case.cfg)] * case.n, autoreset_mode=AutoresetMode.SAME_STEP
+        [lambda: gym.make(case.env_id, config=case.cfg)] * case.n,
+        autoreset_mode=AutoresetMode.SAME_STEP,
     )
-    ours = ParkingVectorEnv(FREE, case.n, case.cfg)
-    sync.reset(seed=SEED)
-    ours.reset(seed=SEED)
-    for actions in case.action_array():
-        expected = sync.step(actions)[-1]
-        got = ours.step(actions)[-1]
-    assert "final_info" in expected
-    final_keys = {k for k in expected["final_info"] if not k.startswith("_")}
-    assert isinstance(got["final_info"], dict), type(got["final_info"])
-    assert set(got["final_info"]) >= final_keys | {f"_{k}" for k in final_keys}
-    for key in ("is_success", "collided"):
-        assert f"_{key}" in got, key
+    ours = ParkingVectorEnv(case.env_id, case.n, case.cfg)
+    assert_same_vector_info(sync.reset(seed=SEED)[1], ours.reset(seed=SEED)[1], "reset")
+    ended = 0
+    for t, actions in enumerate(case.action_array()):
+        expected, got = sync.step(actions)[-1], ours.step(actions)[-1]
+        assert_same_vector_info(expected, got, f"step {t}")
+        ended += int(np.sum(expected.get("_final_info", 0)))
+    assert ended == len(single_rollout(case).ends)
+    sync.close()
 
 
 # -- seeding -------------------------------------------------------------------------------------
@@ -337,6 +361,31 @@ def test_gymnasium_seeds_int_list_and_none():
     assert not np.array_equal(mixed[0], by_list[0])
     with pytest.raises(ValueError, match="3 entries"):
         venv.reset(seed=[1, 2])
+
+
+@pytest.mark.parametrize("cls", [ParkingVecEnv, ParkingVectorEnv])
+def test_reset_options_replay_a_given_episode_in_every_scene(cls):
+    single = gym.make(TRACK)
+    expected, info = single.reset(seed=SEED)
+    episode = cast(ParallelParkingEnv, single.unwrapped).episode
+    venv = cls(TRACK, 3)
+    if isinstance(venv, ParkingVecEnv):
+        venv.seed(SEED + 50)
+        venv.set_options({"episode": episode})
+        obs = venv.reset()
+        assert all(i["episode"] == info["episode"] for i in venv.reset_infos)
+        again = venv.reset()  # options apply to one reset only
+    else:
+        obs, _ = venv.reset(seed=SEED + 50, options={"episode": episode})
+        again, _ = venv.reset()
+    np.testing.assert_array_equal(obs, np.stack([expected] * 3))
+    assert not np.array_equal(again[0], expected)
+    with pytest.raises(ValueError, match="bogus"):
+        if isinstance(venv, ParkingVecEnv):
+            venv.set_options({"bogus": 1})
+            venv.reset()
+        else:
+            venv.reset(options={"bogus": 1})
 
 
 # -- infos ---------------------------------------------------------------------------------------
