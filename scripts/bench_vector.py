@@ -31,6 +31,7 @@ import argparse
 import csv
 import os
 import platform
+import statistics
 import subprocess
 import time
 from collections.abc import Callable
@@ -313,14 +314,19 @@ def best_subproc(items: list[PPOBench], batch_size: int) -> PPOBench:
 
 def verdicts(envs: list[EnvBench], ppo: list[PPOBench]) -> list[str]:
     out = []
-    base = next(b for b in envs if b.name == BASELINE).best
+    baseline = next(b for b in envs if b.name == BASELINE)
     target = next((b for b in envs if b.n == TARGET_N and b.name != SINGLE), None)
     if target is not None:
-        ratio = target.best / base
+        ratio = target.best / baseline.best
         met = "meets" if ratio >= TARGET_ENV_RATIO else "does not meet"
+        median = statistics.median(r[0] for r in target.rounds) / statistics.median(
+            r[0] for r in baseline.rounds
+        )
         out.append(
             f"* Env steps: `ParkingVecEnv` at N = {TARGET_N} runs {ratio:,.0f}× highway-env "
-            f"`parking-v0` in one process: it {met} the target of {TARGET_ENV_RATIO:,.0f}×."
+            f"`parking-v0` in one process (best rounds): it {met} the target of "
+            f"{TARGET_ENV_RATIO:,.0f}×. Median rounds: {median:,.0f}×; with resets amortised: "
+            f"{target.amortised / baseline.amortised:,.0f}×."
         )
     for batch in sorted({b.batch_size for b in ppo}):
         base_ppo = best_subproc(ppo, batch)
@@ -353,6 +359,7 @@ def report(
     args: argparse.Namespace,
     load: tuple[tuple[float, ...], tuple[float, ...]],
     command: str,
+    commit: str,
 ) -> str:
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     lines = [
@@ -391,7 +398,7 @@ def report(
             f"`{FREE}` at its defaults; the single env under `SubprocVecEnv` (one worker process",
             "per env, fork) against `ParkingVecEnv` in the training process, with the same",
             f"samples per update (n_envs × n_steps = {args.samples}), minibatch size and SB3's",
-            f'other defaults (10 epochs); {args.ppo_timesteps} timesteps per run, `device="cpu"`,',
+            f"other defaults (10 epochs); {args.ppo_timesteps} timesteps per run, on the CPU,",
             f"{args.torch_threads} torch thread(s). Wall time of `learn()` (its initial reset",
             "included, construction excluded); rollouts = env steps and policy inference, the",
             "rest is the gradient updates, the same work in every set-up. Best of",
@@ -410,7 +417,7 @@ def report(
         f"{', '.join(f'{x:.1f}' for x in load[1])} at the end. Python "
         f"{platform.python_version()}, numpy {np.__version__}, torch {torch.__version__}, "
         f"gymnasium {gym.__version__}, highway-env {highway_env.__version__}, "
-        f"stable-baselines3 {stable_baselines3.__version__}; commit {git_commit()}.",
+        f"stable-baselines3 {stable_baselines3.__version__}; commit {commit}.",
         "",
     ]
     return "\n".join(lines)
@@ -460,6 +467,7 @@ def main(argv: list[str] | None = None) -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     command = " ".join(["python scripts/bench_vector.py", *(argv or [])])
     load_start = os.getloadavg()
+    commit = git_commit()
 
     envs = env_benches(args.sizes)
     measure_envs(envs, args.seconds, args.repeats)
@@ -470,7 +478,7 @@ def main(argv: list[str] | None = None) -> None:
         ppo = ppo_benches(args.subproc_envs, args.ppo_vec_envs, args.samples, args.batch_sizes)
         measure_ppo(ppo, args.ppo_timesteps, args.ppo_repeats)
 
-    text = report(envs, ppo, args, (load_start, os.getloadavg()), command)
+    text = report(envs, ppo, args, (load_start, os.getloadavg()), command, commit)
     (args.out / "bench.md").write_text(text)
     write_csvs(args.out, envs, ppo)
     print(text)
