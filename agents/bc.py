@@ -18,6 +18,7 @@ driven episodes' success and collision rates) for the run record.
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 from typing import Any
 
@@ -242,6 +243,12 @@ def warm_start(
                     "dataset_size": len(obs_all),
                     "action_mse": action_losses,
                 }
+            )
+            print(
+                f"bc round {r}: expert share {share:.3f}, {data.episodes} episodes "
+                f"(success {data.success_rate:.2f}, collision {data.collision_rate:.2f}), "
+                f"{len(obs_all)} samples, action MSE {action_losses[-1]:.5f}",
+                file=sys.stderr,
             )
         value_losses: list[float] = []
         if config.value_epochs and hasattr(model.policy, "predict_values"):

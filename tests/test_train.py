@@ -59,6 +59,8 @@ def tiny_config(path: Path, *extra: str, steps: int = 256) -> TrainConfig:
     overrides = [*TINY, *TINY_BY_ALGO[algo], *extra, f"total_timesteps={steps}"]
     if read_yaml(path).get("bc") is not None:
         overrides += TINY_BC
+    if read_yaml(path).get("her") is not None:  # HER samples complete episodes only
+        overrides += ["env_config.max_episode_steps=16", "hyperparams.learning_starts=128"]
     return load_config(path, overrides)
 
 
@@ -241,7 +243,9 @@ def test_config_trains_saves_reloads_and_evaluates(tmp_path, path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="agents/learned.py loads SB3 models without an env")
+@pytest.mark.xfail(
+    strict=True, raises=ValueError, reason="agents/learned.py loads SB3 models without an env"
+)
 def test_her_policy_loads_for_the_evaluation(tmp_path):
     config = tiny_config(CONFIG_DIR / "goal_her_sac.yaml", "eval_freq=0")
     result = train(config, tmp_path, command=["test"], progress=False)
