@@ -388,6 +388,30 @@ def test_reset_options_replay_a_given_episode_in_every_scene(cls):
             venv.reset(options={"bogus": 1})
 
 
+@pytest.mark.xfail(
+    raises=AssertionError,
+    strict=True,
+    reason="ParkingVecEnv.step_wait leaves reset_infos at the last reset(); SB3's DummyVecEnv "
+    "and SubprocVecEnv replace reset_infos[i] with the info of scene i's autoreset",
+)
+def test_sb3_reset_infos_follow_autoresets_as_in_dummy_vec_env():
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    cfg = {"max_episode_steps": 3}
+    dummy = DummyVecEnv([lambda: gym.make(FREE, config=cfg)] * 2)
+    ours = ParkingVecEnv(FREE, 2, cfg)
+    for venv in (dummy, ours):
+        venv.seed(SEED)
+        venv.reset()
+    first = dummy.reset_infos[0]["episode"]
+    for actions in np.zeros((3, 2, 2)):
+        dummy.step(actions)
+        ours.step(actions)
+    assert dummy.reset_infos[0]["episode"] != first  # every scene autoreset at step 3
+    for i in range(2):
+        assert ours.reset_infos[i]["episode"] == dummy.reset_infos[i]["episode"], i
+
+
 # -- infos ---------------------------------------------------------------------------------------
 @pytest.mark.parametrize("env_id", BATCHED_IDS)
 def test_info_at_episode_end_has_the_single_envs_metric_keys(env_id):
