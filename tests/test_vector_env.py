@@ -388,12 +388,6 @@ def test_reset_options_replay_a_given_episode_in_every_scene(cls):
             venv.reset(options={"bogus": 1})
 
 
-@pytest.mark.xfail(
-    raises=AssertionError,
-    strict=True,
-    reason="ParkingVecEnv.step_wait leaves reset_infos at the last reset(); SB3's DummyVecEnv "
-    "and SubprocVecEnv replace reset_infos[i] with the info of scene i's autoreset",
-)
 def test_sb3_reset_infos_follow_autoresets_as_in_dummy_vec_env():
     from stable_baselines3.common.vec_env import DummyVecEnv
 

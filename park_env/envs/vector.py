@@ -192,6 +192,7 @@ class ParkingVecEnv(VecEnv):
         for i in np.flatnonzero(dones).tolist():
             infos[i]["terminal_observation"] = final[i]
             infos[i]["TimeLimit.truncated"] = bool(out.truncated[i] and not out.terminated[i])
+            self.reset_infos[i] = self.scenes.reset_info(i)  # as DummyVecEnv after an autoreset
         return obs, out.reward.astype(np.float32), dones, infos
 
     @property
@@ -202,6 +203,8 @@ class ParkingVecEnv(VecEnv):
         self.scenes.close()
 
     def get_images(self) -> list[np.ndarray | None]:
+        """The frame of the chosen scene only (``render_index``): drawing every scene of a large
+        batch would cost more than stepping it."""
         return [self.scenes.frame()]
 
     def render(self, mode: str | None = None) -> np.ndarray | None:
