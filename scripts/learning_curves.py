@@ -25,9 +25,9 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-SETTINGS = {
-    "shaping_on_ppo": ("reference shaping 1.0", "#d62728"),
-    "shaping_off_ppo": ("no shaping (default)", "#1f77b4"),
+SETTINGS = {  # name: (label, colour, line style: dashed on top, so equal curves both show)
+    "shaping_off_ppo": ("no shaping (default)", "#1f77b4", "-"),
+    "shaping_on_ppo": ("reference shaping 1.0", "#d62728", "--"),
 }
 CSV_COLUMNS = (
     "setting",
@@ -71,17 +71,17 @@ def save_figure(runs: dict[str, dict[int, list[dict[str, Any]]]], path: Path) ->
     fig = Figure(figsize=(10, 3.8), layout="constrained")
     FigureCanvasAgg(fig)
     axes = fig.subplots(1, 2)
-    for name, (label, colour) in SETTINGS.items():
+    for name, (label, colour, style) in SETTINGS.items():
         if name not in runs:
             continue
         seeds = len(runs[name])
         for ax, key in zip(axes, ("success_rate", "mean_reward"), strict=True):
             steps, mean, low, high = curve(runs[name], key)
-            ax.plot(steps, mean, color=colour, label=f"{label} ({seeds} seeds)")
+            ax.plot(steps, mean, style, color=colour, label=f"{label} ({seeds} seeds)")
             ax.fill_between(steps, low, high, color=colour, alpha=0.2, linewidth=0)
     axes[0].set_ylabel("validation success rate")
     axes[0].set_ylim(-0.02, 1.02)
-    axes[1].set_ylabel("validation mean return")
+    axes[1].set_ylabel("validation mean return (each setting's own reward)")
     for ax in axes:
         ax.set_xlabel("env steps")
         ax.grid(alpha=0.3)
