@@ -44,6 +44,23 @@ class ExpertLabeller:
         self.tracker.piece[index] = 0
         self.tracker.done[index] = False
 
+    def _synced(self, env_progress: TrackerState, direction: np.ndarray) -> TrackerState:
+        """The expert's progress, moved on to the env's piece where the vehicle has already
+        changed gear into it (the env follows a driver onto the next piece once it moves in
+        that piece's direction). Without this, a policy that reversed a few millimetres short
+        of the expert's 5 mm arrival tolerance gets "creep forward" labels on observations
+        that show the reverse piece, and the clone learns to stall at the gear change."""
+        own = self.tracker
+        rows = np.arange(len(own.index))
+        own_direction = direction[rows, own.index]
+        env_direction = direction[rows, env_progress.index]
+        adopt = (env_progress.piece > own.piece) & (env_direction != own_direction)
+        return TrackerState(
+            np.where(adopt, env_progress.index, own.index),
+            np.where(adopt, env_progress.piece, own.piece),
+            own.done,
+        )
+
     def actions(self) -> np.ndarray:
         """``(N, 2)`` expert actions in [−1, 1] for the current states (advances the trackers)."""
         batch = self.env.scenes.batch
@@ -54,7 +71,7 @@ class ExpertLabeller:
         speed, rate, self.tracker, _ = track(
             state.kin,
             state.reference,
-            self.tracker,
+            self._synced(state.tracker, state.reference.direction),
             v.wheelbase,
             v.max_steer,
             v.max_steer_rate,
