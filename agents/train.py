@@ -357,6 +357,7 @@ def train(
 ) -> TrainResult:
     """Train one run of ``config`` and write its files (see the module docstring)."""
     start = time.monotonic()
+    sha = git_sha()  # the code the run starts with
     name = run_name(config)
     out = Path(out_dir)
     run_dir = out / name
@@ -425,7 +426,7 @@ def train(
         "name": name,
         "config": config.to_dict(),
         "command": list(command) if command is not None else list(sys.argv),
-        "git_sha": git_sha(),
+        "git_sha": sha,
         "seed": config.seed,
         "scene_seeds": {
             "train": f"train_seed({config.seed} * {SEED_STRIDE} + i) = {train_base} + i",

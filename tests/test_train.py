@@ -12,6 +12,7 @@ import pytest
 import torch
 from stable_baselines3 import PPO, SAC
 
+from agents.bc import collect
 from agents.evaluate import evaluate
 from agents.learned import LearnedAgent
 from agents.train import (
@@ -171,6 +172,25 @@ def test_frozen_speed_residual_stays_zero_through_training(tmp_path):
     bias = model.policy.action_net.bias.detach().numpy()
     assert np.all(weight[0] == 0) and bias[0] == 0
     assert np.any(weight[1] != 0)  # the steering row did learn
+
+
+# -- behaviour cloning ---------------------------------------------------------------------------
+def test_expert_labeller_parks_when_it_drives():
+    env = ParkingVecEnv("park_env/ParallelParkingTrack-v0", 4, {"vehicle": "car"})
+    env.seed(validation_seed(0))
+    data = collect(env, 4, gamma=0.99)
+    assert data.episodes >= 4 and data.success_rate == 1.0 and data.collision_rate == 0.0
+    assert data.observations.shape == (len(data.expert_actions), env.observation_space.shape[0])
+    assert np.all(np.abs(data.expert_actions) <= 1.0)
+    # Returns are discounted sums to each episode's end: the last state of every episode earns
+    # the goal bonus (10) less at most a step's penalties.
+    assert np.sum(data.returns > 9.0) >= data.episodes
+
+
+def test_policy_driven_collection_needs_a_generator():
+    env = ParkingVecEnv("park_env/ParallelParkingTrack-v0", 2, {"vehicle": "car"})
+    with pytest.raises(ValueError, match="random generator"):
+        collect(env, 1, 0.99, policy=object(), expert_share=0.5)
 
 
 # -- determinism -------------------------------------------------------------------------------
