@@ -168,14 +168,21 @@ class LearnedAgent(Agent):
         torch.set_num_threads(1)
 
         cls: Any = {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[self.algo]
-        try:
-            model = cls.load(str(self.policy_path), device="cpu")
-        except Exception as e:  # a corrupt or foreign file: say which and why
-            raise ValueError(
-                f"cannot load {str(self.policy_path)!r} as {self.algo.upper()}: {e}"
-            ) from None
         env = gym.make(self.env_id, config={"vehicle": self.vehicle, **self.env_config})
         try:
+            try:
+                model = cls.load(str(self.policy_path), device="cpu")
+            except Exception:
+                # A HER replay buffer needs the env (for compute_reward) to be rebuilt.
+                from stable_baselines3.common.vec_env import DummyVecEnv
+
+                try:
+                    vec = DummyVecEnv([lambda: env.unwrapped])
+                    model = cls.load(str(self.policy_path), env=vec, device="cpu")
+                except Exception as e:  # a corrupt or foreign file: say which and why
+                    raise ValueError(
+                        f"cannot load {str(self.policy_path)!r} as {self.algo.upper()}: {e}"
+                    ) from None
             for what, expected, actual in (
                 ("observation", env.observation_space, model.observation_space),
                 ("action", env.action_space, model.action_space),

@@ -95,7 +95,8 @@ def wilson_interval(successes: int, n: int, confidence: float = CONFIDENCE) -> E
     denominator = 1 + z * z / n
     centre = (p + z * z / (2 * n)) / denominator
     half = z / denominator * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    return Estimate(p, max(0.0, centre - half), min(1.0, centre + half), n)
+    # Clamped so that rounding never puts a bound on the wrong side of the share (0/n, n/n).
+    return Estimate(p, min(p, max(0.0, centre - half)), max(p, min(1.0, centre + half)), n)
 
 
 def estimate(metric: str, values: Sequence[float] | np.ndarray) -> Estimate:

@@ -58,7 +58,7 @@ class TrackerParams:
     brake_decel_fraction: float = 0.5  # a_b as a fraction of the actuator's max_accel
     creep_fraction: float = 0.25  # creep speed as a fraction of the plan's speed
     arrive_tolerance: float = 0.005  # m: a piece end counts as reached this close
-    rest_speed: float = 1e-3  # m/s: at rest below this
+    rest_speed: float = 0.01  # m/s: at rest below this (the success tolerance's stopped speed)
     steer_tolerance: float = 0.005  # rad: steering matches a curvature within this
 
     def __post_init__(self) -> None:

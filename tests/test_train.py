@@ -263,9 +263,6 @@ def test_config_trains_saves_reloads_and_evaluates(tmp_path, path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True, raises=ValueError, reason="agents/learned.py loads SB3 models without an env"
-)
 def test_her_policy_loads_for_the_evaluation(tmp_path):
     config = tiny_config(CONFIG_DIR / "goal_her_sac.yaml", "eval_freq=0")
     result = train(config, tmp_path, command=["test"], progress=False)

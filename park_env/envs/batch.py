@@ -281,7 +281,7 @@ def advance(
     """
     w = task.reward
     kappa_before = np.tan(state.kin[:, STEER]) / task.vehicle.wheelbase
-    steer_rate, at_limit, hit = _integrate(state, speed_cmd, rate_cmd, task)
+    steer_rate, _, hit = _integrate(state, speed_cmd, rate_cmd, task)
     state.steps += 1
     poses = state.poses
     assert state.reference is not None
@@ -301,7 +301,7 @@ def advance(
         state.kin[:, SPEED],
         state.kin[:, STEER],
         steer_rate,
-        at_limit,
+        None,  # the rate-limit flag from the step's average rate, as a log recomputes it
         hit,
         task.dt,
         track_error,
