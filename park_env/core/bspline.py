@@ -14,6 +14,8 @@ then at the knot of V_j the curve is at (V_{j−1} + 4V_j + V_{j+1})/6 = P, its 
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from park_env.core.geometry import FloatArray
@@ -46,6 +48,19 @@ def basis_weights(u: FloatArray, derivative: int = 0) -> FloatArray:
     return powers @ BASIS
 
 
+@lru_cache(maxsize=64)
+def _sampled_weights(samples_per_segment: int) -> tuple[FloatArray, ...]:
+    """Basis weights at u = k / samples_per_segment and at u = 1, for derivatives 0, 1, 2
+    (cached: a planner evaluates many splines at a handful of resolutions)."""
+    u = np.arange(samples_per_segment) / samples_per_segment
+    weights = tuple(basis_weights(u, d) for d in range(3)) + tuple(
+        basis_weights(np.array([1.0]), d) for d in range(3)
+    )
+    for w in weights:
+        w.flags.writeable = False  # shared by every caller
+    return weights
+
+
 def evaluate(
     vertices: FloatArray, samples_per_segment: int
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -63,12 +78,11 @@ def evaluate(
     n_seg = len(v) - 3
     # (n_seg, 4, 2): the four vertices of each segment.
     windows = np.stack([v[i : i + n_seg] for i in range(4)], axis=1)
-    u = np.arange(samples_per_segment) / samples_per_segment
+    weights = _sampled_weights(int(samples_per_segment))
     out = []
     for d in range(3):
-        w = basis_weights(u, d)  # (S, 4)
-        seg = np.einsum("sk,nkc->nsc", w, windows).reshape(-1, 2)
-        last = basis_weights(np.array([1.0]), d) @ windows[-1]
+        seg = np.einsum("sk,nkc->nsc", weights[d], windows).reshape(-1, 2)
+        last = weights[3 + d] @ windows[-1]
         out.append(np.vstack([seg, last]))
     return out[0], out[1], out[2]
 
