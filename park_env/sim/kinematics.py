@@ -191,6 +191,13 @@ def _finite_array(name: str, value: Any, shape: tuple[int, ...] | None = None) -
     """``value`` as a float array (broadcast to ``shape``); ValueError naming it if not finite."""
     if value is None:
         raise ValueError(f"{name} must be a finite number or array, got None")
+    if (
+        isinstance(value, np.ndarray)
+        and value.dtype == np.float64
+        and (shape is None or value.shape == shape)
+        and np.isfinite(value).all()
+    ):
+        return value  # the common case in a simulation loop
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -232,7 +239,7 @@ def _advance_speed(
     a, tau = params.max_accel, params.speed_lag
     err0 = target - v0
     direction = np.sign(err0)
-    t1 = np.clip((np.abs(err0) - a * tau) / a, 0.0, h)
+    t1 = np.minimum(np.maximum((np.abs(err0) - a * tau) / a, 0.0), h)
     v1 = v0 + direction * a * t1
     dist = 0.5 * (v0 + v1) * t1
     t2 = h - t1
@@ -260,8 +267,8 @@ def _advance_steer(
     """Steering angle (and commanded angle, with a lag) after h."""
     limit, rate_limit = params.max_steer, params.max_steer_rate * h
     if u0 is None:
-        change = np.clip(rate_command * h, -rate_limit, rate_limit)
-        return np.clip(phi0 + change, -limit, limit), None
+        change = np.minimum(np.maximum(rate_command * h, -rate_limit), rate_limit)
+        return np.minimum(np.maximum(phi0 + change, -limit), limit), None
     tau = np.asarray(params.steer_lag)
     lagged = tau > 0
     # Without a lag (τ = 0 in a batch) the commanded angle is the angle itself.
@@ -328,7 +335,7 @@ def step_path(
     x, y, heading = s[..., X], s[..., Y], s[..., HEADING]
     speed, phi = s[..., SPEED], s[..., STEER]
     _check_steer_within("state steering angle", phi, params.max_steer)
-    phi = np.clip(phi, -params.max_steer, params.max_steer)  # only rounding-level excess
+    phi = np.minimum(np.maximum(phi, -params.max_steer), params.max_steer)  # rounding only
 
     u: FloatArray | None = None
     if np.any(np.asarray(params.steer_lag) > 0):
@@ -342,13 +349,13 @@ def step_path(
         u = np.clip(u, -params.max_steer, params.max_steer)
 
     speed_limited = np.abs(v_cmd) > params.max_speed
-    target = np.clip(v_cmd, -params.max_speed, params.max_speed)
+    target = np.minimum(np.maximum(v_cmd, -params.max_speed), params.max_speed)
     h = dt / substeps
     rate_at_limit = np.zeros(batch, dtype=bool)
     phi_start = phi
-    poses: list[FloatArray] = []
+    poses = np.empty((substeps, *batch, 3))
     rate_threshold = params.max_steer_rate * h * (1 - _LIMIT_TOL)
-    for _ in range(substeps):
+    for k in range(substeps):
         phi_next, u = _advance_steer(phi, u, r_cmd, params, h)
         rate_at_limit |= np.abs(phi_next - phi) >= rate_threshold
         kappa = np.tan(0.5 * (phi + phi_next)) / params.wheelbase
@@ -360,9 +367,11 @@ def step_path(
         y = y + chord * np.sin(mid_heading)
         heading = heading + turn
         phi = phi_next
-        poses.append(np.stack([x, y, heading], axis=-1))
+        poses[k, ..., 0], poses[k, ..., 1], poses[k, ..., 2] = x, y, heading
 
-    new_state = np.stack([x, y, heading, speed, phi], axis=-1)
+    new_state = np.empty((*batch, STATE_SIZE))
+    new_state[..., X], new_state[..., Y], new_state[..., HEADING] = x, y, heading
+    new_state[..., SPEED], new_state[..., STEER] = speed, phi
     report = ActuatorReport(
         steer_rate=np.asarray((phi - phi_start) / dt),
         rate_at_limit=rate_at_limit,
@@ -370,7 +379,7 @@ def step_path(
         speed_command_limited=np.asarray(speed_limited),
         steer_command=np.asarray(phi if u is None else u),
     )
-    return new_state, report, np.stack(poses)
+    return new_state, report, poses
 
 
 __all__ = [

@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -78,12 +80,20 @@ class SensorLayout:
             raise ValueError(f"no sensor {name!r}; the layout has {list(self.names)}") from None
 
     def mount_array(self) -> FloatArray:
-        """Mount points, shape ``(S, 2)``."""
-        return np.array(self.mounts, dtype=float)
+        """Mount points, shape ``(S, 2)`` (read-only, shared)."""
+        return _frozen_array(self.mounts)
 
     def direction_array(self) -> FloatArray:
-        """Directions relative to the heading, shape ``(S,)``."""
-        return np.array(self.directions, dtype=float)
+        """Directions relative to the heading, shape ``(S,)`` (read-only, shared)."""
+        return _frozen_array(self.directions)
+
+
+@lru_cache(maxsize=32)
+def _frozen_array(values: tuple[Any, ...]) -> FloatArray:
+    """A read-only array of ``values``, built once per layout (the rays are cast every step)."""
+    arr = np.array(values, dtype=float)
+    arr.flags.writeable = False
+    return arr
 
 
 def default_layout(vehicle: VehicleParams, max_range: float | None = None) -> SensorLayout:
@@ -131,9 +141,9 @@ def _slab(
 ) -> tuple[FloatArray, FloatArray]:
     """Parameter interval of the ray inside ``low ≤ coordinate ≤ high`` (one axis)."""
     parallel = direction == 0.0
-    with np.errstate(over="ignore"):  # a near-parallel ray: ±inf is the right answer
-        inverse = 1.0 / np.where(parallel, 1.0, direction)
-        t1, t2 = (low - origin) * inverse, (high - origin) * inverse
+    # A near-parallel ray overflows to ±inf, the right answer (the caller silences it).
+    inverse = 1.0 / np.where(parallel, 1.0, direction)
+    t1, t2 = (low - origin) * inverse, (high - origin) * inverse
     enter, leave = np.minimum(t1, t2), np.maximum(t1, t2)
     if np.any(parallel):  # common: sensors along the axes at heading 0
         inside = (low <= origin) & (origin <= high)
@@ -149,8 +159,7 @@ def _half_plane_hit(
     inside = origin <= line if below else origin >= line
     towards = direction < 0 if below else direction > 0
     safe = np.where(towards, direction, 1.0)
-    with np.errstate(over="ignore"):
-        t = (line - origin) / safe
+    t = (line - origin) / safe  # may overflow to inf for a grazing ray (silenced by the caller)
     return np.where(inside, 0.0, np.where(towards, t, np.inf))
 
 
@@ -170,16 +179,17 @@ def ranges(
     ox, oy = origins[..., 0, None], origins[..., 1, None]  # (..., S, 1) against K boxes
     dx, dy = directions[..., 0, None], directions[..., 1, None]
     box = b[..., None, :, :]  # (..., 1, K, 4)
-    enter_x, leave_x = _slab(ox, dx, box[..., 0], box[..., 1])
-    enter_y, leave_y = _slab(oy, dy, box[..., 2], box[..., 3])
+    kerb = np.asarray(kerb_y, dtype=float)[..., None]
+    far = np.asarray(far_y, dtype=float)[..., None]
+    with np.errstate(over="ignore"):  # near-parallel rays: ±inf is the right answer
+        enter_x, leave_x = _slab(ox, dx, box[..., 0], box[..., 1])
+        enter_y, leave_y = _slab(oy, dy, box[..., 2], box[..., 3])
+        to_kerb = _half_plane_hit(origins[..., 1], directions[..., 1], kerb, below=True)
+        to_far = _half_plane_hit(origins[..., 1], directions[..., 1], far, below=False)
     enter = np.maximum(enter_x, enter_y)
     leave = np.minimum(leave_x, leave_y)
     hit = (enter <= leave) & (leave >= 0.0)
     to_boxes = np.where(hit, np.maximum(enter, 0.0), np.inf).min(axis=-1, initial=np.inf)
-    kerb = np.asarray(kerb_y, dtype=float)[..., None]
-    far = np.asarray(far_y, dtype=float)[..., None]
-    to_kerb = _half_plane_hit(origins[..., 1], directions[..., 1], kerb, below=True)
-    to_far = _half_plane_hit(origins[..., 1], directions[..., 1], far, below=False)
     nearest = np.minimum(np.minimum(to_boxes, to_kerb), to_far)
     return np.asarray(np.minimum(nearest, layout.max_range))
 
