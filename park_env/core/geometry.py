@@ -56,7 +56,17 @@ def boxes_overlap(
     rear_overhang: float,
 ) -> BoolArray:
     """Whether each footprint overlaps each box: shape ``(..., K)`` for boxes ``(..., K, 4)``."""
-    fx, fy, c, s = _footprint_frame(poses, length, rear_overhang)
+    frame = _footprint_frame(poses, length, rear_overhang)
+    return _overlap_in_frame(frame, boxes, length, width)
+
+
+def _overlap_in_frame(
+    frame: tuple[FloatArray, FloatArray, FloatArray, FloatArray],
+    boxes: ArrayLike,
+    length: float,
+    width: float,
+) -> BoolArray:
+    fx, fy, c, s = frame
     b = np.asarray(boxes, dtype=float)
     bx = (b[..., 0] + b[..., 1]) / 2
     by = (b[..., 2] + b[..., 3]) / 2
@@ -84,8 +94,9 @@ def footprint_collides(
     rear_overhang: float,
 ) -> BoolArray:
     """Whether each footprint overlaps any box, crosses the kerb line or the far line."""
-    hit_box = boxes_overlap(poses, boxes, length, width, rear_overhang).any(axis=-1)
-    _, fy, c, s = _footprint_frame(poses, length, rear_overhang)
+    frame = _footprint_frame(poses, length, rear_overhang)
+    hit_box = _overlap_in_frame(frame, boxes, length, width).any(axis=-1)
+    _, fy, c, s = frame
     half_height = length / 2 * np.abs(s) + width / 2 * np.abs(c)  # half extent along y
     below_kerb = fy - half_height < np.asarray(kerb_y)
     beyond_far = fy + half_height > np.asarray(far_y)
