@@ -163,6 +163,35 @@ def _batches(rng: np.random.Generator, size: int, batch_size: int) -> list[np.nd
     return [order[i : i + batch_size] for i in range(0, size, batch_size)]
 
 
+def _fit_mse(
+    policy: Any,
+    predict: Any,
+    inputs: np.ndarray,
+    targets: np.ndarray,
+    epochs: int,
+    config: BCConfig,
+    rng: np.random.Generator,
+) -> list[float]:
+    """Minimise the MSE of ``predict(policy, inputs)`` to ``targets``; the loss of each epoch."""
+    x = torch.as_tensor(inputs, device=policy.device)
+    y = torch.as_tensor(targets, device=policy.device)
+    optimiser = torch.optim.Adam(policy.parameters(), lr=config.learning_rate)
+    policy.set_training_mode(True)
+    losses = []
+    for _ in range(epochs):
+        total = 0.0
+        for idx in _batches(rng, len(x), config.batch_size):
+            index = torch.as_tensor(idx, device=policy.device)
+            loss = torch.nn.functional.mse_loss(predict(policy, x[index]), y[index])
+            optimiser.zero_grad()
+            loss.backward()
+            optimiser.step()
+            total += float(loss.detach()) * len(idx)
+        losses.append(total / len(x))
+    policy.set_training_mode(False)
+    return losses
+
+
 def fit_actions(
     policy: Any,
     observations: np.ndarray,
@@ -171,24 +200,15 @@ def fit_actions(
     rng: np.random.Generator,
 ) -> list[float]:
     """Fit the policy's deterministic action to ``actions`` by MSE; the loss of each epoch."""
-    obs_t = torch.as_tensor(observations, device=policy.device)
-    act_t = torch.as_tensor(actions, device=policy.device)
-    optimiser = torch.optim.Adam(policy.parameters(), lr=config.learning_rate)
-    policy.set_training_mode(True)
-    losses = []
-    for _ in range(config.epochs):
-        total = 0.0
-        for idx in _batches(rng, len(obs_t), config.batch_size):
-            index = torch.as_tensor(idx, device=policy.device)
-            predicted = policy._predict(obs_t[index], deterministic=True)
-            loss = torch.nn.functional.mse_loss(predicted, act_t[index])
-            optimiser.zero_grad()
-            loss.backward()
-            optimiser.step()
-            total += float(loss.detach()) * len(idx)
-        losses.append(total / len(obs_t))
-    policy.set_training_mode(False)
-    return losses
+    return _fit_mse(
+        policy,
+        lambda p, obs: p._predict(obs, deterministic=True),
+        observations,
+        actions,
+        config.epochs,
+        config,
+        rng,
+    )
 
 
 def fit_values(
@@ -199,24 +219,15 @@ def fit_values(
     rng: np.random.Generator,
 ) -> list[float]:
     """Fit an actor-critic policy's value net to ``returns`` by MSE; the loss of each epoch."""
-    obs_t = torch.as_tensor(observations, device=policy.device)
-    ret_t = torch.as_tensor(returns, device=policy.device)
-    optimiser = torch.optim.Adam(policy.parameters(), lr=config.learning_rate)
-    policy.set_training_mode(True)
-    losses = []
-    for _ in range(config.value_epochs):
-        total = 0.0
-        for idx in _batches(rng, len(obs_t), config.batch_size):
-            index = torch.as_tensor(idx, device=policy.device)
-            values = policy.predict_values(obs_t[index]).flatten()
-            loss = torch.nn.functional.mse_loss(values, ret_t[index])
-            optimiser.zero_grad()
-            loss.backward()
-            optimiser.step()
-            total += float(loss.detach()) * len(idx)
-        losses.append(total / len(obs_t))
-    policy.set_training_mode(False)
-    return losses
+    return _fit_mse(
+        policy,
+        lambda p, obs: p.predict_values(obs).flatten(),
+        observations,
+        returns,
+        config.value_epochs,
+        config,
+        rng,
+    )
 
 
 def warm_start(
