@@ -52,10 +52,17 @@ class BatchedScenes:
     """N scenes with their own episode generators and autoreset, around a ParkingBatch."""
 
     def __init__(
-        self, env_id: str, num_envs: int, config: dict[str, Any] | None, render_index: int = 0
+        self,
+        env_id: str,
+        num_envs: int,
+        config: dict[str, Any] | None,
+        render_mode: str | None = None,
+        render_index: int = 0,
     ) -> None:
         if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         if not 0 <= render_index < num_envs:
             raise ValueError(f"render_index must be in [0, {num_envs}), got {render_index!r}")
         self.render_index = render_index
@@ -162,9 +169,7 @@ class ParkingVecEnv(VecEnv):
         render_mode: str | None = None,
         render_index: int = 0,
     ) -> None:
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
-        self.scenes = BatchedScenes(env_id, num_envs, config, render_index)
+        self.scenes = BatchedScenes(env_id, num_envs, config, render_mode, render_index)
         self.render_mode = render_mode
         self._actions: np.ndarray | None = None
         super().__init__(num_envs, self.scenes.observation_space, self.scenes.action_space)
@@ -240,7 +245,7 @@ class ParkingVectorEnv(VectorEnv):
         render_mode: str | None = None,
         render_index: int = 0,
     ) -> None:
-        self.scenes = BatchedScenes(env_id, num_envs, config, render_index)
+        self.scenes = BatchedScenes(env_id, num_envs, config, render_mode, render_index)
         self.num_envs = num_envs
         self.single_observation_space = self.scenes.observation_space
         self.single_action_space = self.scenes.action_space
@@ -252,8 +257,6 @@ class ParkingVectorEnv(VectorEnv):
             "render_modes": ["rgb_array"],
             "autoreset_mode": AutoresetMode.SAME_STEP,
         }
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
 
     def reset(
