@@ -334,7 +334,7 @@ def expert_commands(state: BatchState, task: TaskParams) -> tuple[FloatArray, Fl
     """The expert tracker's (speed m/s, steering rate rad/s) commands; advances its pieces."""
     assert state.reference is not None
     v = task.vehicle
-    accel = np.array([a.max_accel for a in state.actuators])
+    accel = state.actuator.max_accel  # one value, or one per scene when they differ
     speed, rate, tracker, _ = track(
         state.kin,
         state.reference,
