@@ -199,14 +199,14 @@ _OUTCOME_RANK = {Outcome.CONTINUOUS: 0, Outcome.REDUCED_SPEED: 1, Outcome.DISCON
 
 def design_candidates(scene: Scene, config: PlannerConfig) -> list[Candidate]:
     """Every closed-form-admissible design on the R1 ladder, best first."""
-    select = SELECTORS[config.selector]
+    select = SELECTORS[config.selector](scene)
     r_min = scene.vehicle.min_radius
     out = []
     for factor in config.r1_ladder:
         forms = closed_forms(scene, r_min * factor)
         if not forms.admissible:
             continue
-        manoeuvre = manoeuvre_for_lp(scene, forms.r1, select(scene, forms))
+        manoeuvre = manoeuvre_for_lp(scene, forms.r1, select(forms))
         out.append(Candidate(forms, manoeuvre, choose_delta_and_speed(scene, manoeuvre)))
     out.sort(key=lambda c: (_OUTCOME_RANK[c.choice.outcome], -c.choice.speed, c.forms.r1))
     return out

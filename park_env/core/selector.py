@@ -29,6 +29,8 @@ two-arc path keeps the largest exact clearance to the obstacles.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from park_env.core.scene import Scene
@@ -95,4 +97,19 @@ def clearance_lp(scene: Scene, forms: ClosedForms) -> float:
     return best_lp
 
 
-SELECTORS = {"fuzzy": fuzzy_lp, "clearance": clearance_lp}
+def fuzzy_selector(scene: Scene) -> Callable[[ClosedForms], float]:
+    """:func:`fuzzy_lp` for one scene, its α computed once (α does not depend on R1)."""
+    alpha = fuzzy_alpha(**fuzzy_inputs(scene))
+    return lambda forms: forms.lp_min + alpha * (forms.lp_max - forms.lp_min)
+
+
+def clearance_selector(scene: Scene) -> Callable[[ClosedForms], float]:
+    """:func:`clearance_lp` for one scene."""
+    return lambda forms: clearance_lp(scene, forms)
+
+
+# name → factory of the scene's selector, a function of the closed forms of one R1.
+SELECTORS: dict[str, Callable[[Scene], Callable[[ClosedForms], float]]] = {
+    "fuzzy": fuzzy_selector,
+    "clearance": clearance_selector,
+}
