@@ -219,11 +219,18 @@ def nearest_ahead(ref: ReferenceBatch, tstate: TrackerState, xy: FloatArray) -> 
     rows = np.arange(n)
     end = ref.piece_end[rows, tstate.piece]
     window = np.minimum(tstate.index[:, None] + np.arange(SEARCH_WINDOW)[None, :], end[:, None])
-    d2 = (ref.x[rows[:, None], window] - xy[:, 0:1]) ** 2 + (
-        ref.y[rows[:, None], window] - xy[:, 1:2]
-    ) ** 2
+    d2 = _squared_distances(ref, window, xy)
     best: IntArray = window[rows, np.argmin(d2, axis=1)]
     return best
+
+
+def _squared_distances(ref: ReferenceBatch, window: IntArray, xy: FloatArray) -> FloatArray:
+    """Squared distance from each row's point to its reference samples ``window`` (N, W)."""
+    # Flat indices into the (N, M) arrays: one gather each, cheaper than 2-D fancy indexing.
+    flat = window + (np.arange(len(window)) * ref.x.shape[1])[:, None]
+    dx = np.take(ref.x, flat) - xy[:, 0:1]
+    dy = np.take(ref.y, flat) - xy[:, 1:2]
+    return np.asarray(dx * dx + dy * dy)
 
 
 def errors_at(
@@ -340,13 +347,11 @@ def follow_progress(
         ],
         axis=1,
     )
-    d2 = (ref.x[rows[:, None], window] - xy[:, 0:1]) ** 2 + (
-        ref.y[rows[:, None], window] - xy[:, 1:2]
-    ) ** 2
-    here = window[rows, np.argmin(d2[:, :SEARCH_WINDOW], axis=1)]
-    there = window[rows, SEARCH_WINDOW + np.argmin(d2[:, SEARCH_WINDOW:], axis=1)]
-    d_here = d2[rows, np.argmin(d2[:, :SEARCH_WINDOW], axis=1)]
-    d_there = np.min(d2[:, SEARCH_WINDOW:], axis=1)
+    d2 = _squared_distances(ref, window, xy)
+    best_here = np.argmin(d2[:, :SEARCH_WINDOW], axis=1)
+    best_there = SEARCH_WINDOW + np.argmin(d2[:, SEARCH_WINDOW:], axis=1)
+    here, there = window[rows, best_here], window[rows, best_there]
+    d_here, d_there = d2[rows, best_here], d2[rows, best_there]
     moving = np.where(np.abs(speed) < rest_speed, 0.0, np.sign(speed))
     switch = (
         (piece < ref.piece_count - 1)

@@ -506,18 +506,21 @@ class ParkingBatch:
             obs = np.concatenate([obs, self.expert_action.astype(np.float32)], axis=1)
         return obs
 
-    def step_info(self, i: int, out: BatchStep) -> dict[str, Any]:
-        """``info`` of scene ``i`` after a step, with the episode's metrics when it ended."""
-        info: dict[str, Any] = {
-            "is_success": bool(out.success[i]),
-            "collided": bool(out.collided[i]),
-        }
+    def step_infos(self, out: BatchStep) -> list[dict[str, Any]]:
+        """``info`` of every scene after a step, with the episode's metrics where it ended."""
+        infos: list[dict[str, Any]] = [
+            {"is_success": s, "collided": c}
+            for s, c in zip(out.success.tolist(), out.collided.tolist(), strict=True)
+        ]
         if out.expert_action is not None and out.residual_clipped is not None:
-            info["expert_action"] = out.expert_action[i].copy()
-            info["residual_clipped"] = bool(out.residual_clipped[i])
-        if out.terminated[i] or out.truncated[i]:
-            info.update(episode_info(self.state.metrics.episode_metrics(i)))
-        return info
+            for info, a, clipped in zip(
+                infos, out.expert_action, out.residual_clipped.tolist(), strict=True
+            ):
+                info["expert_action"] = a.copy()
+                info["residual_clipped"] = clipped
+        for i in np.flatnonzero(out.terminated | out.truncated).tolist():
+            infos[i].update(episode_info(self.state.metrics.episode_metrics(i)))
+        return infos
 
 
 def episode_info(metrics: dict[str, float]) -> dict[str, Any]:

@@ -151,7 +151,7 @@ class ParallelParkingEnv(gym.Env[np.ndarray, np.ndarray]):
         out = self.batch.step(a[None, :])
         k = self.state.kin[0]
         self._trace.append((float(k[X]), float(k[Y])))
-        info = self.batch.step_info(0, out)
+        info = self.batch.step_infos(out)[0]
         if self.render_mode == "human":
             self.render()
         return (

@@ -73,6 +73,7 @@ class BatchedScenes:
         self.batch = ParkingBatch(num_envs, self.variant, self.config)
         self.rngs: list[np.random.Generator | None] = [None] * num_envs
         self.episodes: list[EpisodeSpec | None] = [None] * num_envs
+        self._started = False  # every scene has an episode (after the first reset)
         self.observation_space = gym.spaces.Box(
             -np.inf, np.inf, (self.batch.observation_size,), dtype=np.float32
         )
@@ -89,6 +90,7 @@ class BatchedScenes:
             if seed is not None or self.rngs[i] is None:
                 self.rngs[i] = seeding.np_random(seed)[0]
         self._start(np.arange(self.n), options)
+        self._started = True
         return self.batch.observe()
 
     def _start(self, index: np.ndarray, options: list[dict[str, Any]] | None = None) -> None:
@@ -109,12 +111,12 @@ class BatchedScenes:
         (taken before the autoreset, so an ended episode's info has its metrics) and the
         final observations of the ended scenes, ``final[i]`` for scene i (zeros elsewhere).
         """
-        if any(ep is None for ep in self.episodes):
+        if not self._started:
             raise RuntimeError("reset the vector env before stepping it")
         a = check_action(actions, (self.n, 2))
         out = self.batch.step(a)
         obs = self.batch.observe()
-        infos = [self.batch.step_info(i, out) for i in range(self.n)]
+        infos = self.batch.step_infos(out)
         done = np.flatnonzero(out.terminated | out.truncated)
         final = np.zeros_like(obs)
         if len(done):
