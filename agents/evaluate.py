@@ -551,13 +551,11 @@ def run_evaluate(args: argparse.Namespace) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m agents.evaluate``: the same options as ``park-bench evaluate``."""
-    parser = argparse.ArgumentParser(prog="park-bench evaluate", description=__doc__)
-    add_evaluate_arguments(parser)
-    try:
-        args = parser.parse_args(argv)
-    except SystemExit as e:
-        return e.code if isinstance(e.code, int) else EXIT_BAD_INPUT
-    return run_evaluate(args)
+    from park_env.cli import run_standalone
+
+    return run_standalone(
+        "park-bench evaluate", __doc__, add_evaluate_arguments, run_evaluate, argv
+    )
 
 
 if __name__ == "__main__":

@@ -524,13 +524,9 @@ def run_train(args: argparse.Namespace) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m agents.train``: the same options as ``park-bench train``."""
-    parser = argparse.ArgumentParser(prog="park-bench train", description=__doc__)
-    add_train_arguments(parser)
-    try:
-        args = parser.parse_args(argv)
-    except SystemExit as e:
-        return e.code if isinstance(e.code, int) else EXIT_BAD_INPUT
-    return run_train(args)
+    from park_env.cli import run_standalone
+
+    return run_standalone("park-bench train", __doc__, add_train_arguments, run_train, argv)
 
 
 if __name__ == "__main__":

@@ -18,7 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from park_env.core.plan_file import plan_to_dict, write_plan
 from park_env.core.planner import Plan, PlannerConfig, plan_parking
@@ -175,13 +175,36 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def parse_or_exit_code(
+    parser: argparse.ArgumentParser, argv: Sequence[str] | None
+) -> argparse.Namespace | int:
+    """The parsed arguments, or the exit code argparse chose (2 on bad usage, 0 after --help)."""
+    try:
+        return parser.parse_args(argv)
+    except SystemExit as e:
+        return e.code if isinstance(e.code, int) else EXIT_BAD_INPUT
+
+
+def run_standalone(
+    prog: str,
+    description: str | None,
+    add_arguments: Callable[[argparse.ArgumentParser], None],
+    run: Callable[[argparse.Namespace], int],
+    argv: Sequence[str] | None,
+) -> int:
+    """One subcommand as its own program (``python -m agents.evaluate`` etc.)."""
+    parser = argparse.ArgumentParser(prog=prog, description=description)
+    add_arguments(parser)
+    args = parse_or_exit_code(parser, argv)
+    return args if isinstance(args, int) else run(args)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``park-bench`` with ``argv`` (default: ``sys.argv[1:]``); returns the exit code."""
     parser = build_parser()
-    try:
-        args = parser.parse_args(argv)
-    except SystemExit as e:  # argparse exits 2 on bad usage, 0 after --help
-        return e.code if isinstance(e.code, int) else EXIT_BAD_INPUT
+    args = parse_or_exit_code(parser, argv)
+    if isinstance(args, int):
+        return args
     if args.command is None:
         parser.print_usage(sys.stderr)
         _error("a command is required")
