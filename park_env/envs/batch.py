@@ -24,7 +24,7 @@ along the reference the curvature ``κ · Rmin`` and direction (±1).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -255,13 +255,17 @@ def _shared_actuator(actuators: list[ActuatorParams]) -> Actuator:
 
 
 @dataclass(frozen=True)
-class StepResult:
+class BatchStep:
+    """What one step of a batch returns besides observations (arrays (N,))."""
+
     reward: FloatArray
     terminated: BoolArray
     truncated: BoolArray
     success: BoolArray
-    collision: BoolArray  # collided during this step
+    collided: BoolArray  # collided during this step
     track_error: FloatArray  # m, lateral distance to the reference
+    expert_action: FloatArray | None = None  # (N, 2), residual task only
+    residual_clipped: BoolArray | None = None
 
 
 def advance(
@@ -271,7 +275,7 @@ def advance(
     task: TaskParams,
     progress_along_reference: bool,
     reference_shaping: bool,
-) -> StepResult:
+) -> BatchStep:
     """One policy step of every scene under the commands (m/s, rad/s), with its reward.
 
     Reward terms (weights in :class:`RewardWeights`): progress per metre, along the expert's
@@ -327,7 +331,7 @@ def advance(
 
     terminated = success | (hit & task.terminate_on_collision)
     truncated = ~terminated & (state.steps >= task.max_episode_steps)
-    return StepResult(reward, terminated, truncated, success, hit, track_error)
+    return BatchStep(reward, terminated, truncated, success, hit, track_error)
 
 
 def expert_commands(state: BatchState, task: TaskParams) -> tuple[FloatArray, FloatArray]:
@@ -422,19 +426,6 @@ TRACK = Variant("track", True, True, False)
 RESIDUAL = Variant("residual", True, True, True)
 
 
-@dataclass(frozen=True)
-class BatchStep:
-    """What one step of a :class:`ParkingBatch` returns besides observations (arrays (N,))."""
-
-    reward: FloatArray
-    terminated: BoolArray
-    truncated: BoolArray
-    success: BoolArray
-    collided: BoolArray
-    expert_action: FloatArray | None  # (N, 2), residual task only
-    residual_clipped: BoolArray | None
-
-
 class ParkingBatch:
     """N scenes of one task variant: the single envs are a batch of one, the vector envs many.
 
@@ -490,15 +481,7 @@ class ParkingBatch:
         )
         if self.variant.expert_drives:
             self._update_expert_action()  # the expert acts on the state it now observes
-        return BatchStep(
-            result.reward,
-            result.terminated,
-            result.truncated,
-            result.success,
-            result.collision,
-            expert,
-            clipped_flags,
-        )
+        return replace(result, expert_action=expert, residual_clipped=clipped_flags)
 
     def observe(self) -> NDArray[np.float32]:
         obs = observe(self.state, self.task, self.variant.reference_observation)
