@@ -351,6 +351,31 @@ def test_residual_env_with_zero_residual_parks(suite, vehicle, i):
     assert info["track_err"]["max"] < 0.05 * vehicle_preset(vehicle).length
 
 
+def test_piece_features_count_down_each_piece_and_announce_the_next_gear():
+    env = make(RESIDUAL, suite="standard")
+    u = cast(ParallelParkingEnv, env.unwrapped)
+    obs, info = env.reset(seed=eval_seed(0))
+    path, length = info["plan"].path, u.task.vehicle.length
+    start = u.task.base_size + 4  # remaining r / L, κ_next · Rmin, next direction
+    first_stop = int(np.flatnonzero(np.diff(path.direction) != 0)[0])
+    assert obs[start] == pytest.approx(path.s[first_stop] / length, abs=1e-6)
+    assert obs[start + 2] == -1.0  # the forward straight ends in a gear change into reverse
+    pieces, last = [], None
+    while True:
+        obs, _, terminated, truncated, info = env.step(np.zeros(2))
+        piece = int(u.state.tracker.piece[0])
+        if piece == last:  # within a piece the remaining length only shrinks (it may overshoot)
+            assert obs[start] <= previous + 1e-6
+        pieces.append(piece)
+        last, previous = piece, obs[start]
+        if terminated or truncated:
+            break
+    assert info["success"]
+    assert obs[start + 2] == 0.0  # on the last piece: no next gear
+    assert abs(obs[start]) * length < 0.05  # stopped at its end
+    assert pieces == sorted(pieces) and pieces[-1] == int(u.state.reference.piece_count[0]) - 1
+
+
 @pytest.mark.parametrize("vehicle", VEHICLES)
 def test_outside_tracker_parks_the_free_env(vehicle):
     _, info, _ = expert_episode(vehicle, eval_seed(0))
