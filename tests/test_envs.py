@@ -360,7 +360,7 @@ def test_piece_features_count_down_each_piece_and_announce_the_next_gear():
     first_stop = int(np.flatnonzero(np.diff(path.direction) != 0)[0])
     assert obs[start] == pytest.approx(path.s[first_stop] / length, abs=1e-6)
     assert obs[start + 2] == -1.0  # the forward straight ends in a gear change into reverse
-    pieces, last = [], None
+    pieces, last, previous = [], 0, float(obs[start])
     while True:
         obs, _, terminated, truncated, info = env.step(np.zeros(2))
         piece = int(u.state.tracker.piece[0])
