@@ -15,8 +15,12 @@ is exact: touching is not a collision, any overlap of positive area is.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from park_env.core.jit import kernel
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -38,16 +42,6 @@ def footprint_corners(
     return np.stack([cx, cy], axis=-1)
 
 
-def _footprint_frame(
-    poses: ArrayLike, length: float, rear_overhang: float
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """Centre of the footprint, and cos/sin of the heading."""
-    p = np.asarray(poses, dtype=float)
-    c, s = np.cos(p[..., 2]), np.sin(p[..., 2])
-    mid = (length - 2 * rear_overhang) / 2  # rear axle to footprint centre
-    return p[..., 0] + mid * c, p[..., 1] + mid * s, c, s
-
-
 def boxes_overlap(
     poses: ArrayLike,
     boxes: ArrayLike,
@@ -56,32 +50,13 @@ def boxes_overlap(
     rear_overhang: float,
 ) -> BoolArray:
     """Whether each footprint overlaps each box: shape ``(..., K)`` for boxes ``(..., K, 4)``."""
-    frame = _footprint_frame(poses, length, rear_overhang)
-    return _overlap_in_frame(frame, boxes, length, width)
-
-
-def _overlap_in_frame(
-    frame: tuple[FloatArray, FloatArray, FloatArray, FloatArray],
-    boxes: ArrayLike,
-    length: float,
-    width: float,
-) -> BoolArray:
-    fx, fy, c, s = frame
-    b = np.asarray(boxes, dtype=float)
-    bx = (b[..., 0] + b[..., 1]) / 2
-    by = (b[..., 2] + b[..., 3]) / 2
-    bhx = (b[..., 1] - b[..., 0]) / 2
-    bhy = (b[..., 3] - b[..., 2]) / 2
-    fx, fy, c, s = fx[..., None], fy[..., None], c[..., None], s[..., None]
-    ac, as_ = np.abs(c), np.abs(s)
-    hl, hw = length / 2, width / 2
-    dx, dy = bx - fx, by - fy
-    # Separating axes: world x, world y, footprint long axis u, footprint lateral axis n.
-    sep_x = np.abs(dx) >= bhx + hl * ac + hw * as_
-    sep_y = np.abs(dy) >= bhy + hl * as_ + hw * ac
-    sep_u = np.abs(dx * c + dy * s) >= hl + bhx * ac + bhy * as_
-    sep_n = np.abs(-dx * s + dy * c) >= hw + bhx * as_ + bhy * ac
-    return ~(sep_x | sep_y | sep_u | sep_n)
+    p, b = _poses(poses), _boxes(boxes)
+    lead = np.broadcast_shapes(p.shape[:-1], b.shape[:-2])
+    out = np.empty((math.prod(lead), b.shape[-2]), dtype=bool)
+    overlap_rows(
+        broadcast_rows(p, lead, 1), broadcast_rows(b, lead, 2), length, width, rear_overhang, out
+    )
+    return out.reshape(*lead, b.shape[-2])
 
 
 def footprint_collides(
@@ -94,13 +69,152 @@ def footprint_collides(
     rear_overhang: float,
 ) -> BoolArray:
     """Whether each footprint overlaps any box, crosses the kerb line or the far line."""
-    frame = _footprint_frame(poses, length, rear_overhang)
-    hit_box = _overlap_in_frame(frame, boxes, length, width).any(axis=-1)
-    _, fy, c, s = frame
-    half_height = length / 2 * np.abs(s) + width / 2 * np.abs(c)  # half extent along y
-    below_kerb = fy - half_height < np.asarray(kerb_y)
-    beyond_far = fy + half_height > np.asarray(far_y)
-    return np.asarray(hit_box | below_kerb | beyond_far)
+    p, b = _poses(poses), _boxes(boxes)
+    kerb, far = np.asarray(kerb_y, dtype=float), np.asarray(far_y, dtype=float)
+    lead = np.broadcast_shapes(p.shape[:-1], b.shape[:-2], kerb.shape, far.shape)
+    out = np.empty(math.prod(lead), dtype=bool)
+    collides_rows(
+        broadcast_rows(p, lead, 1),
+        broadcast_rows(b, lead, 2),
+        broadcast_rows(kerb, lead, 0),
+        broadcast_rows(far, lead, 0),
+        length,
+        width,
+        rear_overhang,
+        out,
+    )
+    return out.reshape(lead)
+
+
+def _poses(poses: ArrayLike) -> FloatArray:
+    p = np.asarray(poses, dtype=float)
+    if p.ndim == 0 or p.shape[-1] != 3:
+        raise ValueError(f"poses must have shape (..., 3), got {p.shape}")
+    return p
+
+
+def _boxes(boxes: ArrayLike) -> FloatArray:
+    b = np.asarray(boxes, dtype=float)
+    if b.ndim < 2 or b.shape[-1] != 4:
+        raise ValueError(f"boxes must have shape (..., K, 4), got {b.shape}")
+    return b
+
+
+def broadcast_rows(a: FloatArray, lead: tuple[int, ...], tail: int) -> FloatArray:
+    """``a`` (leading shape broadcasting to ``lead``, ``tail`` trailing axes) as rows for a
+    kernel that reads row ``j % len(rows)`` for flat index j over ``lead``.
+
+    A leading shape that is a suffix of ``lead`` (one scene's obstacles against a path, one per
+    scene against a batch) needs no copy; any other broadcast is materialised.
+    """
+    own = a.shape[: a.ndim - tail]
+    tail_shape = a.shape[a.ndim - tail :]
+    if own != lead[len(lead) - len(own) :]:
+        a = np.broadcast_to(a, lead + tail_shape)
+    rows = math.prod(a.shape[: a.ndim - tail])
+    return np.ascontiguousarray(a).reshape(rows, *tail_shape)
+
+
+# -- kernels (one row per pose) -------------------------------------------------------------------
+@kernel
+def box_overlap(
+    fx: float,
+    fy: float,
+    c: float,
+    s: float,
+    hl: float,
+    hw: float,
+    box: FloatArray,
+) -> bool:
+    """SAT test of the footprint (centre, heading cos/sin, half length/width) against a box."""
+    bx = (box[0] + box[1]) / 2
+    by = (box[2] + box[3]) / 2
+    bhx = (box[1] - box[0]) / 2
+    bhy = (box[3] - box[2]) / 2
+    ac, as_ = abs(c), abs(s)
+    dx, dy = bx - fx, by - fy
+    # Separating axes: world x, world y, footprint long axis u, footprint lateral axis n.
+    if abs(dx) >= bhx + hl * ac + hw * as_:
+        return False
+    if abs(dy) >= bhy + hl * as_ + hw * ac:
+        return False
+    if abs(dx * c + dy * s) >= hl + bhx * ac + bhy * as_:
+        return False
+    return not abs(-dx * s + dy * c) >= hw + bhx * as_ + bhy * ac
+
+
+@kernel
+def pose_collides(
+    x: float,
+    y: float,
+    heading: float,
+    boxes: FloatArray,
+    kerb_y: float,
+    far_y: float,
+    length: float,
+    width: float,
+    rear_overhang: float,
+) -> bool:
+    """Whether the footprint at one pose overlaps a box ``(K, 4)`` or crosses a line."""
+    c, s = np.cos(heading), np.sin(heading)
+    mid = (length - 2 * rear_overhang) / 2  # rear axle to footprint centre
+    fx, fy = x + mid * c, y + mid * s
+    hl, hw = length / 2, width / 2
+    half_height = length / 2 * abs(s) + width / 2 * abs(c)  # half extent along y
+    if fy - half_height < kerb_y or fy + half_height > far_y:
+        return True
+    for k in range(boxes.shape[0]):
+        if box_overlap(fx, fy, c, s, hl, hw, boxes[k]):
+            return True
+    return False
+
+
+@kernel
+def collides_rows(
+    poses: FloatArray,
+    boxes: FloatArray,
+    kerb_y: FloatArray,
+    far_y: FloatArray,
+    length: float,
+    width: float,
+    rear_overhang: float,
+    out: BoolArray,
+) -> None:
+    """``out[j]``: pose ``j`` against boxes, kerb and far line rows ``j % rows``."""
+    nb, nk, nf = boxes.shape[0], kerb_y.shape[0], far_y.shape[0]
+    for j in range(poses.shape[0]):
+        out[j] = pose_collides(
+            poses[j, 0],
+            poses[j, 1],
+            poses[j, 2],
+            boxes[j % nb],
+            kerb_y[j % nk],
+            far_y[j % nf],
+            length,
+            width,
+            rear_overhang,
+        )
+
+
+@kernel
+def overlap_rows(
+    poses: FloatArray,
+    boxes: FloatArray,
+    length: float,
+    width: float,
+    rear_overhang: float,
+    out: BoolArray,
+) -> None:
+    """``out[j, k]``: pose ``j`` overlaps box ``k`` of boxes row ``j % rows``."""
+    nb = boxes.shape[0]
+    mid = (length - 2 * rear_overhang) / 2
+    hl, hw = length / 2, width / 2
+    for j in range(poses.shape[0]):
+        c, s = np.cos(poses[j, 2]), np.sin(poses[j, 2])
+        fx, fy = poses[j, 0] + mid * c, poses[j, 1] + mid * s
+        row = boxes[j % nb]
+        for k in range(row.shape[0]):
+            out[j, k] = box_overlap(fx, fy, c, s, hl, hw, row[k])
 
 
 def _point_box_distance(px: FloatArray, py: FloatArray, box: FloatArray) -> FloatArray:

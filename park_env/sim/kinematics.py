@@ -58,12 +58,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from functools import cached_property
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from park_env.core.geometry import BoolArray, FloatArray
+from park_env.core.geometry import BoolArray, FloatArray, broadcast_rows
+from park_env.core.jit import kernel
 from park_env.core.vehicle import VehicleParams, require_finite, require_positive
 
 X, Y, HEADING, SPEED, STEER = 0, 1, 2, 3, 4
@@ -75,6 +77,7 @@ DEFAULT_ACCEL_TIME = 0.5  # s from rest to cruise speed at max_accel
 
 # Relative tolerance for "at the limit" and for a state's steering angle within its limit.
 _LIMIT_TOL = 1e-9
+_EPS = float(np.finfo(float).eps)  # numpy's sinc at 0
 
 
 @dataclass(frozen=True)
@@ -126,6 +129,13 @@ class ActuatorParams:
         """tan(max_steer) / wheelbase, in m⁻¹."""
         return math.tan(self.max_steer) / self.wheelbase
 
+    @cached_property
+    def kernel_rows(self) -> tuple[FloatArray, bool]:
+        """The fields in :data:`ACTUATOR_FIELDS` order, shape ``(7,)``, and whether any lag
+        acts on the steering (the integration kernel's parameters, built once)."""
+        rows = _read_only(np.array([getattr(self, f) for f in ACTUATOR_FIELDS]))
+        return rows, self.steer_lag > 0
+
 
 @dataclass(frozen=True)
 class ActuatorArrays:
@@ -148,8 +158,23 @@ class ActuatorArrays:
             **{name: np.array([getattr(a, name) for a in actuators]) for name in names}
         )
 
+    @cached_property
+    def kernel_rows(self) -> tuple[FloatArray, bool]:
+        """The fields stacked on a last axis of 7 (:data:`ACTUATOR_FIELDS` order), and whether
+        any lag acts on the steering (built once: the arrays are not modified in place)."""
+        values = (np.asarray(getattr(self, f), dtype=float) for f in ACTUATOR_FIELDS)
+        columns = np.broadcast_arrays(*values)
+        rows = _read_only(np.stack(columns, axis=-1))
+        return rows, bool(np.any(rows[..., 5] > 0))
+
 
 Actuator = ActuatorParams | ActuatorArrays
+ACTUATOR_FIELDS = tuple(f.name for f in fields(ActuatorParams))
+
+
+def _read_only(a: FloatArray) -> FloatArray:
+    a.flags.writeable = False
+    return a
 
 
 @dataclass(frozen=True)
@@ -228,61 +253,6 @@ def _check_steer_within(name: str, steer: FloatArray, max_steer: float | FloatAr
         )
 
 
-def _advance_speed(
-    v0: FloatArray, target: FloatArray, params: Actuator, h: float
-) -> tuple[FloatArray, FloatArray]:
-    """Speed after h and signed distance travelled, in closed form.
-
-    Phase 1 runs at the acceleration limit while the lag would ask for more (without a lag: until
-    the target is reached); phase 2 is the exponential approach of the lag.
-    """
-    a, tau = params.max_accel, params.speed_lag
-    err0 = target - v0
-    direction = np.sign(err0)
-    t1 = np.minimum(np.maximum((np.abs(err0) - a * tau) / a, 0.0), h)
-    v1 = v0 + direction * a * t1
-    dist = 0.5 * (v0 + v1) * t1
-    t2 = h - t1
-    if np.ndim(tau) == 0 and tau == 0.0:
-        # Phase 1 ended at the target (or lasted the whole substep, t2 = 0).
-        return v1, dist + v1 * t2
-    lagged = np.asarray(tau) > 0
-    safe_tau = np.where(lagged, tau, 1.0)
-    err1 = target - v1
-    decay = np.exp(-t2 / safe_tau)
-    lag_dist = dist + target * t2 + err1 * safe_tau * np.expm1(-t2 / safe_tau)
-    return (
-        np.where(lagged, target - err1 * decay, v1),
-        np.where(lagged, lag_dist, dist + v1 * t2),
-    )
-
-
-def _advance_steer(
-    phi0: FloatArray,
-    u0: FloatArray | None,
-    rate_command: FloatArray,
-    params: Actuator,
-    h: float,
-) -> tuple[FloatArray, FloatArray | None]:
-    """Steering angle (and commanded angle, with a lag) after h."""
-    limit, rate_limit = params.max_steer, params.max_steer_rate * h
-    if u0 is None:
-        change = np.minimum(np.maximum(rate_command * h, -rate_limit), rate_limit)
-        return np.minimum(np.maximum(phi0 + change, -limit), limit), None
-    tau = np.asarray(params.steer_lag)
-    lagged = tau > 0
-    # Without a lag (τ = 0 in a batch) the commanded angle is the angle itself.
-    u0 = np.where(lagged, u0, phi0)
-    u1 = np.clip(u0 + rate_command * h, -limit, limit)
-    ramp = (u1 - u0) / h
-    # Linear lag driven by a ramp: e = u − φ obeys ė = ramp − e/τ.
-    safe_tau = np.where(lagged, tau, 1.0)
-    memory = np.where(lagged, np.exp(-h / safe_tau), 0.0)
-    err1 = np.where(lagged, ramp * tau, 0.0) + (u0 - phi0 - ramp * tau) * memory
-    change = np.clip(u1 - err1 - phi0, -rate_limit, rate_limit)
-    return np.clip(phi0 + change, -limit, limit), u1
-
-
 def step(
     state: ArrayLike,
     speed_command: ArrayLike,
@@ -326,60 +296,201 @@ def step_path(
     require_positive("dt", dt)
     if isinstance(substeps, bool) or not isinstance(substeps, (int, np.integer)) or substeps < 1:
         raise ValueError(f"substeps must be a positive integer, got {substeps!r}")
-    s = _finite_array("state", state)
+    try:
+        s = _float_array(state)
+    except ValueError:
+        _finite_array("state", state)
+        raise
     if s.ndim == 0 or s.shape[-1] != STATE_SIZE:
         raise ValueError(f"state must have shape (..., {STATE_SIZE}), got {s.shape}")
     batch = s.shape[:-1]
-    v_cmd = _finite_array("speed_command", speed_command, batch)
-    r_cmd = _finite_array("steer_rate_command", steer_rate_command, batch)
-    x, y, heading = s[..., X], s[..., Y], s[..., HEADING]
-    speed, phi = s[..., SPEED], s[..., STEER]
-    _check_steer_within("state steering angle", phi, params.max_steer)
-    phi = np.minimum(np.maximum(phi, -params.max_steer), params.max_steer)  # rounding only
+    act, lagged = params.kernel_rows
+    if lagged and steer_command is None:
+        raise ValueError(
+            f"steer_command is required with steer_lag={params.steer_lag!r}: start it at "
+            "the steering angle and pass report.steer_command back each step"
+        )
+    try:
+        v_cmd = broadcast_rows(_float_array(speed_command), batch, 0)
+        r_cmd = broadcast_rows(_float_array(steer_rate_command), batch, 0)
+        u0 = broadcast_rows(_float_array(steer_command if lagged else 0.0), batch, 0)
+        act_rows = broadcast_rows(act, batch, 1)
+    except (TypeError, ValueError):
+        _validate(s, speed_command, steer_rate_command, steer_command, params, lagged)
+        raise
+    m = math.prod(batch)
+    new_state = np.empty((m, STATE_SIZE))
+    poses = np.empty((substeps, m, 3))
+    flags = np.empty((m, 3), dtype=bool)  # rate at limit, angle at limit, speed limited
+    steer_rate, u1 = np.empty(m), np.empty(m)
+    ok = _step_rows(
+        np.ascontiguousarray(s).reshape(m, STATE_SIZE),
+        v_cmd,
+        r_cmd,
+        u0,
+        lagged,
+        act_rows,
+        dt,
+        substeps,
+        new_state,
+        poses,
+        flags,
+        steer_rate,
+        u1,
+    )
+    if not ok:
+        _validate(s, speed_command, steer_rate_command, steer_command, params, lagged)
+        raise AssertionError("the integration kernel rejected inputs the validation accepts")
+    report = ActuatorReport(
+        steer_rate=steer_rate.reshape(batch),
+        rate_at_limit=flags[:, 0].reshape(batch),
+        angle_at_limit=flags[:, 1].reshape(batch),
+        speed_command_limited=flags[:, 2].reshape(batch),
+        steer_command=u1.reshape(batch),
+    )
+    return new_state.reshape(*batch, STATE_SIZE), report, poses.reshape(substeps, *batch, 3)
 
-    u: FloatArray | None = None
-    if np.any(np.asarray(params.steer_lag) > 0):
-        if steer_command is None:
-            raise ValueError(
-                f"steer_command is required with steer_lag={params.steer_lag!r}: start it at "
-                "the steering angle and pass report.steer_command back each step"
-            )
+
+def _float_array(value: Any) -> FloatArray:
+    if isinstance(value, np.ndarray) and value.dtype == np.float64:
+        return value  # the common case in a simulation loop
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"expected a finite number or array, got {value!r}") from None
+
+
+def _validate(
+    state: FloatArray,
+    speed_command: ArrayLike,
+    steer_rate_command: ArrayLike,
+    steer_command: ArrayLike | None,
+    params: Actuator,
+    lagged: bool,
+) -> None:
+    """Raise the ``ValueError`` that names the first bad input (the kernel only detects it)."""
+    _finite_array("state", state)
+    batch = state.shape[:-1]
+    _finite_array("speed_command", speed_command, batch)
+    _finite_array("steer_rate_command", steer_rate_command, batch)
+    _check_steer_within("state steering angle", state[..., STEER], params.max_steer)
+    if lagged:
         u = _finite_array("steer_command", steer_command, batch)
         _check_steer_within("steer_command", u, params.max_steer)
-        u = np.clip(u, -params.max_steer, params.max_steer)
+    act, _ = params.kernel_rows
+    np.broadcast_to(act, (*batch, len(ACTUATOR_FIELDS)))  # actuator arrays against the batch
 
-    speed_limited = np.abs(v_cmd) > params.max_speed
-    target = np.minimum(np.maximum(v_cmd, -params.max_speed), params.max_speed)
-    h = dt / substeps
-    rate_at_limit = np.zeros(batch, dtype=bool)
-    phi_start = phi
-    poses = np.empty((substeps, *batch, 3))
-    rate_threshold = params.max_steer_rate * h * (1 - _LIMIT_TOL)
-    for k in range(substeps):
-        phi_next, u = _advance_steer(phi, u, r_cmd, params, h)
-        rate_at_limit |= np.abs(phi_next - phi) >= rate_threshold
-        kappa = np.tan(0.5 * (phi + phi_next)) / params.wheelbase
-        speed, dist = _advance_speed(speed, target, params, h)
-        turn = kappa * dist
-        chord = dist * np.sinc(turn / (2 * np.pi))  # np.sinc(z) = sin(πz)/(πz)
-        mid_heading = heading + 0.5 * turn
-        x = x + chord * np.cos(mid_heading)
-        y = y + chord * np.sin(mid_heading)
-        heading = heading + turn
-        phi = phi_next
-        poses[k, ..., 0], poses[k, ..., 1], poses[k, ..., 2] = x, y, heading
 
-    new_state = np.empty((*batch, STATE_SIZE))
-    new_state[..., X], new_state[..., Y], new_state[..., HEADING] = x, y, heading
-    new_state[..., SPEED], new_state[..., STEER] = speed, phi
-    report = ActuatorReport(
-        steer_rate=np.asarray((phi - phi_start) / dt),
-        rate_at_limit=rate_at_limit,
-        angle_at_limit=np.asarray(np.abs(phi) >= params.max_steer * (1 - _LIMIT_TOL)),
-        speed_command_limited=np.asarray(speed_limited),
-        steer_command=np.asarray(phi if u is None else u),
+@kernel
+def _step_rows(
+    state: FloatArray,
+    speed_command: FloatArray,
+    rate_command: FloatArray,
+    steer_command: FloatArray,
+    lagged: bool,
+    act: FloatArray,
+    dt: float,
+    substeps: int,
+    new_state: FloatArray,
+    poses: FloatArray,
+    flags: BoolArray,
+    steer_rate: FloatArray,
+    steer_command_out: FloatArray,
+) -> bool:
+    """Integrate every row (inputs of fewer rows repeat, row ``j % rows``); False on an input
+    that is not finite or a steering angle beyond its limit (nothing is then valid)."""
+    nv, nr, nu, na = (
+        speed_command.shape[0],
+        rate_command.shape[0],
+        steer_command.shape[0],
+        act.shape[0],
     )
-    return new_state, report, poses
+    h = dt / substeps
+    for j in range(state.shape[0]):
+        p = act[j % na]
+        wheelbase, max_steer, max_steer_rate, max_speed, max_accel = p[0], p[1], p[2], p[3], p[4]
+        steer_lag, speed_lag = p[5], p[6]
+        x, y, heading, speed, phi = state[j, 0], state[j, 1], state[j, 2], state[j, 3], state[j, 4]
+        v_cmd, r_cmd = speed_command[j % nv], rate_command[j % nr]
+        if not (
+            np.isfinite(x)
+            and np.isfinite(y)
+            and np.isfinite(heading)
+            and np.isfinite(speed)
+            and np.isfinite(phi)
+            and np.isfinite(v_cmd)
+            and np.isfinite(r_cmd)
+        ):
+            return False
+        if abs(phi) > max_steer * (1 + _LIMIT_TOL):
+            return False
+        phi = min(max(phi, -max_steer), max_steer)  # rounding only
+        u = 0.0
+        if lagged:
+            u = steer_command[j % nu]
+            if not np.isfinite(u) or abs(u) > max_steer * (1 + _LIMIT_TOL):
+                return False
+            u = min(max(u, -max_steer), max_steer)
+        flags[j, 2] = abs(v_cmd) > max_speed
+        target = min(max(v_cmd, -max_speed), max_speed)
+        rate_at_limit = False
+        phi_start = phi
+        rate_threshold = max_steer_rate * h * (1 - _LIMIT_TOL)
+        rate_limit = max_steer_rate * h
+        for k in range(substeps):
+            # Steering (without a lag anywhere in the batch the commanded angle is not used).
+            if not lagged:
+                change = min(max(r_cmd * h, -rate_limit), rate_limit)
+                phi_next = min(max(phi + change, -max_steer), max_steer)
+            else:
+                # Linear lag driven by a ramp: e = u − φ obeys ė = ramp − e/τ.
+                steer_lagged = steer_lag > 0
+                u0 = u if steer_lagged else phi  # τ = 0: the commanded angle is the angle
+                u1 = min(max(u0 + r_cmd * h, -max_steer), max_steer)
+                ramp = (u1 - u0) / h
+                memory = np.exp(-h / steer_lag) if steer_lagged else 0.0
+                err1 = (ramp * steer_lag if steer_lagged else 0.0) + (
+                    u0 - phi - ramp * steer_lag
+                ) * memory
+                change = min(max(u1 - err1 - phi, -rate_limit), rate_limit)
+                phi_next = min(max(phi + change, -max_steer), max_steer)
+                u = u1
+            rate_at_limit = rate_at_limit or abs(phi_next - phi) >= rate_threshold
+            kappa = np.tan(0.5 * (phi + phi_next)) / wheelbase
+            # Speed in closed form: phase 1 at the acceleration limit while the lag would ask
+            # for more (without a lag: until the target), phase 2 the lag's exponential approach.
+            err0 = target - speed
+            direction = 1.0 if err0 > 0 else (-1.0 if err0 < 0 else 0.0)
+            t1 = min(max((abs(err0) - max_accel * speed_lag) / max_accel, 0.0), h)
+            v1 = speed + direction * max_accel * t1
+            dist = 0.5 * (speed + v1) * t1
+            t2 = h - t1
+            if speed_lag > 0:
+                err1 = target - v1
+                speed = target - err1 * np.exp(-t2 / speed_lag)
+                dist = dist + target * t2 + err1 * speed_lag * np.expm1(-t2 / speed_lag)
+            else:
+                speed = v1
+                dist = dist + v1 * t2
+            turn = kappa * dist
+            # Chord of the arc: dist · sinc(turn / 2), as numpy's sinc(turn / 2π) computes it.
+            z = np.pi * (turn / (2 * np.pi))
+            if z == 0.0:
+                z = _EPS
+            chord = dist * (np.sin(z) / z)
+            mid_heading = heading + 0.5 * turn
+            x = x + chord * np.cos(mid_heading)
+            y = y + chord * np.sin(mid_heading)
+            heading = heading + turn
+            phi = phi_next
+            poses[k, j, 0], poses[k, j, 1], poses[k, j, 2] = x, y, heading
+        new_state[j, 0], new_state[j, 1], new_state[j, 2] = x, y, heading
+        new_state[j, 3], new_state[j, 4] = speed, phi
+        flags[j, 0] = rate_at_limit
+        flags[j, 1] = abs(phi) >= max_steer * (1 - _LIMIT_TOL)
+        steer_rate[j] = (phi - phi_start) / dt
+        steer_command_out[j] = u if lagged else phi
+    return True
 
 
 __all__ = [
