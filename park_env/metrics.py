@@ -31,13 +31,15 @@ errors without a reference. Aggregate with ``nanmean``.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from park_env.core.geometry import BoolArray, FloatArray
+from park_env.core.geometry import BoolArray, FloatArray, broadcast_rows
+from park_env.core.jit import kernel
 from park_env.core.path import PathSamples
 from park_env.core.scene import Scene
 from park_env.envs.config import SuccessTolerance
@@ -82,13 +84,45 @@ def goal_errors(poses: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
 
 def goal_reached(poses: ArrayLike, speed: ArrayLike, tolerance: SuccessTolerance) -> BoolArray:
     """Whether each pose is within ``tolerance`` of the goal and its vehicle is at rest."""
-    long, lat, heading = goal_errors(poses)
-    return np.asarray(
-        (np.abs(long) <= tolerance.longitudinal)
-        & (np.abs(lat) <= tolerance.lateral)
-        & (np.abs(heading) <= tolerance.heading)
-        & (np.abs(np.asarray(speed, dtype=float)) < tolerance.stopped_speed)
+    p = np.asarray(poses, dtype=float)
+    v = np.asarray(speed, dtype=float)
+    lead = np.broadcast_shapes(p.shape[:-1], v.shape)
+    out = np.empty(math.prod(lead), dtype=bool)
+    _goal_rows(
+        broadcast_rows(p, lead, 1), broadcast_rows(v, lead, 0), tolerance_array(tolerance), out
     )
+    return out.reshape(lead)
+
+
+def tolerance_array(tolerance: SuccessTolerance) -> FloatArray:
+    """``[longitudinal, lateral, heading, stopped_speed]`` of ``tolerance``, for the kernels."""
+    return np.array(
+        [tolerance.longitudinal, tolerance.lateral, tolerance.heading, tolerance.stopped_speed]
+    )
+
+
+@kernel
+def wrapped(angle: float) -> float:
+    """One angle wrapped to [−π, π), as :func:`wrap_angle`."""
+    return (angle + np.pi) % (2 * np.pi) - np.pi
+
+
+@kernel
+def in_goal(x: float, y: float, heading: float, speed: float, tolerance: FloatArray) -> bool:
+    """:func:`goal_reached` of one pose; ``tolerance`` from :func:`tolerance_array`."""
+    return (
+        abs(x) <= tolerance[0]
+        and abs(y) <= tolerance[1]
+        and abs(wrapped(heading)) <= tolerance[2]
+        and abs(speed) < tolerance[3]
+    )
+
+
+@kernel
+def _goal_rows(poses: FloatArray, speed: FloatArray, tolerance: FloatArray, out: BoolArray) -> None:
+    nv = speed.shape[0]
+    for j in range(poses.shape[0]):
+        out[j] = in_goal(poses[j, 0], poses[j, 1], poses[j, 2], speed[j % nv], tolerance)
 
 
 def at_steer_rate_limit(steer_rate: ArrayLike, max_steer_rate: ArrayLike) -> BoolArray:
@@ -256,51 +290,51 @@ class MetricsAccumulator:
         v1 = _batch("speed", speed, n)
         steer_a = _batch("steer", steer, n)
         dt_a = _batch("dt", dt, n)
-        if not np.all(dt_a > 0):
-            raise ValueError(f"dt must be > 0, got {dt!r}")
         if at_rate_limit is None:
-            limit = at_steer_rate_limit(_batch("steer_rate", steer_rate, n), self.max_steer_rate)
+            limit = _NO_FLAGS
+            rate = _batch("steer_rate", steer_rate, n)
         else:
             limit = _batch("at_rate_limit", at_rate_limit, n, bool)
-
-        rest_speed = self.tolerance.stopped_speed
-        v0 = self.speed
-        rest0, rest1 = np.abs(v0) < rest_speed, np.abs(v1) < rest_speed
-        rest_step = rest0 & rest1
-        reversal = ~rest0 & ~rest1 & (np.sign(v0) != np.sign(v1))
-        moving_step = ~rest0 & ~rest1 & ~reversal
-        self.stops += (rest0 & ~rest1 & self.has_moved) | reversal
-        self.has_moved |= ~rest1
-
-        ds = np.hypot(pose_a[:, 0] - self.pose[:, 0], pose_a[:, 1] - self.pose[:, 1])
-        self.path_length += ds
-        self.dry_steer += np.where(rest_step, np.abs(steer_a - self.steer), 0.0)
-        kappa = np.tan(steer_a) / self.wheelbase
-        curving = moving_step & (ds > 0)
-        rate = np.abs(kappa - self.curvature) / np.where(curving, ds, 1.0)
-        self.max_curv_rate = np.where(
-            curving, np.fmax(self.max_curv_rate, rate), self.max_curv_rate
+            rate = _NO_VALUES
+        err = _NO_VALUES if track_err is None else _batch("track_err", track_err, n)
+        ok = update_rows(
+            self.state_arrays(),
+            pose_a,
+            v1,
+            steer_a,
+            rate,
+            limit,
+            _batch("collided", collided, n, bool),
+            dt_a,
+            err,
         )
-        self.moving_time += np.where(moving_step, dt_a, 0.0)
-        self.saturated_time += np.where(moving_step & limit, dt_a, 0.0)
-        self.collided |= _batch("collided", collided, n, bool)
-        self.t += dt_a
+        if not ok:
+            raise ValueError(f"dt must be > 0, got {dt!r}")
 
-        if track_err is not None:
-            err = np.abs(_batch("track_err", track_err, n))
-            valid = np.isfinite(err)
-            self.track_max = np.where(valid, np.fmax(self.track_max, err), self.track_max)
-            self.track_sq += np.where(valid, err**2 * dt_a, 0.0)
-            self.track_time += np.where(valid, dt_a, 0.0)
-
-        in_goal = goal_reached(pose_a, v1, self.tolerance)
-        self.goal_since = np.where(
-            in_goal, np.where(np.isnan(self.goal_since), self.t, self.goal_since), np.nan
+    def state_arrays(self) -> tuple[Any, ...]:
+        """The state arrays in the order :func:`update_row` takes them (updated in place)."""
+        return (
+            self.wheelbase,
+            self.max_steer_rate,
+            tolerance_array(self.tolerance),
+            self.pose,
+            self.speed,
+            self.steer,
+            self.curvature,
+            self.t,
+            self.path_length,
+            self.stops,
+            self.dry_steer,
+            self.max_curv_rate,
+            self.moving_time,
+            self.saturated_time,
+            self.track_max,
+            self.track_sq,
+            self.track_time,
+            self.collided,
+            self.has_moved,
+            self.goal_since,
         )
-        self.pose[:] = pose_a
-        self.speed[:] = v1
-        self.steer[:] = steer_a
-        self.curvature[:] = kappa
 
     def metrics(self) -> dict[str, np.ndarray]:
         """Every metric of every episode so far: ``(N,)`` arrays keyed by :data:`METRIC_NAMES`."""
@@ -333,6 +367,149 @@ class MetricsAccumulator:
         for name, values in self.metrics().items():
             out[name] = values[index].item()
         return out
+
+
+_NO_VALUES = np.zeros(0)
+_NO_FLAGS = np.zeros(0, dtype=bool)
+
+
+@kernel
+def _fmax(a: float, b: float) -> float:
+    """np.fmax of two numbers: the larger, ignoring a NaN."""
+    if a != a:
+        return b
+    if b != b:
+        return a
+    return max(a, b)
+
+
+@kernel
+def update_row(
+    j: int,
+    acc: tuple[Any, ...],
+    x: float,
+    y: float,
+    heading: float,
+    v1: float,
+    steer: float,
+    steer_rate: float,
+    limit_flag: int,
+    collided: bool,
+    dt: float,
+    track_err: float,
+) -> None:
+    """:meth:`MetricsAccumulator.update` of episode ``j`` (the sample after the step).
+
+    ``acc`` is :meth:`MetricsAccumulator.state_arrays`; ``limit_flag`` 1 or 0 gives the
+    rate-limit flag, −1 derives it from ``steer_rate``; a NaN ``track_err``: no reference.
+    """
+    (
+        wheelbase,
+        max_steer_rate,
+        tolerance,
+        pose,
+        speed,
+        steer0,
+        curvature,
+        t,
+        path_length,
+        stops,
+        dry_steer,
+        max_curv_rate,
+        moving_time,
+        saturated_time,
+        track_max,
+        track_sq,
+        track_time,
+        collided_acc,
+        has_moved,
+        goal_since,
+    ) = acc
+    if limit_flag < 0:
+        limit = abs(steer_rate) >= (1.0 - STEER_RATE_LIMIT_RTOL) * max_steer_rate[j]
+    else:
+        limit = limit_flag > 0
+    rest_speed = tolerance[3]
+    v0 = speed[j]
+    rest0, rest1 = abs(v0) < rest_speed, abs(v1) < rest_speed
+    rest_step = rest0 and rest1
+    reversal = not rest0 and not rest1 and np.sign(v0) != np.sign(v1)
+    moving_step = not rest0 and not rest1 and not reversal
+    if (rest0 and not rest1 and has_moved[j]) or reversal:
+        stops[j] += 1
+    if not rest1:
+        has_moved[j] = True
+
+    ds = np.hypot(x - pose[j, 0], y - pose[j, 1])
+    path_length[j] += ds
+    if rest_step:
+        dry_steer[j] += abs(steer - steer0[j])
+    kappa = np.tan(steer) / wheelbase[j]
+    if moving_step and ds > 0:
+        max_curv_rate[j] = _fmax(max_curv_rate[j], abs(kappa - curvature[j]) / ds)
+    if moving_step:
+        moving_time[j] += dt
+        if limit:
+            saturated_time[j] += dt
+    if collided:
+        collided_acc[j] = True
+    t[j] += dt
+
+    err = abs(track_err)
+    if np.isfinite(err):
+        track_max[j] = _fmax(track_max[j], err)
+        track_sq[j] += err * err * dt
+        track_time[j] += dt
+
+    if in_goal(x, y, heading, v1, tolerance):
+        if np.isnan(goal_since[j]):
+            goal_since[j] = t[j]
+    else:
+        goal_since[j] = np.nan
+    pose[j, 0], pose[j, 1], pose[j, 2] = x, y, heading
+    speed[j] = v1
+    steer0[j] = steer
+    curvature[j] = kappa
+
+
+@kernel
+def update_rows(
+    acc: tuple[Any, ...],
+    pose: FloatArray,
+    speed: FloatArray,
+    steer: FloatArray,
+    steer_rate: FloatArray,
+    at_rate_limit: BoolArray,
+    collided: BoolArray,
+    dt: FloatArray,
+    track_err: FloatArray,
+) -> bool:
+    """:meth:`MetricsAccumulator.update` of every episode; an empty ``at_rate_limit`` derives
+    the flag from ``steer_rate``, an empty ``track_err`` means no reference. False (and no
+    update) if some ``dt`` is not > 0."""
+    n = pose.shape[0]
+    for j in range(n):
+        if not dt[j] > 0:
+            return False
+    for j in range(n):
+        flag = -1 if at_rate_limit.shape[0] == 0 else int(at_rate_limit[j])
+        err = np.nan if track_err.shape[0] == 0 else track_err[j]
+        rate = 0.0 if steer_rate.shape[0] == 0 else steer_rate[j]
+        update_row(
+            j,
+            acc,
+            pose[j, 0],
+            pose[j, 1],
+            pose[j, 2],
+            speed[j],
+            steer[j],
+            rate,
+            flag,
+            collided[j],
+            dt[j],
+            err,
+        )
+    return True
 
 
 # -- recomputation from a log ------------------------------------------------------------------

@@ -33,7 +33,8 @@ steering. After the last piece it holds still.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -41,11 +42,15 @@ from numpy.typing import ArrayLike, NDArray
 
 from park_env.core.geometry import FloatArray
 from park_env.core.path import PathSamples
-from park_env.sim.kinematics import HEADING, SPEED, STEER, X, Y
+from park_env.tracking_kernels import SEARCH_WINDOW as SEARCH_WINDOW
+from park_env.tracking_kernels import (
+    error_rows,
+    follow_rows,
+    nearest_rows,
+    track_rows,
+)
 
 IntArray = NDArray[np.int64]
-
-SEARCH_WINDOW = 16  # reference samples (≈ 30 cm) ahead of the progress searched each step
 
 
 @dataclass(frozen=True)
@@ -215,35 +220,32 @@ def _rows(a: NDArray[Any], idx: IntArray) -> Any:
 def nearest_ahead(ref: ReferenceBatch, tstate: TrackerState, xy: FloatArray) -> IntArray:
     """New progress index: the nearest reference sample at or ahead of the current one, within
     ``SEARCH_WINDOW`` samples and never past the current piece's end."""
-    n = len(tstate.index)
-    rows = np.arange(n)
-    end = ref.piece_end[rows, tstate.piece]
-    window = np.minimum(tstate.index[:, None] + np.arange(SEARCH_WINDOW)[None, :], end[:, None])
-    d2 = _squared_distances(ref, window, xy)
-    best: IntArray = window[rows, np.argmin(d2, axis=1)]
+    best = np.empty(len(tstate.index), dtype=np.int64)
+    nearest_rows(ref.x, ref.y, ref.piece_end, tstate.index, tstate.piece, xy, best)
     return best
-
-
-def _squared_distances(ref: ReferenceBatch, window: IntArray, xy: FloatArray) -> FloatArray:
-    """Squared distance from each row's point to its reference samples ``window`` (N, W)."""
-    # Flat indices into the (N, M) arrays: one gather each, cheaper than 2-D fancy indexing.
-    flat = window + (np.arange(len(window)) * ref.x.shape[1])[:, None]
-    dx = np.take(ref.x, flat) - xy[:, 0:1]
-    dy = np.take(ref.y, flat) - xy[:, 1:2]
-    return np.asarray(dx * dx + dy * dy)
 
 
 def errors_at(
     ref: ReferenceBatch, index: IntArray, xy: FloatArray, heading: FloatArray | None
 ) -> TrackingErrors:
     """Errors of positions ``xy`` (N, 2) and headings to reference samples ``index``."""
-    rx, ry, rh = _rows(ref.x, index), _rows(ref.y, index), _rows(ref.heading, index)
-    dx, dy = xy[:, 0] - rx, xy[:, 1] - ry
-    c, s = np.cos(rh), np.sin(rh)
-    lateral = -dx * s + dy * c
-    along = dx * c + dy * s
-    head = wrap(heading - rh) if heading is not None else np.zeros_like(lateral)
+    n = len(index)
+    lateral, head, along = np.empty(n), np.empty(n), np.empty(n)
+    error_rows(
+        ref.x,
+        ref.y,
+        ref.heading,
+        index,
+        xy,
+        _NO_HEADING if heading is None else heading,
+        lateral,
+        head,
+        along,
+    )
     return TrackingErrors(lateral=lateral, heading=head, along=along)
+
+
+_NO_HEADING = np.zeros(0)
 
 
 def track(
@@ -262,63 +264,54 @@ def track(
     Returns the commands, the new tracker state and the tracking errors.
     """
     n = state.shape[0]
-    xy = state[:, [X, Y]]
-    index = nearest_ahead(ref, tstate, xy)
-    err = errors_at(ref, index, xy, state[:, HEADING])
-    piece = tstate.piece
-    end = _rows(ref.piece_end, piece)
-    direction = _rows(ref.direction, index)
-    kappa_ref = _rows(ref.curvature, index)
-    wheelbase_m = np.broadcast_to(np.asarray(wheelbase, dtype=float), (n,))
-    phi_max = np.broadcast_to(np.asarray(max_steer, dtype=float), (n,))
-    rate_max = np.broadcast_to(np.asarray(max_steer_rate, dtype=float), (n,))
-    speed, phi = state[:, SPEED], state[:, STEER]
-
-    # Progress along the piece: remaining distance to its end, corrected by the along error.
-    remaining = _rows(ref.s, end) - _rows(ref.s, index) - direction * err.along
-    arrived = (index >= end) & (remaining <= params.arrive_tolerance)
-    at_rest = np.abs(speed) < params.rest_speed
-    last_piece = piece >= ref.piece_count - 1
-
-    # Steering: feedback law while driving; at a piece end, steer to the next piece's start.
-    omega = params.omega_wheelbases / wheelbase_m
-    kappa = (
-        kappa_ref
-        - omega**2 * err.lateral
-        - 2 * params.damping * omega * direction * np.sin(err.heading)
+    speed, rate = np.empty(n), np.empty(n)
+    index, piece = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
+    done = np.empty(n, dtype=bool)
+    errors = np.empty((n, 3))
+    track_rows(
+        state,
+        ref.x,
+        ref.y,
+        ref.heading,
+        ref.curvature,
+        ref.s,
+        ref.direction,
+        ref.piece_start,
+        ref.piece_end,
+        ref.piece_count,
+        ref.speed,
+        tstate.index,
+        tstate.piece,
+        tstate.done,
+        _per_row(wheelbase, n),
+        _per_row(max_steer, n),
+        _per_row(max_steer_rate, n),
+        _per_row(max_accel, n),
+        _gains(params),
+        speed,
+        rate,
+        index,
+        piece,
+        done,
+        errors,
     )
-    next_piece = np.minimum(piece + 1, ref.piece_count - 1)
-    next_start = _rows(ref.piece_start, next_piece)
-    kappa_next = _rows(ref.curvature, next_start)
-    kappa = np.where(arrived & ~last_piece, kappa_next, kappa)
-    kappa = np.where(arrived & last_piece, kappa_ref, kappa)
-    phi_target = np.clip(np.arctan(kappa * wheelbase_m), -phi_max, phi_max)
-    # At a piece end, hold the steering until the vehicle is at rest: steering while it rolls
-    # its last millimetres would be a curvature jump along the path.
-    phi_target = np.where(arrived & ~at_rest, phi, phi_target)
-    # Feed-forward: the reference curvature's rate of change at the current speed.
-    ahead = np.minimum(index + 1, end)
-    ds = np.maximum(_rows(ref.s, ahead) - _rows(ref.s, index), 1e-9)
-    dkappa_ds = (_rows(ref.curvature, ahead) - kappa_ref) / ds
-    dphi_dkappa = wheelbase_m / (1 + (kappa_ref * wheelbase_m) ** 2)
-    feed_forward = np.where(arrived, 0.0, dphi_dkappa * dkappa_ds * np.abs(speed))
-    steer_rate = np.clip(params.steer_gain * (phi_target - phi) + feed_forward, -rate_max, rate_max)
+    err = TrackingErrors(lateral=errors[:, 0], heading=errors[:, 1], along=errors[:, 2])
+    return speed, rate, TrackerState(index, piece, done), err
 
-    # Speed: the plan's speed, braking to stop at the piece end.
-    brake = params.brake_decel_fraction * np.broadcast_to(np.asarray(max_accel, float), (n,))
-    v_stop = np.sqrt(2 * brake * np.maximum(remaining, 0.0))
-    v_profile = np.maximum(np.minimum(ref.speed, v_stop), params.creep_fraction * ref.speed)
-    speed_cmd = np.where(arrived, 0.0, direction * v_profile)
 
-    # Switch to the next piece once at rest at the end with the steering matched.
-    steer_ready = np.abs(phi - np.arctan(kappa_next * wheelbase_m)) <= params.steer_tolerance
-    advance = arrived & at_rest & ~last_piece & steer_ready
-    new_piece = np.where(advance, piece + 1, piece)
-    new_index = np.where(advance, next_start, index)
-    done = tstate.done | (arrived & at_rest & last_piece)
-    speed_cmd = np.where(done, 0.0, speed_cmd)
-    steer_rate = np.where(done, 0.0, steer_rate)
-    return speed_cmd, steer_rate, TrackerState(new_index, new_piece, done), err
+def _per_row(value: ArrayLike, n: int) -> FloatArray:
+    """One value (applied to every row) or one per row, as a 1-D array for the kernel."""
+    if isinstance(value, float):
+        return np.full(1, value)
+    a = np.asarray(value, dtype=float)
+    if a.ndim == 0:
+        return a.reshape(1)
+    return np.ascontiguousarray(np.broadcast_to(a, (n,)))
+
+
+@lru_cache(maxsize=16)
+def _gains(params: TrackerParams) -> FloatArray:
+    return np.array([getattr(params, f.name) for f in fields(TrackerParams)])
 
 
 def follow_progress(
@@ -332,34 +325,23 @@ def follow_progress(
     onto the next piece instead of being held at the end of the last one.
     """
     n = len(tstate.index)
-    rows = np.arange(n)
-    piece = tstate.piece
-    next_piece = np.minimum(piece + 1, ref.piece_count - 1)
-    end = ref.piece_end[rows, piece]
-    next_start = ref.piece_start[rows, next_piece]
-    next_end = ref.piece_end[rows, next_piece]
-    # One search over both windows: ahead in this piece, then from the next piece's start.
-    ahead = np.arange(SEARCH_WINDOW)[None, :]
-    window = np.concatenate(
-        [
-            np.minimum(tstate.index[:, None] + ahead, end[:, None]),
-            np.minimum(next_start[:, None] + ahead, next_end[:, None]),
-        ],
-        axis=1,
+    index, piece = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
+    follow_rows(
+        ref.x,
+        ref.y,
+        ref.direction,
+        ref.piece_start,
+        ref.piece_end,
+        ref.piece_count,
+        tstate.index,
+        tstate.piece,
+        xy,
+        speed,
+        rest_speed,
+        index,
+        piece,
     )
-    d2 = _squared_distances(ref, window, xy)
-    best_here = np.argmin(d2[:, :SEARCH_WINDOW], axis=1)
-    best_there = SEARCH_WINDOW + np.argmin(d2[:, SEARCH_WINDOW:], axis=1)
-    here, there = window[rows, best_here], window[rows, best_there]
-    d_here, d_there = d2[rows, best_here], d2[rows, best_there]
-    moving = np.where(np.abs(speed) < rest_speed, 0.0, np.sign(speed))
-    switch = (
-        (piece < ref.piece_count - 1)
-        & (moving == ref.direction[rows, there])
-        & ((here >= end) | (d_there < d_here))
-    )
-    index = np.where(switch, there, here)
-    return TrackerState(index, np.where(switch, next_piece, piece), tstate.done)
+    return TrackerState(index, piece, tstate.done)
 
 
 def progress_errors(

@@ -20,4 +20,3 @@ F = TypeVar("F", bound=Callable[..., Any])
 def kernel(func: F) -> F:
     """Compile ``func`` with numba's nopython mode, cached on disk."""
     return cast(F, numba.njit(cache=True, nogil=True)(func))
-

@@ -27,7 +27,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from park_env.core.geometry import FloatArray
+from park_env.core.geometry import FloatArray, broadcast_rows
+from park_env.core.jit import kernel
 from park_env.core.vehicle import VehicleParams, require_finite, require_positive
 
 DEFAULT_RANGE_LENGTHS = 1.5  # default max range, × vehicle length
@@ -136,33 +137,6 @@ def sensor_rays(poses: ArrayLike, layout: SensorLayout) -> tuple[FloatArray, Flo
     return np.stack([ox, oy], axis=-1), np.stack([np.cos(angle), np.sin(angle)], axis=-1)
 
 
-def _slab(
-    origin: FloatArray, direction: FloatArray, low: FloatArray, high: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """Parameter interval of the ray inside ``low ≤ coordinate ≤ high`` (one axis)."""
-    parallel = direction == 0.0
-    # A near-parallel ray overflows to ±inf, the right answer (the caller silences it).
-    inverse = 1.0 / np.where(parallel, 1.0, direction)
-    t1, t2 = (low - origin) * inverse, (high - origin) * inverse
-    enter, leave = np.minimum(t1, t2), np.maximum(t1, t2)
-    if np.any(parallel):  # common: sensors along the axes at heading 0
-        inside = (low <= origin) & (origin <= high)
-        enter = np.where(parallel, np.where(inside, -np.inf, np.inf), enter)
-        leave = np.where(parallel, np.where(inside, np.inf, -np.inf), leave)
-    return enter, leave
-
-
-def _half_plane_hit(
-    origin: FloatArray, direction: FloatArray, line: FloatArray, below: bool
-) -> FloatArray:
-    """Distance along the ray to the half-plane ``y ≤ line`` (below) or ``y ≥ line``."""
-    inside = origin <= line if below else origin >= line
-    towards = direction < 0 if below else direction > 0
-    safe = np.where(towards, direction, 1.0)
-    t = (line - origin) / safe  # may overflow to inf for a grazing ray (silenced by the caller)
-    return np.where(inside, 0.0, np.where(towards, t, np.inf))
-
-
 def ranges(
     poses: ArrayLike,
     layout: SensorLayout,
@@ -172,26 +146,85 @@ def ranges(
 ) -> FloatArray:
     """Sensor readings, shape ``(..., S)``: distance along each ray to the nearest obstacle,
     capped at ``layout.max_range``."""
-    origins, directions = sensor_rays(poses, layout)
+    p = np.asarray(poses, dtype=float)
+    if p.ndim == 0 or p.shape[-1] != 3:
+        raise ValueError(f"poses must have shape (..., 3), got {p.shape}")
     b = np.asarray(boxes, dtype=float)
     if b.ndim < 2 or b.shape[-1] != 4:
         raise ValueError(f"boxes must have shape (..., K, 4), got {b.shape}")
-    ox, oy = origins[..., 0, None], origins[..., 1, None]  # (..., S, 1) against K boxes
-    dx, dy = directions[..., 0, None], directions[..., 1, None]
-    box = b[..., None, :, :]  # (..., 1, K, 4)
-    kerb = np.asarray(kerb_y, dtype=float)[..., None]
-    far = np.asarray(far_y, dtype=float)[..., None]
-    with np.errstate(over="ignore"):  # near-parallel rays: ±inf is the right answer
-        enter_x, leave_x = _slab(ox, dx, box[..., 0], box[..., 1])
-        enter_y, leave_y = _slab(oy, dy, box[..., 2], box[..., 3])
-        to_kerb = _half_plane_hit(origins[..., 1], directions[..., 1], kerb, below=True)
-        to_far = _half_plane_hit(origins[..., 1], directions[..., 1], far, below=False)
-    enter = np.maximum(enter_x, enter_y)
-    leave = np.minimum(leave_x, leave_y)
-    hit = (enter <= leave) & (leave >= 0.0)
-    to_boxes = np.where(hit, np.maximum(enter, 0.0), np.inf).min(axis=-1, initial=np.inf)
-    nearest = np.minimum(np.minimum(to_boxes, to_kerb), to_far)
-    return np.asarray(np.minimum(nearest, layout.max_range))
+    kerb, far = np.asarray(kerb_y, dtype=float), np.asarray(far_y, dtype=float)
+    lead = np.broadcast_shapes(p.shape[:-1], b.shape[:-2], kerb.shape, far.shape)
+    out = np.empty((math.prod(lead), layout.size))
+    range_rows(
+        broadcast_rows(p, lead, 1),
+        layout.mount_array(),
+        layout.direction_array(),
+        broadcast_rows(b, lead, 2),
+        broadcast_rows(kerb, lead, 0),
+        broadcast_rows(far, lead, 0),
+        layout.max_range,
+        out,
+    )
+    return out.reshape(*lead, layout.size)
+
+
+@kernel
+def _slab(origin: float, direction: float, low: float, high: float) -> tuple[float, float]:
+    """Parameter interval of the ray inside ``low ≤ coordinate ≤ high`` (one axis)."""
+    if direction == 0.0:  # common: sensors along the axes at heading 0
+        if low <= origin and origin <= high:
+            return -np.inf, np.inf
+        return np.inf, -np.inf
+    # A near-parallel ray overflows to ±inf, the right answer.
+    inverse = 1.0 / direction
+    t1, t2 = (low - origin) * inverse, (high - origin) * inverse
+    return min(t1, t2), max(t1, t2)
+
+
+@kernel
+def _half_plane_hit(origin: float, direction: float, line: float, below: bool) -> float:
+    """Distance along the ray to the half-plane ``y ≤ line`` (below) or ``y ≥ line``."""
+    if origin <= line if below else origin >= line:
+        return 0.0
+    if direction < 0 if below else direction > 0:
+        return (line - origin) / direction  # may overflow to inf for a grazing ray
+    return np.inf
+
+
+@kernel
+def range_rows(
+    poses: FloatArray,
+    mounts: FloatArray,
+    directions: FloatArray,
+    boxes: FloatArray,
+    kerb_y: FloatArray,
+    far_y: FloatArray,
+    max_range: float,
+    out: FloatArray,
+) -> None:
+    """``out[j]``: the readings at pose ``j`` against boxes and lines of row ``j % rows``
+    (exact: slabs for the boxes, a line crossing for the kerb and far lines)."""
+    nb, nk, nf = boxes.shape[0], kerb_y.shape[0], far_y.shape[0]
+    for j in range(poses.shape[0]):
+        x, y, heading = poses[j, 0], poses[j, 1], poses[j, 2]
+        c, s = np.cos(heading), np.sin(heading)
+        row = boxes[j % nb]
+        kerb, far = kerb_y[j % nk], far_y[j % nf]
+        for i in range(mounts.shape[0]):
+            ox = x + mounts[i, 0] * c - mounts[i, 1] * s
+            oy = y + mounts[i, 0] * s + mounts[i, 1] * c
+            angle = heading + directions[i]
+            dx, dy = np.cos(angle), np.sin(angle)
+            nearest = np.inf
+            for k in range(row.shape[0]):
+                enter_x, leave_x = _slab(ox, dx, row[k, 0], row[k, 1])
+                enter_y, leave_y = _slab(oy, dy, row[k, 2], row[k, 3])
+                enter, leave = max(enter_x, enter_y), min(leave_x, leave_y)
+                if enter <= leave and leave >= 0.0:
+                    nearest = min(nearest, max(enter, 0.0))
+            nearest = min(nearest, _half_plane_hit(oy, dy, kerb, True))
+            nearest = min(nearest, _half_plane_hit(oy, dy, far, False))
+            out[j, i] = min(nearest, max_range)
 
 
 __all__ = ["SensorLayout", "default_layout", "ranges", "sensor_rays"]
