@@ -53,6 +53,37 @@ def nearest_rows(
 
 
 @kernel
+def follow_row(
+    j: int,
+    x: FloatArray,
+    y: FloatArray,
+    direction: FloatArray,
+    piece_start: IntArray,
+    piece_end: IntArray,
+    piece_count: IntArray,
+    index: IntArray,
+    piece: IntArray,
+    px: float,
+    py: float,
+    speed: float,
+    rest_speed: float,
+) -> tuple[int, int]:
+    """:func:`park_env.tracking.follow_progress` of row ``j``: its new (index, piece)."""
+    p = piece[j]
+    last = piece_count[j] - 1
+    following = min(p + 1, last)
+    end = piece_end[j, p]
+    here, d_here = nearest_in_window(x[j], y[j], index[j], end, px, py)
+    there, d_there = nearest_in_window(
+        x[j], y[j], piece_start[j, following], piece_end[j, following], px, py
+    )
+    moving = 0.0 if abs(speed) < rest_speed else np.sign(speed)
+    if p < last and moving == direction[j, there] and (here >= end or d_there < d_here):
+        return there, following
+    return here, p
+
+
+@kernel
 def follow_rows(
     x: FloatArray,
     y: FloatArray,
@@ -68,23 +99,23 @@ def follow_rows(
     new_index: IntArray,
     new_piece: IntArray,
 ) -> None:
-    """:func:`park_env.tracking.follow_progress` of every row (may write over its inputs)."""
+    """:func:`follow_row` of every row."""
     for j in range(index.shape[0]):
-        p = piece[j]
-        last = piece_count[j] - 1
-        following = min(p + 1, last)
-        end = piece_end[j, p]
-        px, py = xy[j, 0], xy[j, 1]
-        here, d_here = nearest_in_window(x[j], y[j], index[j], end, px, py)
-        there, d_there = nearest_in_window(
-            x[j], y[j], piece_start[j, following], piece_end[j, following], px, py
+        new_index[j], new_piece[j] = follow_row(
+            j,
+            x,
+            y,
+            direction,
+            piece_start,
+            piece_end,
+            piece_count,
+            index,
+            piece,
+            xy[j, 0],
+            xy[j, 1],
+            speed[j],
+            rest_speed,
         )
-        v = speed[j]
-        moving = 0.0 if abs(v) < rest_speed else np.sign(v)
-        if p < last and moving == direction[j, there] and (here >= end or d_there < d_here):
-            new_index[j], new_piece[j] = there, following
-        else:
-            new_index[j], new_piece[j] = here, p
 
 
 @kernel

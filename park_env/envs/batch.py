@@ -24,30 +24,30 @@ along the reference the curvature ``κ · Rmin`` and direction (±1).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from park_env.core.geometry import BoolArray, FloatArray, footprint_collides
+from park_env.core.geometry import BoolArray, FloatArray
 from park_env.core.path import MAX_SAMPLE_SPACING
 from park_env.core.scene import Scene
 from park_env.core.vehicle import VehicleParams
+from park_env.envs import step_kernel
 from park_env.envs.config import EnvConfig, RewardWeights, SuccessTolerance
-from park_env.metrics import MetricsAccumulator, goal_reached, wrap_angle
+from park_env.metrics import MetricsAccumulator
 from park_env.sim import kinematics
 from park_env.sim.kinematics import (
     HEADING,
-    SPEED,
-    STEER,
     Actuator,
     ActuatorArrays,
     ActuatorParams,
     X,
     Y,
 )
-from park_env.sim.sensors import SensorLayout, default_layout, ranges
+from park_env.sim.sensors import SensorLayout, default_layout
 from park_env.suites import EpisodeSpec
 from park_env.tracking import (
     ReferenceBatch,
@@ -55,7 +55,6 @@ from park_env.tracking import (
     TrackerState,
     TrackingErrors,
     errors_at,
-    follow_progress,
     track,
 )
 
@@ -106,6 +105,22 @@ class TaskParams:
             terminate_on_collision=c.terminate_on_collision,
             tracker=TrackerParams(),
         )
+
+    @cached_property
+    def kernel_vehicle(self) -> FloatArray:
+        """``[length, width, rear_overhang, wheelbase]`` of the vehicle, for the kernels."""
+        v = self.vehicle
+        return np.array([v.length, v.width, v.rear_overhang, v.wheelbase])
+
+    @cached_property
+    def kernel_weights(self) -> FloatArray:
+        """The reward weights in :data:`step_kernel.WEIGHT_NAMES` order, for the kernels."""
+        return np.array([getattr(self.reward, name) for name in step_kernel.WEIGHT_NAMES])
+
+    @cached_property
+    def observation_scale(self) -> FloatArray:
+        """``[length, max_speed, max_steer]``: the base observation's scales."""
+        return np.array([self.vehicle.length, self.max_speed, self.vehicle.max_steer])
 
     @property
     def base_size(self) -> int:
@@ -162,9 +177,9 @@ def _scene_features(scene: Scene) -> FloatArray:
 
 def goal_measure(poses: FloatArray, length: float) -> FloatArray:
     """m: distance to the goal pose, with heading error weighted by half a vehicle length."""
-    return np.asarray(
-        np.hypot(poses[:, 0], poses[:, 1]) + 0.5 * length * np.abs(wrap_angle(poses[:, 2]))
-    )
+    out = np.empty(len(poses))
+    step_kernel.goal_measure_rows(np.asarray(poses, dtype=float), length, out)
+    return out
 
 
 def reset_scenes(
@@ -215,37 +230,6 @@ def reset_scenes(
     state.metrics.reset(index, poses[index], 0.0, 0.0, False)
 
 
-def _collides(state: BatchState, poses: FloatArray, task: TaskParams) -> BoolArray:
-    v = task.vehicle
-    return footprint_collides(
-        poses, state.boxes, state.kerb_y, state.far_y, v.length, v.width, v.rear_overhang
-    )
-
-
-def _integrate(
-    state: BatchState, speed_cmd: FloatArray, rate_cmd: FloatArray, task: TaskParams
-) -> tuple[FloatArray, BoolArray, BoolArray]:
-    """Advance every scene by one policy step; returns (applied steering rate, rate at limit,
-    collided during the step), checking collisions after every substep (≤ 2 cm of travel)."""
-    phi_start = state.kin[:, STEER].copy()
-    params = state.actuator
-    lagged = bool(np.any(np.asarray(params.steer_lag) > 0))
-    new, report, path = kinematics.step_path(
-        state.kin,
-        speed_cmd,
-        rate_cmd,
-        params,
-        task.dt,
-        task.collision_substeps,
-        steer_command=state.steer_command if lagged else None,
-    )
-    state.kin[:] = new
-    state.steer_command[:] = report.steer_command
-    at_limit = report.rate_at_limit
-    hit: BoolArray = np.asarray(_collides(state, path, task).any(axis=0))
-    return (state.kin[:, STEER] - phi_start) / task.dt, at_limit, hit
-
-
 def _shared_actuator(actuators: list[ActuatorParams]) -> Actuator:
     """One actuator for the whole batch when all scenes share it, else per-scene arrays."""
     first = actuators[0]
@@ -275,6 +259,8 @@ def advance(
     task: TaskParams,
     progress_along_reference: bool,
     reference_shaping: bool,
+    expert_action: FloatArray | None = None,
+    residual_clipped: BoolArray | None = None,
 ) -> BatchStep:
     """One policy step of every scene under the commands (m/s, rad/s), with its reward.
 
@@ -282,56 +268,73 @@ def advance(
     reference (tracking envs) or of :func:`goal_measure` (free envs); goal bonus on success;
     collision penalty; time penalty per second; |Δκ| steering-effort penalty per m⁻¹; with
     ``reference_shaping`` the lateral distance to the reference, per metre and second.
+    ``expert_action`` and ``residual_clipped`` (residual task) pass into the result.
+
+    The whole step of every scene is one kernel call, :func:`step_kernel.advance_rows`.
     """
-    w = task.reward
-    kappa_before = np.tan(state.kin[:, STEER]) / task.vehicle.wheelbase
-    steer_rate, _, hit = _integrate(state, speed_cmd, rate_cmd, task)
-    state.steps += 1
-    poses = state.poses
     assert state.reference is not None
-    # Progress along the reference, the same for every driver (so a log replays it).
-    state.tracker = follow_progress(
-        state.reference,
-        state.tracker,
-        poses[:, :2],
-        state.kin[:, SPEED],
-        task.success.stopped_speed,
-    )
-    index = state.tracker.index
-    state.errors = errors_at(state.reference, index, poses[:, :2], poses[:, 2])
-    track_error = np.abs(state.errors.lateral)
-    state.metrics.update(
-        poses,
-        state.kin[:, SPEED],
-        state.kin[:, STEER],
-        steer_rate,
-        None,  # the rate-limit flag from the step's average rate, as a log recomputes it
-        hit,
+    ref = state.reference
+    n = state.n
+    act, lagged = state.actuator.kernel_rows
+    new_index, new_piece = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
+    errors = np.empty((4, n))
+    reward = np.empty(n)
+    outcome = np.empty((4, n), dtype=bool)
+    ok = step_kernel.advance_rows(
+        state.kin,
+        state.steer_command,
+        speed_cmd,
+        rate_cmd,
+        lagged,
+        act.reshape(-1, act.shape[-1]),
         task.dt,
-        track_error,
+        task.collision_substeps,
+        state.boxes,
+        state.kerb_y,
+        state.far_y,
+        task.kernel_vehicle,
+        (
+            ref.x,
+            ref.y,
+            ref.heading,
+            ref.s,
+            ref.direction,
+            ref.piece_start,
+            ref.piece_end,
+            ref.piece_count,
+        ),
+        state.tracker.index,
+        state.tracker.piece,
+        state.metrics.state_arrays(),
+        state.steps,
+        state.collided,
+        state.progress,
+        state.goal_measure,
+        task.kernel_weights,
+        progress_along_reference,
+        reference_shaping,
+        task.terminate_on_collision,
+        task.max_episode_steps,
+        np.empty((task.collision_substeps, n, 3)),
+        np.empty((n, 3), dtype=bool),
+        np.empty(n),
+        new_index,
+        new_piece,
+        errors,
+        reward,
+        outcome,
     )
-    state.collided |= hit
-    success = goal_reached(poses, state.kin[:, SPEED], task.success) & ~state.collided
-
-    reward = -w.time_penalty * task.dt * np.ones(state.n)
-    if progress_along_reference:
-        s_now = state.reference.s[np.arange(state.n), index]
-        reward += w.progress * (s_now - state.progress)
-        state.progress = s_now
-    else:
-        measure = goal_measure(poses, task.vehicle.length)
-        reward += w.progress * (state.goal_measure - measure)
-        state.goal_measure = measure
-    kappa_after = np.tan(state.kin[:, STEER]) / task.vehicle.wheelbase
-    reward -= w.curvature_change * np.abs(kappa_after - kappa_before)
-    if reference_shaping:
-        reward -= w.reference_shaping * track_error * task.dt
-    reward += w.goal_bonus * success
-    reward -= w.collision_penalty * hit
-
-    terminated = success | (hit & task.terminate_on_collision)
-    truncated = ~terminated & (state.steps >= task.max_episode_steps)
-    return BatchStep(reward, terminated, truncated, success, hit, track_error)
+    if not ok:
+        kinematics.validate(
+            state.kin, speed_cmd, rate_cmd, state.steer_command, state.actuator, lagged
+        )
+        raise AssertionError("the step kernel rejected inputs the validation accepts")
+    state.tracker = TrackerState(new_index, new_piece, state.tracker.done)
+    state.errors = TrackingErrors(errors[0], errors[1], errors[2])
+    terminated, truncated, success, hit = outcome
+    return BatchStep(
+        reward, terminated, truncated, success, hit, errors[3], expert_action, residual_clipped
+    )
 
 
 def expert_commands(state: BatchState, task: TaskParams) -> tuple[FloatArray, FloatArray]:
@@ -355,22 +358,31 @@ def expert_commands(state: BatchState, task: TaskParams) -> tuple[FloatArray, Fl
 
 def observe(state: BatchState, task: TaskParams, with_reference: bool) -> NDArray[np.float32]:
     """Observations ``(N, D)``, see the module docstring."""
-    v = task.vehicle
-    k = state.kin
-    parts = [
-        k[:, X : X + 1] / v.length,
-        k[:, Y : Y + 1] / v.length,
-        np.cos(k[:, HEADING : HEADING + 1]),
-        np.sin(k[:, HEADING : HEADING + 1]),
-        k[:, SPEED : SPEED + 1] / task.max_speed,
-        k[:, STEER : STEER + 1] / v.max_steer,
+    size = task.base_size + (task.reference_size if with_reference else 0)
+    return observe_into(state, task, with_reference, np.empty((state.n, size), np.float32))
+
+
+def observe_into(
+    state: BatchState, task: TaskParams, with_reference: bool, out: NDArray[np.float32]
+) -> NDArray[np.float32]:
+    """:func:`observe` written into the first columns of ``out`` ``(N, D + extra)``."""
+    sensors = task.sensors
+    step_kernel.observe_rows(
+        state.kin,
+        task.observation_scale,
         state.scene_features,
-        ranges(state.poses, task.sensors, state.boxes, state.kerb_y, state.far_y)
-        / task.sensors.max_range,
-    ]
+        sensors.mount_array(),
+        sensors.direction_array(),
+        state.boxes,
+        state.kerb_y,
+        state.far_y,
+        sensors.max_range,
+        out,
+    )
     if with_reference:
-        parts.append(reference_features(state, task))
-    return np.concatenate(parts, axis=1).astype(np.float32)
+        base = task.base_size
+        out[:, base : base + task.reference_size] = reference_features(state, task)
+    return out
 
 
 def reference_features(state: BatchState, task: TaskParams) -> FloatArray:
@@ -478,16 +490,19 @@ class ParkingBatch:
             self.task,
             progress_along_reference=self.variant.progress_along_reference,
             reference_shaping=self.config.reward.reference_shaping > 0,
+            expert_action=expert,
+            residual_clipped=clipped_flags,
         )
         if self.variant.expert_drives:
             self._update_expert_action()  # the expert acts on the state it now observes
-        return replace(result, expert_action=expert, residual_clipped=clipped_flags)
+        return result
 
     def observe(self) -> NDArray[np.float32]:
-        obs = observe(self.state, self.task, self.variant.reference_observation)
+        out = np.empty((self.n, self.observation_size), np.float32)
+        observe_into(self.state, self.task, self.variant.reference_observation, out)
         if self.variant.expert_drives:
-            obs = np.concatenate([obs, self.expert_action.astype(np.float32)], axis=1)
-        return obs
+            out[:, -2:] = self.expert_action
+        return out
 
     def step_infos(self, out: BatchStep) -> list[dict[str, Any]]:
         """``info`` of every scene after a step, with the episode's metrics where it ended."""

@@ -316,7 +316,7 @@ def step_path(
         u0 = broadcast_rows(_float_array(steer_command if lagged else 0.0), batch, 0)
         act_rows = broadcast_rows(act, batch, 1)
     except (TypeError, ValueError):
-        _validate(s, speed_command, steer_rate_command, steer_command, params, lagged)
+        validate(s, speed_command, steer_rate_command, steer_command, params, lagged)
         raise
     m = math.prod(batch)
     new_state = np.empty((m, STATE_SIZE))
@@ -339,7 +339,7 @@ def step_path(
         u1,
     )
     if not ok:
-        _validate(s, speed_command, steer_rate_command, steer_command, params, lagged)
+        validate(s, speed_command, steer_rate_command, steer_command, params, lagged)
         raise AssertionError("the integration kernel rejected inputs the validation accepts")
     report = ActuatorReport(
         steer_rate=steer_rate.reshape(batch),
@@ -360,7 +360,7 @@ def _float_array(value: Any) -> FloatArray:
         raise ValueError(f"expected a finite number or array, got {value!r}") from None
 
 
-def _validate(
+def validate(
     state: FloatArray,
     speed_command: ArrayLike,
     steer_rate_command: ArrayLike,
@@ -382,6 +382,118 @@ def _validate(
 
 
 @kernel
+def step_row(
+    j: int,
+    state: FloatArray,
+    speed_command: FloatArray,
+    rate_command: FloatArray,
+    steer_command: FloatArray,
+    lagged: bool,
+    act: FloatArray,
+    dt: float,
+    substeps: int,
+    new_state: FloatArray,
+    poses: FloatArray,
+    flags: BoolArray,
+    steer_rate: FloatArray,
+    steer_command_out: FloatArray,
+) -> bool:
+    """Integrate row ``j`` (inputs of fewer rows repeat: row ``j % rows``; ``new_state`` may be
+    ``state``); False on an input that is not finite or a steering angle beyond its limit."""
+    nv, nr, nu, na = (
+        speed_command.shape[0],
+        rate_command.shape[0],
+        steer_command.shape[0],
+        act.shape[0],
+    )
+    h = dt / substeps
+    p = act[j % na]
+    wheelbase, max_steer, max_steer_rate, max_speed, max_accel = p[0], p[1], p[2], p[3], p[4]
+    steer_lag, speed_lag = p[5], p[6]
+    x, y, heading, speed, phi = state[j, 0], state[j, 1], state[j, 2], state[j, 3], state[j, 4]
+    v_cmd, r_cmd = speed_command[j % nv], rate_command[j % nr]
+    if not (
+        np.isfinite(x)
+        and np.isfinite(y)
+        and np.isfinite(heading)
+        and np.isfinite(speed)
+        and np.isfinite(phi)
+        and np.isfinite(v_cmd)
+        and np.isfinite(r_cmd)
+    ):
+        return False
+    if abs(phi) > max_steer * (1 + _LIMIT_TOL):
+        return False
+    phi = min(max(phi, -max_steer), max_steer)  # rounding only
+    u = 0.0
+    if lagged:
+        u = steer_command[j % nu]
+        if not np.isfinite(u) or abs(u) > max_steer * (1 + _LIMIT_TOL):
+            return False
+        u = min(max(u, -max_steer), max_steer)
+    flags[j, 2] = abs(v_cmd) > max_speed
+    target = min(max(v_cmd, -max_speed), max_speed)
+    rate_at_limit = False
+    phi_start = phi
+    rate_threshold = max_steer_rate * h * (1 - _LIMIT_TOL)
+    rate_limit = max_steer_rate * h
+    for k in range(substeps):
+        # Steering (without a lag anywhere in the batch the commanded angle is not used).
+        if not lagged:
+            change = min(max(r_cmd * h, -rate_limit), rate_limit)
+            phi_next = min(max(phi + change, -max_steer), max_steer)
+        else:
+            # Linear lag driven by a ramp: e = u − φ obeys ė = ramp − e/τ.
+            steer_lagged = steer_lag > 0
+            u0 = u if steer_lagged else phi  # τ = 0: the commanded angle is the angle
+            u1 = min(max(u0 + r_cmd * h, -max_steer), max_steer)
+            ramp = (u1 - u0) / h
+            memory = np.exp(-h / steer_lag) if steer_lagged else 0.0
+            err1 = (ramp * steer_lag if steer_lagged else 0.0) + (
+                u0 - phi - ramp * steer_lag
+            ) * memory
+            change = min(max(u1 - err1 - phi, -rate_limit), rate_limit)
+            phi_next = min(max(phi + change, -max_steer), max_steer)
+            u = u1
+        rate_at_limit = rate_at_limit or abs(phi_next - phi) >= rate_threshold
+        kappa = np.tan(0.5 * (phi + phi_next)) / wheelbase
+        # Speed in closed form: phase 1 at the acceleration limit while the lag would ask
+        # for more (without a lag: until the target), phase 2 the lag's exponential approach.
+        err0 = target - speed
+        direction = 1.0 if err0 > 0 else (-1.0 if err0 < 0 else 0.0)
+        t1 = min(max((abs(err0) - max_accel * speed_lag) / max_accel, 0.0), h)
+        v1 = speed + direction * max_accel * t1
+        dist = 0.5 * (speed + v1) * t1
+        t2 = h - t1
+        if speed_lag > 0:
+            err1 = target - v1
+            speed = target - err1 * np.exp(-t2 / speed_lag)
+            dist = dist + target * t2 + err1 * speed_lag * np.expm1(-t2 / speed_lag)
+        else:
+            speed = v1
+            dist = dist + v1 * t2
+        turn = kappa * dist
+        # Chord of the arc: dist · sinc(turn / 2), as numpy's sinc(turn / 2π) computes it.
+        z = np.pi * (turn / (2 * np.pi))
+        if z == 0.0:
+            z = _EPS
+        chord = dist * (np.sin(z) / z)
+        mid_heading = heading + 0.5 * turn
+        x = x + chord * np.cos(mid_heading)
+        y = y + chord * np.sin(mid_heading)
+        heading = heading + turn
+        phi = phi_next
+        poses[k, j, 0], poses[k, j, 1], poses[k, j, 2] = x, y, heading
+    new_state[j, 0], new_state[j, 1], new_state[j, 2] = x, y, heading
+    new_state[j, 3], new_state[j, 4] = speed, phi
+    flags[j, 0] = rate_at_limit
+    flags[j, 1] = abs(phi) >= max_steer * (1 - _LIMIT_TOL)
+    steer_rate[j] = (phi - phi_start) / dt
+    steer_command_out[j] = u if lagged else phi
+    return True
+
+
+@kernel
 def _step_rows(
     state: FloatArray,
     speed_command: FloatArray,
@@ -397,99 +509,25 @@ def _step_rows(
     steer_rate: FloatArray,
     steer_command_out: FloatArray,
 ) -> bool:
-    """Integrate every row (inputs of fewer rows repeat, row ``j % rows``); False on an input
-    that is not finite or a steering angle beyond its limit (nothing is then valid)."""
-    nv, nr, nu, na = (
-        speed_command.shape[0],
-        rate_command.shape[0],
-        steer_command.shape[0],
-        act.shape[0],
-    )
-    h = dt / substeps
+    """:func:`step_row` of every row; False (nothing then valid) at the first bad input."""
     for j in range(state.shape[0]):
-        p = act[j % na]
-        wheelbase, max_steer, max_steer_rate, max_speed, max_accel = p[0], p[1], p[2], p[3], p[4]
-        steer_lag, speed_lag = p[5], p[6]
-        x, y, heading, speed, phi = state[j, 0], state[j, 1], state[j, 2], state[j, 3], state[j, 4]
-        v_cmd, r_cmd = speed_command[j % nv], rate_command[j % nr]
-        if not (
-            np.isfinite(x)
-            and np.isfinite(y)
-            and np.isfinite(heading)
-            and np.isfinite(speed)
-            and np.isfinite(phi)
-            and np.isfinite(v_cmd)
-            and np.isfinite(r_cmd)
+        if not step_row(
+            j,
+            state,
+            speed_command,
+            rate_command,
+            steer_command,
+            lagged,
+            act,
+            dt,
+            substeps,
+            new_state,
+            poses,
+            flags,
+            steer_rate,
+            steer_command_out,
         ):
             return False
-        if abs(phi) > max_steer * (1 + _LIMIT_TOL):
-            return False
-        phi = min(max(phi, -max_steer), max_steer)  # rounding only
-        u = 0.0
-        if lagged:
-            u = steer_command[j % nu]
-            if not np.isfinite(u) or abs(u) > max_steer * (1 + _LIMIT_TOL):
-                return False
-            u = min(max(u, -max_steer), max_steer)
-        flags[j, 2] = abs(v_cmd) > max_speed
-        target = min(max(v_cmd, -max_speed), max_speed)
-        rate_at_limit = False
-        phi_start = phi
-        rate_threshold = max_steer_rate * h * (1 - _LIMIT_TOL)
-        rate_limit = max_steer_rate * h
-        for k in range(substeps):
-            # Steering (without a lag anywhere in the batch the commanded angle is not used).
-            if not lagged:
-                change = min(max(r_cmd * h, -rate_limit), rate_limit)
-                phi_next = min(max(phi + change, -max_steer), max_steer)
-            else:
-                # Linear lag driven by a ramp: e = u − φ obeys ė = ramp − e/τ.
-                steer_lagged = steer_lag > 0
-                u0 = u if steer_lagged else phi  # τ = 0: the commanded angle is the angle
-                u1 = min(max(u0 + r_cmd * h, -max_steer), max_steer)
-                ramp = (u1 - u0) / h
-                memory = np.exp(-h / steer_lag) if steer_lagged else 0.0
-                err1 = (ramp * steer_lag if steer_lagged else 0.0) + (
-                    u0 - phi - ramp * steer_lag
-                ) * memory
-                change = min(max(u1 - err1 - phi, -rate_limit), rate_limit)
-                phi_next = min(max(phi + change, -max_steer), max_steer)
-                u = u1
-            rate_at_limit = rate_at_limit or abs(phi_next - phi) >= rate_threshold
-            kappa = np.tan(0.5 * (phi + phi_next)) / wheelbase
-            # Speed in closed form: phase 1 at the acceleration limit while the lag would ask
-            # for more (without a lag: until the target), phase 2 the lag's exponential approach.
-            err0 = target - speed
-            direction = 1.0 if err0 > 0 else (-1.0 if err0 < 0 else 0.0)
-            t1 = min(max((abs(err0) - max_accel * speed_lag) / max_accel, 0.0), h)
-            v1 = speed + direction * max_accel * t1
-            dist = 0.5 * (speed + v1) * t1
-            t2 = h - t1
-            if speed_lag > 0:
-                err1 = target - v1
-                speed = target - err1 * np.exp(-t2 / speed_lag)
-                dist = dist + target * t2 + err1 * speed_lag * np.expm1(-t2 / speed_lag)
-            else:
-                speed = v1
-                dist = dist + v1 * t2
-            turn = kappa * dist
-            # Chord of the arc: dist · sinc(turn / 2), as numpy's sinc(turn / 2π) computes it.
-            z = np.pi * (turn / (2 * np.pi))
-            if z == 0.0:
-                z = _EPS
-            chord = dist * (np.sin(z) / z)
-            mid_heading = heading + 0.5 * turn
-            x = x + chord * np.cos(mid_heading)
-            y = y + chord * np.sin(mid_heading)
-            heading = heading + turn
-            phi = phi_next
-            poses[k, j, 0], poses[k, j, 1], poses[k, j, 2] = x, y, heading
-        new_state[j, 0], new_state[j, 1], new_state[j, 2] = x, y, heading
-        new_state[j, 3], new_state[j, 4] = speed, phi
-        flags[j, 0] = rate_at_limit
-        flags[j, 1] = abs(phi) >= max_steer * (1 - _LIMIT_TOL)
-        steer_rate[j] = (phi - phi_start) / dt
-        steer_command_out[j] = u if lagged else phi
     return True
 
 

@@ -192,6 +192,39 @@ def _half_plane_hit(origin: float, direction: float, line: float, below: bool) -
 
 
 @kernel
+def range_row(
+    x: float,
+    y: float,
+    heading: float,
+    mounts: FloatArray,
+    directions: FloatArray,
+    boxes: FloatArray,
+    kerb_y: float,
+    far_y: float,
+    max_range: float,
+    out: FloatArray,
+) -> None:
+    """The readings ``(S,)`` at one pose against boxes ``(K, 4)`` and the two lines (exact:
+    slabs for the boxes, a line crossing for the kerb and far lines)."""
+    c, s = np.cos(heading), np.sin(heading)
+    for i in range(mounts.shape[0]):
+        ox = x + mounts[i, 0] * c - mounts[i, 1] * s
+        oy = y + mounts[i, 0] * s + mounts[i, 1] * c
+        angle = heading + directions[i]
+        dx, dy = np.cos(angle), np.sin(angle)
+        nearest = np.inf
+        for k in range(boxes.shape[0]):
+            enter_x, leave_x = _slab(ox, dx, boxes[k, 0], boxes[k, 1])
+            enter_y, leave_y = _slab(oy, dy, boxes[k, 2], boxes[k, 3])
+            enter, leave = max(enter_x, enter_y), min(leave_x, leave_y)
+            if enter <= leave and leave >= 0.0:
+                nearest = min(nearest, max(enter, 0.0))
+        nearest = min(nearest, _half_plane_hit(oy, dy, kerb_y, True))
+        nearest = min(nearest, _half_plane_hit(oy, dy, far_y, False))
+        out[i] = min(nearest, max_range)
+
+
+@kernel
 def range_rows(
     poses: FloatArray,
     mounts: FloatArray,
@@ -202,29 +235,21 @@ def range_rows(
     max_range: float,
     out: FloatArray,
 ) -> None:
-    """``out[j]``: the readings at pose ``j`` against boxes and lines of row ``j % rows``
-    (exact: slabs for the boxes, a line crossing for the kerb and far lines)."""
+    """``out[j]``: :func:`range_row` at pose ``j`` against boxes and lines of row ``j % rows``."""
     nb, nk, nf = boxes.shape[0], kerb_y.shape[0], far_y.shape[0]
     for j in range(poses.shape[0]):
-        x, y, heading = poses[j, 0], poses[j, 1], poses[j, 2]
-        c, s = np.cos(heading), np.sin(heading)
-        row = boxes[j % nb]
-        kerb, far = kerb_y[j % nk], far_y[j % nf]
-        for i in range(mounts.shape[0]):
-            ox = x + mounts[i, 0] * c - mounts[i, 1] * s
-            oy = y + mounts[i, 0] * s + mounts[i, 1] * c
-            angle = heading + directions[i]
-            dx, dy = np.cos(angle), np.sin(angle)
-            nearest = np.inf
-            for k in range(row.shape[0]):
-                enter_x, leave_x = _slab(ox, dx, row[k, 0], row[k, 1])
-                enter_y, leave_y = _slab(oy, dy, row[k, 2], row[k, 3])
-                enter, leave = max(enter_x, enter_y), min(leave_x, leave_y)
-                if enter <= leave and leave >= 0.0:
-                    nearest = min(nearest, max(enter, 0.0))
-            nearest = min(nearest, _half_plane_hit(oy, dy, kerb, True))
-            nearest = min(nearest, _half_plane_hit(oy, dy, far, False))
-            out[j, i] = min(nearest, max_range)
+        range_row(
+            poses[j, 0],
+            poses[j, 1],
+            poses[j, 2],
+            mounts,
+            directions,
+            boxes[j % nb],
+            kerb_y[j % nk],
+            far_y[j % nf],
+            max_range,
+            out[j],
+        )
 
 
 __all__ = ["SensorLayout", "default_layout", "ranges", "sensor_rays"]

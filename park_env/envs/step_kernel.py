@@ -1,0 +1,227 @@
+"""The kernels of :mod:`park_env.envs.batch`: one policy step and the base observation of every
+scene of a batch, one row at a time (numba, see :mod:`park_env.core.jit`).
+
+They only compose the row kernels of the modules that define each part — the actuator
+integration (:func:`park_env.sim.kinematics.step_row`), the SAT footprint check
+(:func:`park_env.core.geometry.pose_collides`), progress and errors along the reference
+(:mod:`park_env.tracking_kernels`), the metrics (:func:`park_env.metrics.update_row`) and the
+range sensors (:func:`park_env.sim.sensors.range_row`) — with the reward of
+:func:`park_env.envs.batch.advance`, so a step costs one call for a batch of one or of many.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from park_env.core.geometry import BoolArray, FloatArray, pose_collides
+from park_env.core.jit import kernel
+from park_env.metrics import in_goal, update_row, wrapped
+from park_env.sim.kinematics import step_row
+from park_env.sim.sensors import range_row
+from park_env.tracking_kernels import error_row, follow_row
+
+IntArray = NDArray[np.int64]
+
+# Order of the reward weights in the ``weights`` argument of advance_rows.
+WEIGHT_NAMES = (
+    "time_penalty",
+    "progress",
+    "curvature_change",
+    "reference_shaping",
+    "goal_bonus",
+    "collision_penalty",
+)
+
+
+@kernel
+def goal_measure_of(x: float, y: float, heading: float, length: float) -> float:
+    """:func:`park_env.envs.batch.goal_measure` of one pose."""
+    return np.hypot(x, y) + 0.5 * length * abs(wrapped(heading))
+
+
+@kernel
+def goal_measure_rows(poses: FloatArray, length: float, out: FloatArray) -> None:
+    for j in range(poses.shape[0]):
+        out[j] = goal_measure_of(poses[j, 0], poses[j, 1], poses[j, 2], length)
+
+
+@kernel
+def advance_rows(
+    kin: FloatArray,
+    steer_command: FloatArray,
+    speed_cmd: FloatArray,
+    rate_cmd: FloatArray,
+    lagged: bool,
+    act: FloatArray,
+    dt: float,
+    substeps: int,
+    boxes: FloatArray,
+    kerb_y: FloatArray,
+    far_y: FloatArray,
+    vehicle: FloatArray,
+    ref: tuple[Any, ...],
+    index: IntArray,
+    piece: IntArray,
+    acc: tuple[Any, ...],
+    steps: IntArray,
+    collided: BoolArray,
+    progress: FloatArray,
+    goal_measure: FloatArray,
+    weights: FloatArray,
+    progress_along_reference: bool,
+    reference_shaping: bool,
+    terminate_on_collision: bool,
+    max_episode_steps: int,
+    poses: FloatArray,
+    flags: BoolArray,
+    steer_rate: FloatArray,
+    new_index: IntArray,
+    new_piece: IntArray,
+    errors: FloatArray,
+    reward: FloatArray,
+    outcome: BoolArray,
+) -> bool:
+    """One policy step of every scene, in place (see :func:`park_env.envs.batch.advance`).
+
+    ``vehicle``: the planner's model ``[length, width, rear_overhang, wheelbase]``; ``ref``:
+    the reference arrays ``(x, y, heading, s, direction, piece_start, piece_end,
+    piece_count)``; ``acc``: :meth:`park_env.metrics.MetricsAccumulator.state_arrays`.
+    Writes ``errors`` (4, N: lateral, heading, along, |lateral|), ``reward`` and ``outcome``
+    (4, N: terminated, truncated, success, collided during the step). False at an input that is not
+    finite (then nothing is valid).
+    """
+    length, width, rear_overhang, wheelbase = vehicle[0], vehicle[1], vehicle[2], vehicle[3]
+    rx, ry, rh, rs, rdir, piece_start, piece_end, piece_count = ref
+    tolerance = acc[2]
+    rest_speed = tolerance[3]
+    time_penalty, w_progress, curvature_change = weights[0], weights[1], weights[2]
+    shaping, goal_bonus, collision_penalty = weights[3], weights[4], weights[5]
+    for j in range(kin.shape[0]):
+        phi_start = kin[j, 4]
+        kappa_before = np.tan(phi_start) / wheelbase
+        ok = step_row(
+            j,
+            kin,
+            speed_cmd,
+            rate_cmd,
+            steer_command,
+            lagged,
+            act,
+            dt,
+            substeps,
+            kin,
+            poses,
+            flags,
+            steer_rate,
+            steer_command,
+        )
+        if not ok:
+            return False
+        # Collisions after every substep (each ≤ 2 cm of travel).
+        hit = False
+        for k in range(substeps):
+            if pose_collides(
+                poses[k, j, 0],
+                poses[k, j, 1],
+                poses[k, j, 2],
+                boxes[j],
+                kerb_y[j],
+                far_y[j],
+                length,
+                width,
+                rear_overhang,
+            ):
+                hit = True
+        x, y, heading, speed, phi = kin[j, 0], kin[j, 1], kin[j, 2], kin[j, 3], kin[j, 4]
+        rate = (phi - phi_start) / dt
+        steps[j] += 1
+        # Progress along the reference, the same for every driver (so a log replays it).
+        i, p = follow_row(
+            j,
+            rx,
+            ry,
+            rdir,
+            piece_start,
+            piece_end,
+            piece_count,
+            index,
+            piece,
+            x,
+            y,
+            speed,
+            rest_speed,
+        )
+        new_index[j], new_piece[j] = i, p
+        lateral, heading_error, along = error_row(rx[j], ry[j], rh[j], i, x, y, heading)
+        track_error = abs(lateral)
+        errors[0, j], errors[1, j], errors[2, j] = lateral, heading_error, along
+        errors[3, j] = track_error
+        # The rate-limit flag from the step's average rate, as a log recomputes it.
+        update_row(j, acc, x, y, heading, speed, phi, rate, -1, hit, dt, track_error)
+        collided[j] = collided[j] or hit
+        success = in_goal(x, y, heading, speed, tolerance) and not collided[j]
+
+        r = -time_penalty * dt * 1.0
+        if progress_along_reference:
+            s_now = rs[j, i]
+            r += w_progress * (s_now - progress[j])
+            progress[j] = s_now
+        else:
+            measure = goal_measure_of(x, y, heading, length)
+            r += w_progress * (goal_measure[j] - measure)
+            goal_measure[j] = measure
+        kappa_after = np.tan(phi) / wheelbase
+        r -= curvature_change * abs(kappa_after - kappa_before)
+        if reference_shaping:
+            r -= shaping * track_error * dt
+        if success:
+            r += goal_bonus
+        if hit:
+            r -= collision_penalty
+        reward[j] = r
+        terminated = success or (hit and terminate_on_collision)
+        outcome[0, j] = terminated
+        outcome[1, j] = not terminated and steps[j] >= max_episode_steps
+        outcome[2, j] = success
+        outcome[3, j] = hit
+    return True
+
+
+@kernel
+def observe_rows(
+    kin: FloatArray,
+    scale: FloatArray,
+    scene_features: FloatArray,
+    mounts: FloatArray,
+    directions: FloatArray,
+    boxes: FloatArray,
+    kerb_y: FloatArray,
+    far_y: FloatArray,
+    max_range: float,
+    out: NDArray[np.float32],
+) -> None:
+    """The base observation (see :mod:`park_env.envs.batch`) into ``out[:, :12 + S]``.
+
+    ``scale``: ``[length, max_speed, max_steer]``.
+    """
+    length, max_speed, max_steer = scale[0], scale[1], scale[2]
+    nf = scene_features.shape[1]
+    readings = np.empty(mounts.shape[0])
+    for j in range(kin.shape[0]):
+        x, y, heading = kin[j, 0], kin[j, 1], kin[j, 2]
+        out[j, 0] = x / length
+        out[j, 1] = y / length
+        out[j, 2] = np.cos(heading)
+        out[j, 3] = np.sin(heading)
+        out[j, 4] = kin[j, 3] / max_speed
+        out[j, 5] = kin[j, 4] / max_steer
+        for f in range(nf):
+            out[j, 6 + f] = scene_features[j, f]
+        range_row(
+            x, y, heading, mounts, directions, boxes[j], kerb_y[j], far_y[j], max_range, readings
+        )
+        for i in range(readings.shape[0]):
+            out[j, 6 + nf + i] = readings[i] / max_range
