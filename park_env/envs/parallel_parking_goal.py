@@ -31,13 +31,17 @@ Version history
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 from gymnasium import spaces
 
+from park_env.core.geometry import broadcast_rows
+from park_env.core.jit import kernel
 from park_env.envs.parallel_parking import ParallelParkingEnv
 from park_env.envs.parallel_parking_track import ParallelParkingTrackEnv
+from park_env.metrics import wrapped
 
 GOAL_SIZE = 4
 
@@ -59,56 +63,93 @@ class GoalConditionedMixin:
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> Any:
         obs, info = super().reset(seed=seed, options=options)  # type: ignore[misc]
-        return self._wrap(obs, self.state.poses[0]), info
+        return _wrap(obs), info
 
     def step(self, action: Any) -> Any:
         obs, _, terminated, truncated, info = super().step(action)  # type: ignore[misc]
-        goal_obs = self._wrap(obs, self.state.poses[0])
+        goal_obs = _wrap(obs)
         reward = self.compute_reward(goal_obs["achieved_goal"], goal_obs["desired_goal"], info)
         return goal_obs, float(reward), terminated, truncated, info
-
-    def _pose_goal(self, pose: np.ndarray) -> np.ndarray:
-        length = self.task.vehicle.length
-        x, y, th = pose[..., 0], pose[..., 1], pose[..., 2]
-        return np.stack([x / length, y / length, np.cos(th), np.sin(th)], axis=-1).astype(
-            np.float32
-        )
-
-    def _wrap(self, obs: np.ndarray, pose: np.ndarray) -> dict[str, np.ndarray]:
-        return {
-            "observation": obs,
-            "achieved_goal": self._pose_goal(pose),
-            "desired_goal": self._pose_goal(np.zeros(3)),
-        }
 
     def compute_reward(self, achieved_goal: Any, desired_goal: Any, info: Any) -> Any:
         a = np.asarray(achieved_goal, dtype=float)
         d = np.asarray(desired_goal, dtype=float)
-        length = self.task.vehicle.length
-        w = self.task.reward
-        tol = self.task.success
-        dx, dy = (a[..., 0] - d[..., 0]) * length, (a[..., 1] - d[..., 1]) * length
-        goal_heading = np.arctan2(d[..., 3], d[..., 2])
-        dtheta = np.arctan2(a[..., 3], a[..., 2]) - goal_heading
-        dtheta = (dtheta + np.pi) % (2 * np.pi) - np.pi
+        collided = _collided(info, a.shape[:-1])
+        lead = np.broadcast_shapes(a.shape[:-1], d.shape[:-1], collided.shape)
+        out = np.empty(math.prod(lead))
+        _goal_reward_rows(
+            broadcast_rows(a, lead, 1),
+            broadcast_rows(d, lead, 1),
+            broadcast_rows(collided, lead, 0),
+            self._reward_params(),
+            out,
+        )
+        reward = out.reshape(lead)
+        return reward if reward.ndim else float(reward)
+
+    def _reward_params(self) -> np.ndarray:
+        params = self.__dict__.get("_goal_reward_params")
+        if params is None:
+            w, tol = self.task.reward, self.task.success
+            params = np.array(
+                [
+                    self.task.vehicle.length,
+                    w.progress,
+                    w.collision_penalty,
+                    w.goal_bonus,
+                    tol.longitudinal,
+                    tol.lateral,
+                    tol.heading,
+                ]
+            )
+            self.__dict__["_goal_reward_params"] = params
+        return params
+
+
+# The desired goal: the goal pose (0, 0, 0) as x/L, y/L, cos θ, sin θ.
+_GOAL = np.array([0.0, 0.0, 1.0, 0.0], dtype=np.float32)
+
+
+def _wrap(obs: np.ndarray) -> dict[str, np.ndarray]:
+    """The goal observation; the achieved goal is the ego pose that leads the observation."""
+    return {
+        "observation": obs,
+        "achieved_goal": obs[:GOAL_SIZE].copy(),
+        "desired_goal": _GOAL.copy(),
+    }
+
+
+@kernel
+def _goal_reward_rows(
+    achieved: np.ndarray,
+    desired: np.ndarray,
+    collided: np.ndarray,
+    params: np.ndarray,
+    out: np.ndarray,
+) -> None:
+    """:meth:`GoalConditionedMixin.compute_reward` of every row (rows ``j % rows``)."""
+    length, progress, collision_penalty, goal_bonus = params[0], params[1], params[2], params[3]
+    tol_long, tol_lat, tol_heading = params[4], params[5], params[6]
+    na, nd, nc = achieved.shape[0], desired.shape[0], collided.shape[0]
+    for j in range(out.shape[0]):
+        a, d = achieved[j % na], desired[j % nd]
+        dx, dy = (a[0] - d[0]) * length, (a[1] - d[1]) * length
+        goal_heading = np.arctan2(d[3], d[2])
+        dtheta = wrapped(np.arctan2(a[3], a[2]) - goal_heading)
         c, s = np.cos(goal_heading), np.sin(goal_heading)
         along, across = dx * c + dy * s, -dx * s + dy * c
-        distance = np.abs(dx) + np.abs(dy) + 0.5 * length * np.abs(dtheta)
-        reached = (
-            (np.abs(along) <= tol.longitudinal)
-            & (np.abs(across) <= tol.lateral)
-            & (np.abs(dtheta) <= tol.heading)
-        )
-        collided = _collided(info, a.shape[:-1])
-        reward = -w.progress * distance - w.collision_penalty * collided + w.goal_bonus * reached
-        return reward if reward.ndim else float(reward)
+        distance = abs(dx) + abs(dy) + 0.5 * length * abs(dtheta)
+        reached = abs(along) <= tol_long and abs(across) <= tol_lat and abs(dtheta) <= tol_heading
+        hit = 1.0 if collided[j % nc] else 0.0
+        bonus = 1.0 if reached else 0.0
+        out[j] = -progress * distance - collision_penalty * hit + goal_bonus * bonus
 
 
 def _collided(info: Any, shape: tuple[int, ...]) -> np.ndarray:
     if info is None:
-        return np.zeros(shape, dtype=bool)
+        return np.array(False)
     if isinstance(info, dict):
-        return np.broadcast_to(np.asarray(bool(info.get("collided", False))), shape)
+        return np.array(bool(info.get("collided", False)))
     flags = [bool(i.get("collided", False)) for i in np.asarray(info, dtype=object).ravel()]
     return np.asarray(flags, dtype=bool).reshape(shape)
 
