@@ -356,16 +356,21 @@ def test_piece_features_count_down_each_piece_and_announce_the_next_gear():
     u = cast(ParallelParkingEnv, env.unwrapped)
     obs, info = env.reset(seed=eval_seed(0))
     path, length = info["plan"].path, u.task.vehicle.length
-    start = u.task.base_size + 4  # remaining r / L, κ_next · Rmin, next direction
+    start = u.task.base_size + 5  # remaining r / L, κ_next · Rmin, next direction
     first_stop = int(np.flatnonzero(np.diff(path.direction) != 0)[0])
     assert obs[start] == pytest.approx(path.s[first_stop] / length, abs=1e-6)
     assert obs[start + 2] == -1.0  # the forward straight ends in a gear change into reverse
+    assert abs(obs[start - 1]) < 1e-6  # nothing of it driven yet
     pieces, last, previous = [], 0, float(obs[start])
     while True:
         obs, _, terminated, truncated, info = env.step(np.zeros(2))
         piece = int(u.state.tracker.piece[0])
         if piece == last:  # within a piece the remaining length only shrinks (it may overshoot)
             assert obs[start] <= previous + 1e-6
+        piece_length = path.s[u.state.reference.piece_end[0, piece]] - path.s[
+            u.state.reference.piece_start[0, piece]
+        ]
+        assert (obs[start - 1] + obs[start]) * length == pytest.approx(piece_length, abs=1e-5)
         pieces.append(piece)
         last, previous = piece, obs[start]
         if terminated or truncated:

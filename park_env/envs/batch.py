@@ -16,9 +16,10 @@ Observation (``float32``, every entry scaled to order 1; L = vehicle length, W =
 ``base`` (6 + 6 + S entries): ego pose relative to the goal ``x/L, y/L, cos θ, sin θ``, speed
 ``v / v_max``, steering ``φ / φmax``; the scene ``slot_length/L, front_gap/L, goal_rear_gap/L,
 lateral_offset/L, street_width/L, kerb_gap/W``; the S range sensors ``range / max_range``.
-``reference`` (7 + 2K entries, tracking and residual envs): lateral error ``e_y / W``,
-``sin e_θ, cos e_θ``, reference speed ``v_ref / v_max`` (signed); the current piece's remaining
-length ``r / L`` (to its stop, along the reference, negative past it), the next piece's initial
+``reference`` (8 + 2K entries, tracking and residual envs): lateral error ``e_y / W``,
+``sin e_θ, cos e_θ``, reference speed ``v_ref / v_max`` (signed); the length of the current
+piece driven so far ``q / L`` and its remaining length ``r / L`` (to its stop, along the
+reference, negative past it), the next piece's initial
 curvature ``κ_next · Rmin`` and direction (±1; on the last piece: its final curvature and 0);
 and for K preview points ahead along the reference the curvature ``κ · Rmin`` and direction (±1).
 The piece entries are what a memoryless driver needs to stop at a piece end, steer at rest where
@@ -65,7 +66,7 @@ from park_env.tracking import (
 
 SCENE_FEATURES = 6
 BASE_FEATURES = 6 + SCENE_FEATURES  # + sensors
-REFERENCE_FEATURES = 7  # + 2 per preview point
+REFERENCE_FEATURES = 8  # + 2 per preview point
 
 
 @dataclass(frozen=True)
@@ -401,6 +402,7 @@ def reference_features(state: BatchState, task: TaskParams) -> FloatArray:
     v_ref = direction * ref.speed
     piece = state.tracker.piece
     end = ref.piece_end[rows, piece]
+    driven = ref.s[rows, index] - ref.s[rows, ref.piece_start[rows, piece]] + direction * err.along
     remaining = ref.s[rows, end] - ref.s[rows, index] - direction * err.along
     last = piece >= ref.piece_count - 1
     next_start = ref.piece_start[rows, np.minimum(piece + 1, ref.piece_count - 1)]
@@ -422,6 +424,7 @@ def reference_features(state: BatchState, task: TaskParams) -> FloatArray:
             np.sin(err.heading)[:, None],
             np.cos(err.heading)[:, None],
             (v_ref / task.max_speed)[:, None],
+            (driven / v.length)[:, None],
             (remaining / v.length)[:, None],
             (kappa_next * v.min_radius)[:, None],
             direction_next[:, None],

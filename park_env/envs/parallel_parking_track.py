@@ -9,14 +9,15 @@ stop-and-steer two-arc manoeuvre) into the slot.
 
 Observation space
 -----------------
-``Box(-inf, inf, (12 + S + 7 + 2K,), float32)``: the free env's observation, then the lateral
+``Box(-inf, inf, (12 + S + 8 + 2K,), float32)``: the free env's observation, then the lateral
 error to the reference (``e_y / W``), ``sin e_θ``, ``cos e_θ``, the reference speed
-``v_ref / v_max`` (signed by the direction of travel), the current piece's remaining length
-``r / L`` to its stop, the next piece's initial curvature ``κ_next · Rmin`` and direction (±1;
-0 on the last piece, with its final curvature), and for K = ``preview_points`` points
-ahead along the reference, ``preview_spacing`` metres apart, the reference curvature ``κ · Rmin``
-and direction (±1). Progress along the reference moves to the next piece (after a gear change
-or a stop-and-steer point) once the vehicle drives in that piece's direction.
+``v_ref / v_max`` (signed by the direction of travel), the current piece's length driven so
+far ``q / L`` and remaining ``r / L`` to its stop, the next piece's initial curvature
+``κ_next · Rmin`` and direction (±1; 0 on the last piece, with its final curvature), and for
+K = ``preview_points`` points ahead along the reference, ``preview_spacing`` metres apart, the
+reference curvature ``κ · Rmin`` and direction (±1). Progress along the reference moves to the
+next piece (after a gear change or a stop-and-steer point) once the vehicle drives in that
+piece's direction.
 
 Rewards
 -------
@@ -26,8 +27,8 @@ terms.
 
 Version history
 ---------------
-* v0: initial version; the three piece entries (remaining length, next curvature and
-  direction) were added to the observation before the first release.
+* v0: initial version; the four piece entries (driven and remaining length, next
+  curvature and direction) were added to the observation before the first release.
 """
 
 from __future__ import annotations
