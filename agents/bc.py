@@ -18,6 +18,7 @@ driven episodes' success and collision rates) for the run record.
 
 from __future__ import annotations
 
+import copy
 import sys
 from dataclasses import dataclass
 from typing import Any
@@ -158,6 +159,24 @@ def collect(
     )
 
 
+def validate(env: ParkingVecEnv, policy: Any, scene_seed: int) -> tuple[float, float]:
+    """Success and collision rates of ``policy`` driving one episode in each of the env's
+    scenes (scene i seeded with ``scene_seed + i``), deterministically."""
+    env.seed(scene_seed)
+    obs = np.asarray(env.reset())
+    running = np.ones(env.num_envs, dtype=bool)
+    success = np.zeros(env.num_envs, dtype=bool)
+    collision = np.zeros(env.num_envs, dtype=bool)
+    while running.any():
+        action, _ = policy.predict(obs, deterministic=True)
+        next_obs, _, dones, infos = env.step(np.clip(np.asarray(action, dtype=float), -1, 1))
+        obs = np.asarray(next_obs)
+        for i in np.flatnonzero(dones & running).tolist():
+            success[i], collision[i] = bool(infos[i]["success"]), bool(infos[i]["collision"])
+            running[i] = False
+    return float(success.mean()), float(collision.mean())
+
+
 def _batches(rng: np.random.Generator, size: int, batch_size: int) -> list[np.ndarray]:
     order = rng.permutation(size)
     return [order[i : i + batch_size] for i in range(0, size, batch_size)]
@@ -238,14 +257,25 @@ def warm_start(
     scene_seed: int,
     gamma: float,
     rng: np.random.Generator,
+    validation_scene_seed: int | None = None,
 ) -> dict[str, Any]:
     """Clone the expert into ``model.policy`` (see the module docstring); the round record.
 
     ``scene_seed``: scene i of the collection env is seeded with ``scene_seed + i``, once (its
-    episodes then follow from its own generator across the rounds).
+    episodes then follow from its own generator across the rounds). With
+    ``config.validation_episodes``, every round is scored on the validation scenes
+    ``validation_scene_seed + i`` and the best round's policy is kept.
     """
+    if config.validation_episodes and validation_scene_seed is None:
+        raise ValueError("bc.validation_episodes needs the validation scenes' seed")
     env = ParkingVecEnv(env_id, config.n_envs, env_config)
     env.seed(scene_seed)
+    validation_env = (
+        ParkingVecEnv(env_id, config.validation_episodes, env_config)
+        if config.validation_episodes
+        else None
+    )
+    best: tuple[float, int, dict[str, Any]] | None = None  # score, round, policy weights
     observations: list[np.ndarray] = []
     actions: list[np.ndarray] = []
     returns: list[np.ndarray] = []
@@ -272,12 +302,28 @@ def warm_start(
                     "action_mse": action_losses,
                 }
             )
+            if validation_env is not None:
+                assert validation_scene_seed is not None
+                success, collision = validate(validation_env, model.policy, validation_scene_seed)
+                rounds[-1]["validation_success_rate"] = success
+                rounds[-1]["validation_collision_rate"] = collision
+                if best is None or success - collision >= best[0]:
+                    weights = copy.deepcopy(model.policy.state_dict())
+                    best = (success - collision, r, weights)
             print(
                 f"bc round {r}: expert share {share:.3f}, {data.episodes} episodes "
                 f"(success {data.success_rate:.2f}, collision {data.collision_rate:.2f}), "
-                f"{len(obs_all)} samples, action MSE {action_losses[-1]:.5f}",
+                f"{len(obs_all)} samples, action MSE {action_losses[-1]:.5f}"
+                + (
+                    f"; validation success {rounds[-1]['validation_success_rate']:.2f}, "
+                    f"collision {rounds[-1]['validation_collision_rate']:.2f}"
+                    if "validation_success_rate" in rounds[-1]
+                    else ""
+                ),
                 file=sys.stderr,
             )
+        if best is not None:
+            model.policy.load_state_dict(best[2])
         value_losses: list[float] = []
         if config.value_epochs and hasattr(model.policy, "predict_values"):
             value_losses = fit_values(
@@ -285,8 +331,11 @@ def warm_start(
             )
     finally:
         env.close()
+        if validation_env is not None:
+            validation_env.close()
     return {
         "rounds": rounds,
+        "kept_round": best[1] if best is not None else len(rounds) - 1,
         "value_mse": value_losses,
         "env_steps": int(sum(len(o) for o in observations)),
     }

@@ -390,6 +390,7 @@ def train(
             scene_seed_base(config.seed, BC_SEED_OFFSET),
             gamma,
             np.random.default_rng(config.seed),
+            validation_seed(0),
         )
         bc_time = time.monotonic() - t0
 

@@ -282,6 +282,9 @@ class BCConfig:
       between the policy's deterministic action and the expert's).
     * ``value_epochs``: PPO: epochs fitting the value net to the collected discounted returns
       (so that fine-tuning does not start from an untrained critic); 0: none.
+    * ``validation_episodes``: after each round the cloned policy drives this many validation
+      episodes alone, and the warm start keeps the round with the highest success rate minus
+      collision rate (the latest on ties); 0: keep the last round.
     """
 
     n_envs: int = 64
@@ -292,11 +295,14 @@ class BCConfig:
     batch_size: int = 256
     learning_rate: float = 1e-3
     value_epochs: int = 5
+    validation_episodes: int = 0
 
     def __post_init__(self) -> None:
         _check_fields(self, "bc")
         _positive(self, "bc", ("n_envs", "episodes", "epochs", "batch_size", "learning_rate"))
-        _positive(self, "bc", ("dagger_rounds", "value_epochs"), strict=False)
+        _positive(
+            self, "bc", ("dagger_rounds", "value_epochs", "validation_episodes"), strict=False
+        )
         if not 0 <= self.expert_share_decay <= 1:
             raise ValueError(
                 f"bc.expert_share_decay must be in [0, 1], got {self.expert_share_decay!r}"

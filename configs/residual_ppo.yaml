@@ -10,7 +10,7 @@ env_config:
   suite: disturbed
 n_envs: 64
 vectorised: batched
-total_timesteps: 6000000
+total_timesteps: 3000000
 seed: 0
 torch_threads: 1
 policy:

@@ -1,6 +1,9 @@
 # Tracking: follow the expert's β-spline reference in the tracking env (standard suite).
-# Behaviour cloning from the expert tracker with DAgger rounds, a value net fitted to the
-# collected returns, then PPO fine-tuning with a small exploration std.
+# Behaviour cloning from the expert tracker with DAgger rounds (the cloned policy drives more
+# and more of each round while the expert labels every state; the round that parks best on
+# the validation scenes is kept), a value net fitted to the collected returns, then PPO
+# fine-tuning with a small learning rate and exploration std (the validation picks the
+# checkpoint, the warm start included).
 name: tracking_ppo_bc
 algo: ppo
 env_id: park_env/ParallelParkingTrack-v0
@@ -8,16 +11,16 @@ env_config:
   suite: standard
 n_envs: 64
 vectorised: batched
-total_timesteps: 1500000
+total_timesteps: 500000
 seed: 0
 torch_threads: 1
 policy:
-  net_arch: [128, 128]
-  activation: tanh
-  log_std_init: -2.0
+  net_arch: [256, 256]
+  activation: relu
+  log_std_init: -3.0
   zero_init_action: false
 hyperparams:
-  learning_rate: 1.0e-4
+  learning_rate: 3.0e-5
   n_steps: 256
   batch_size: 2048
   n_epochs: 5
@@ -28,15 +31,16 @@ hyperparams:
   vf_coef: 0.5
   max_grad_norm: 0.5
   target_kl: 0.02
-eval_freq: 250000
-eval_episodes: 64
+eval_freq: 125000
+eval_episodes: 128
 eval_envs: 32
 bc:
   n_envs: 64
   episodes: 128
-  dagger_rounds: 3
+  dagger_rounds: 8
   expert_share_decay: 0.5
-  epochs: 10
+  epochs: 30
   batch_size: 512
   learning_rate: 1.0e-3
   value_epochs: 5
+  validation_episodes: 64

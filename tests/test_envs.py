@@ -371,6 +371,9 @@ def test_piece_features_count_down_each_piece_and_announce_the_next_gear():
             u.state.reference.piece_start[0, piece]
         ]
         assert (obs[start - 1] + obs[start]) * length == pytest.approx(piece_length, abs=1e-5)
+        index = int(u.state.tracker.index[0])  # the first preview point is the progress itself
+        kappa_now = path.curvature[index] * u.task.vehicle.min_radius
+        assert obs[start + 3] == pytest.approx(kappa_now, abs=1e-6)
         pieces.append(piece)
         last, previous = piece, obs[start]
         if terminated or truncated:

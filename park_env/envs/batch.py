@@ -415,7 +415,9 @@ def reference_features(state: BatchState, task: TaskParams) -> FloatArray:
     offset = (np.arange(state.n) * (ref.s[:, -1].max() + 1.0))[:, None]
     flat = np.searchsorted((ref.s + offset).ravel(), (targets + offset).ravel())
     cols = np.minimum(flat.reshape(state.n, -1) - rows[:, None] * m, m - 1)
-    cols = np.maximum(cols, 0)
+    # Never behind the progress: at a curvature jump (two samples at one arc length) the search
+    # finds the first sample, the end of the piece already left behind.
+    cols = np.maximum(cols, index[:, None])
     preview_kappa = ref.curvature[rows[:, None], cols] * v.min_radius
     preview_dir = ref.direction[rows[:, None], cols]
     return np.concatenate(
