@@ -9,7 +9,7 @@ env_config:
     reference_shaping: 0.0
 n_envs: 64
 vectorised: batched
-total_timesteps: 1500000
+total_timesteps: 5000000
 seed: 0
 torch_threads: 1
 policy:
@@ -27,6 +27,6 @@ hyperparams:
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
-eval_freq: 100000
+eval_freq: 250000
 eval_episodes: 32
 eval_envs: 32

@@ -52,7 +52,14 @@ TINY_BY_ALGO = {
     "sac": ("hyperparams.learning_starts=64", "hyperparams.gradient_steps=1"),
     "td3": ("hyperparams.learning_starts=64", "hyperparams.gradient_steps=1"),
 }
-TINY_BC = ("bc.n_envs=4", "bc.episodes=2", "bc.dagger_rounds=1", "bc.epochs=1", "bc.value_epochs=1")
+TINY_BC = (
+    "bc.n_envs=4",
+    "bc.episodes=2",
+    "bc.dagger_rounds=1",
+    "bc.epochs=1",
+    "bc.value_epochs=1",
+    "bc.validation_episodes=2",
+)
 
 
 def tiny_config(path: Path, *extra: str, steps: int = 256) -> TrainConfig:
@@ -251,6 +258,14 @@ def test_config_trains_saves_reloads_and_evaluates(tmp_path, path):
     assert json.loads(result.sidecar.read_text())["env_id"] == config.env_id
     if config.bc is not None:
         assert record["bc"]["rounds"][0]["driver_success_rate"] == 1.0  # the expert parks
+        scores = np.array(
+            [
+                r["validation_success_rate"] - r["validation_collision_rate"]
+                for r in record["bc"]["rounds"]
+            ]
+        )
+        # the best round on the validation scenes is kept, the latest of equals
+        assert record["bc"]["kept_round"] == np.flatnonzero(scores == scores.max())[-1]
     if config.her is not None:
         # SB3 needs an env to load a HER model (agents/learned.py loads without one).
         model = SAC.load(result.policy, env=make_env(config, 1, "dummy"), device="cpu")
