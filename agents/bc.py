@@ -190,10 +190,15 @@ def _fit_mse(
     epochs: int,
     config: BCConfig,
     rng: np.random.Generator,
+    weights: np.ndarray | None = None,
 ) -> list[float]:
-    """Minimise the MSE of ``predict(policy, inputs)`` to ``targets``; the loss of each epoch."""
+    """Minimise the (per-sample ``weights``) mean squared error of ``predict(policy, inputs)``
+    to ``targets``; the loss of each epoch."""
     x = torch.as_tensor(inputs, device=policy.device)
     y = torch.as_tensor(targets, device=policy.device)
+    w = torch.as_tensor(
+        np.ones(len(inputs)) if weights is None else weights, dtype=y.dtype, device=policy.device
+    )
     optimiser = torch.optim.Adam(policy.parameters(), lr=config.learning_rate)
     policy.set_training_mode(True)
     losses = []
@@ -201,7 +206,9 @@ def _fit_mse(
         total = 0.0
         for idx in _batches(rng, len(x), config.batch_size):
             index = torch.as_tensor(idx, device=policy.device)
-            loss = torch.nn.functional.mse_loss(predict(policy, x[index]), y[index])
+            error = (predict(policy, x[index]) - y[index]) ** 2
+            per_sample = error.reshape(len(idx), -1).mean(dim=1)
+            loss = (w[index] * per_sample).sum() / w[index].sum()
             optimiser.zero_grad()
             loss.backward()
             optimiser.step()
@@ -218,7 +225,13 @@ def fit_actions(
     config: BCConfig,
     rng: np.random.Generator,
 ) -> list[float]:
-    """Fit the policy's deterministic action to ``actions`` by MSE; the loss of each epoch."""
+    """Fit the policy's deterministic action to ``actions`` by MSE; the loss of each epoch.
+
+    Samples where the expert commands a stop (speed exactly 0) weigh ``config.stop_weight``:
+    at rest the clone's speed must stay below the stopped speed (a few per cent of the command
+    range), or it creeps while it steers.
+    """
+    weights = np.where(actions[:, 0] == 0.0, config.stop_weight, 1.0)
     return _fit_mse(
         policy,
         lambda p, obs: p._predict(obs, deterministic=True),
@@ -227,6 +240,7 @@ def fit_actions(
         config.epochs,
         config,
         rng,
+        weights,
     )
 
 

@@ -280,6 +280,8 @@ class BCConfig:
       probability β^k and the cloned policy's otherwise (β = 0: the policy alone).
     * ``epochs``, ``batch_size``, ``learning_rate``: the supervised fit after each round (MSE
       between the policy's deterministic action and the expert's).
+    * ``stop_weight``: weight, in the action fit, of the samples where the expert commands a
+      stop (speed 0) against 1 for the others.
     * ``value_epochs``: PPO: epochs fitting the value net to the collected discounted returns
       (so that fine-tuning does not start from an untrained critic); 0: none.
     * ``validation_episodes``: after each round the cloned policy drives this many validation
@@ -294,12 +296,17 @@ class BCConfig:
     epochs: int = 10
     batch_size: int = 256
     learning_rate: float = 1e-3
+    stop_weight: float = 1.0
     value_epochs: int = 5
     validation_episodes: int = 0
 
     def __post_init__(self) -> None:
         _check_fields(self, "bc")
-        _positive(self, "bc", ("n_envs", "episodes", "epochs", "batch_size", "learning_rate"))
+        _positive(
+            self,
+            "bc",
+            ("n_envs", "episodes", "epochs", "batch_size", "learning_rate", "stop_weight"),
+        )
         _positive(
             self, "bc", ("dagger_rounds", "value_epochs", "validation_episodes"), strict=False
         )
