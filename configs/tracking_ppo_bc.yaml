@@ -1,7 +1,7 @@
 # Tracking: follow the expert's β-spline reference in the tracking env (standard suite).
 # Behaviour cloning from the expert tracker with DAgger rounds (the cloned policy drives more
 # and more of each round while the expert labels every state; the round that parks best on
-# the validation scenes is kept; the expert's stops weigh 20 in the fit, so the clone stands
+# the validation scenes is kept; the expert's stops weigh 100 in the fit, so the clone stands
 # still where the expert does), a value net fitted to the collected returns, then PPO
 # fine-tuning with a small learning rate and exploration std (the validation picks the
 # checkpoint, the warm start included).
@@ -43,6 +43,6 @@ bc:
   epochs: 30
   batch_size: 512
   learning_rate: 1.0e-3
-  stop_weight: 20.0
+  stop_weight: 100.0
   value_epochs: 5
   validation_episodes: 64

@@ -15,8 +15,8 @@ PPO training steps per second: SB3 ``PPO("MlpPolicy")`` (default network, two hi
 64 for policy and value) on the single env under ``SubprocVecEnv`` (one worker process per env;
 ``--subproc-envs``, default 2 and 8) against PPO on ``ParkingVecEnv`` (``--ppo-vec-envs``,
 default 64 scenes), with the same samples per update ``n_envs × n_steps`` (``--samples``,
-default 2048), the same minibatch size (``--batch-sizes``, default SB3's 64) and epochs (SB3's
-10), for ``--ppo-timesteps`` timesteps (default 20480, ten updates). The wall time of
+default 2048), the same minibatch size (``--batch-sizes``, default SB3's 64 and the shipped
+training configs' 2048) and epochs (SB3's 10), for ``--ppo-timesteps`` timesteps (default 20480, ten updates). The wall time of
 ``learn()`` is measured (construction excluded), and, by a callback, the part spent collecting
 rollouts (env steps and policy inference); the rest is the gradient updates, which are the same
 work for every set-up. Best of ``--ppo-repeats`` round-robin runs.
@@ -456,7 +456,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--subproc-envs", type=int, nargs="+", default=[2, 8])
     parser.add_argument("--ppo-vec-envs", type=int, nargs="+", default=[64])
     parser.add_argument("--samples", type=int, default=2048, help="n_envs × n_steps per update")
-    parser.add_argument("--batch-sizes", type=int, nargs="+", default=[64])
+    parser.add_argument("--batch-sizes", type=int, nargs="+", default=[64, 2048])
     parser.add_argument("--torch-threads", type=int, default=1)
     parser.add_argument("--no-ppo", action="store_true", help="env steps only")
     args = parser.parse_args(argv)
