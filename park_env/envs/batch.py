@@ -128,6 +128,12 @@ class TaskParams:
         """``[length, max_speed, max_steer]``: the base observation's scales."""
         return np.array([self.vehicle.length, self.max_speed, self.vehicle.max_steer])
 
+    @cached_property
+    def reference_scale(self) -> FloatArray:
+        """``[width, max_speed, length, min_radius]``: the reference observation's scales."""
+        v = self.vehicle
+        return np.array([v.width, self.max_speed, v.length, v.min_radius])
+
     @property
     def base_size(self) -> int:
         return BASE_FEATURES + self.sensors.size
@@ -386,55 +392,28 @@ def observe_into(
         out,
     )
     if with_reference:
-        base = task.base_size
-        out[:, base : base + task.reference_size] = reference_features(state, task)
+        ref, err = state.reference, state.errors
+        assert ref is not None
+        step_kernel.reference_rows(
+            ref.s,
+            ref.curvature,
+            ref.direction,
+            ref.piece_start,
+            ref.piece_end,
+            ref.piece_count,
+            ref.speed,
+            state.tracker.index,
+            state.tracker.piece,
+            err.lateral,
+            err.heading,
+            err.along,
+            task.reference_scale,
+            task.preview_spacing,
+            task.preview_points,
+            task.base_size,
+            out,
+        )
     return out
-
-
-def reference_features(state: BatchState, task: TaskParams) -> FloatArray:
-    ref = state.reference
-    assert ref is not None
-    v = task.vehicle
-    index = state.tracker.index
-    err = state.errors
-    rows = np.arange(state.n)
-    direction = ref.direction[rows, index]
-    v_ref = direction * ref.speed
-    piece = state.tracker.piece
-    end = ref.piece_end[rows, piece]
-    driven = ref.s[rows, index] - ref.s[rows, ref.piece_start[rows, piece]] + direction * err.along
-    remaining = ref.s[rows, end] - ref.s[rows, index] - direction * err.along
-    last = piece >= ref.piece_count - 1
-    next_start = ref.piece_start[rows, np.minimum(piece + 1, ref.piece_count - 1)]
-    kappa_next = np.where(last, ref.curvature[rows, end], ref.curvature[rows, next_start])
-    direction_next = np.where(last, 0.0, ref.direction[rows, next_start])
-    # Preview: samples at s + j·spacing ahead, j = 0..K−1, found per row by searchsorted.
-    s_now = ref.s[rows, index]
-    targets = s_now[:, None] + task.preview_spacing * np.arange(task.preview_points)[None, :]
-    m = ref.s.shape[1]
-    offset = (np.arange(state.n) * (ref.s[:, -1].max() + 1.0))[:, None]
-    flat = np.searchsorted((ref.s + offset).ravel(), (targets + offset).ravel())
-    cols = np.minimum(flat.reshape(state.n, -1) - rows[:, None] * m, m - 1)
-    # Never behind the progress: at a curvature jump (two samples at one arc length) the search
-    # finds the first sample, the end of the piece already left behind.
-    cols = np.maximum(cols, index[:, None])
-    preview_kappa = ref.curvature[rows[:, None], cols] * v.min_radius
-    preview_dir = ref.direction[rows[:, None], cols]
-    return np.concatenate(
-        [
-            (err.lateral / v.width)[:, None],
-            np.sin(err.heading)[:, None],
-            np.cos(err.heading)[:, None],
-            (v_ref / task.max_speed)[:, None],
-            (driven / v.length)[:, None],
-            (remaining / v.length)[:, None],
-            (kappa_next * v.min_radius)[:, None],
-            direction_next[:, None],
-            preview_kappa,
-            preview_dir,
-        ],
-        axis=1,
-    )
 
 
 # -- the task variants on a batch --------------------------------------------------------------

@@ -225,3 +225,61 @@ def observe_rows(
         )
         for i in range(readings.shape[0]):
             out[j, 6 + nf + i] = readings[i] / max_range
+
+
+@kernel
+def reference_rows(
+    s: FloatArray,
+    curvature: FloatArray,
+    direction: FloatArray,
+    piece_start: IntArray,
+    piece_end: IntArray,
+    piece_count: IntArray,
+    speed: FloatArray,
+    index: IntArray,
+    piece: IntArray,
+    lateral: FloatArray,
+    heading_error: FloatArray,
+    along: FloatArray,
+    scale: FloatArray,
+    preview_spacing: float,
+    preview_points: int,
+    column: int,
+    out: NDArray[np.float32],
+) -> None:
+    """The reference observation (see :mod:`park_env.envs.batch`) into
+    ``out[:, column : column + 8 + 2K]``.
+
+    ``scale``: ``[width, max_speed, length, min_radius]``. Preview point k is the first
+    reference sample at or after the progress whose arc length reaches ``s + k · spacing``
+    (the last sample where none does): never behind the progress, so at a curvature jump (two
+    samples at one arc length) it is the new piece's sample, not the end of the piece left.
+    """
+    width, max_speed, length, min_radius = scale[0], scale[1], scale[2], scale[3]
+    m = s.shape[1]
+    for j in range(index.shape[0]):
+        i, p = index[j], piece[j]
+        d = direction[j, i]
+        end = piece_end[j, p]
+        last = p >= piece_count[j] - 1
+        next_start = piece_start[j, min(p + 1, piece_count[j] - 1)]
+        out[j, column + 0] = lateral[j] / width
+        out[j, column + 1] = np.sin(heading_error[j])
+        out[j, column + 2] = np.cos(heading_error[j])
+        out[j, column + 3] = d * speed[j] / max_speed
+        out[j, column + 4] = (s[j, i] - s[j, piece_start[j, p]] + d * along[j]) / length
+        out[j, column + 5] = (s[j, end] - s[j, i] - d * along[j]) / length
+        if last:
+            out[j, column + 6] = curvature[j, end] * min_radius
+            out[j, column + 7] = 0.0
+        else:
+            out[j, column + 6] = curvature[j, next_start] * min_radius
+            out[j, column + 7] = direction[j, next_start]
+        c = i
+        for k in range(preview_points):
+            target = s[j, i] + preview_spacing * k
+            while c < m and s[j, c] < target:
+                c += 1
+            col = min(c, m - 1)
+            out[j, column + 8 + k] = curvature[j, col] * min_radius
+            out[j, column + 8 + preview_points + k] = direction[j, col]
