@@ -19,7 +19,8 @@ default 2048), the same minibatch size (``--batch-sizes``, default SB3's 64 and 
 training configs' 2048) and epochs (SB3's 10), for ``--ppo-timesteps`` timesteps (default
 20480, ten updates). The wall time of ``learn()`` is measured (construction excluded), and,
 by a callback, the part spent collecting rollouts (env steps and policy inference); the rest is
-the gradient updates, which are the same work for every set-up. Best of ``--ppo-repeats`` round-robin runs.
+the gradient updates, which are the same work for every set-up. Best of ``--ppo-repeats``
+round-robin runs.
 
 Run from the repository root: ``python scripts/bench_vector.py`` (writes ``results/vector/``:
 ``bench.md``, ``env_steps.csv``, ``ppo.csv``); about 5-6 minutes with the defaults on two cores.
