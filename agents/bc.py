@@ -8,9 +8,11 @@ own rollouts (round 0) and, in the DAgger rounds, the states that the cloned pol
 it drives.
 
 After each round the policy's deterministic action is fitted to the expert's by mean squared
-error on everything collected so far (a short supervised loop with Adam). For PPO the value
-net is then fitted to the discounted returns of the collected episodes, so that RL
-fine-tuning starts with a critic of roughly the warm-started policy.
+error on everything collected so far (a short supervised loop with Adam; the states where the
+expert stands still can weigh more), and, if asked, the round is scored on validation scenes
+so that the best round is kept. For PPO the value net is then fitted to the discounted returns
+of the collected episodes, so that RL fine-tuning starts with a critic of roughly the
+warm-started policy.
 
 :func:`warm_start` does all of it and returns a record of the rounds (samples, losses, the
 driven episodes' success and collision rates) for the run record.
@@ -316,24 +318,19 @@ def warm_start(
                     "action_mse": action_losses,
                 }
             )
+            validation = ""
             if validation_env is not None:
                 assert validation_scene_seed is not None
                 success, collision = validate(validation_env, model.policy, validation_scene_seed)
                 rounds[-1]["validation_success_rate"] = success
                 rounds[-1]["validation_collision_rate"] = collision
+                validation = f"; validation success {success:.2f}, collision {collision:.2f}"
                 if best is None or success - collision >= best[0]:
-                    weights = copy.deepcopy(model.policy.state_dict())
-                    best = (success - collision, r, weights)
+                    best = (success - collision, r, copy.deepcopy(model.policy.state_dict()))
             print(
                 f"bc round {r}: expert share {share:.3f}, {data.episodes} episodes "
                 f"(success {data.success_rate:.2f}, collision {data.collision_rate:.2f}), "
-                f"{len(obs_all)} samples, action MSE {action_losses[-1]:.5f}"
-                + (
-                    f"; validation success {rounds[-1]['validation_success_rate']:.2f}, "
-                    f"collision {rounds[-1]['validation_collision_rate']:.2f}"
-                    if "validation_success_rate" in rounds[-1]
-                    else ""
-                ),
+                f"{len(obs_all)} samples, action MSE {action_losses[-1]:.5f}{validation}",
                 file=sys.stderr,
             )
         if best is not None:
