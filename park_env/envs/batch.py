@@ -19,9 +19,9 @@ lateral_offset/L, street_width/L, kerb_gap/W``; the S range sensors ``range / ma
 ``reference`` (8 + 2K entries, tracking and residual envs): lateral error ``e_y / W``,
 ``sin e_θ, cos e_θ``, reference speed ``v_ref / v_max`` (signed); the length of the current
 piece driven so far ``q / L`` and its remaining length ``r / L`` (to its stop, along the
-reference, negative past it), the next piece's initial
-curvature ``κ_next · Rmin`` and direction (±1; on the last piece: its final curvature and 0);
-and for K preview points ahead along the reference the curvature ``κ · Rmin`` and direction (±1).
+reference, negative past it), the next piece's initial curvature ``κ_next · Rmin`` and
+direction (±1; on the last piece: its final curvature and 0); and for K preview points ahead
+along the reference (never behind the progress) the curvature ``κ · Rmin`` and direction (±1).
 The piece entries are what a memoryless driver needs to stop at a piece end, steer at rest where
 the curvature jumps and set off in the next gear; progress and pieces are those of
 :func:`park_env.tracking.follow_progress`.
