@@ -129,12 +129,12 @@ def sensor_rays(poses: ArrayLike, layout: SensorLayout) -> tuple[FloatArray, Flo
     p = np.asarray(poses, dtype=float)
     if p.ndim == 0 or p.shape[-1] != 3:
         raise ValueError(f"poses must have shape (..., 3), got {p.shape}")
-    mounts = layout.mount_array()
-    c, s = np.cos(p[..., 2, None]), np.sin(p[..., 2, None])
-    ox = p[..., 0, None] + mounts[:, 0] * c - mounts[:, 1] * s
-    oy = p[..., 1, None] + mounts[:, 0] * s + mounts[:, 1] * c
-    angle = p[..., 2, None] + layout.direction_array()
-    return np.stack([ox, oy], axis=-1), np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+    flat = p.reshape(-1, 3)
+    origins = np.empty((len(flat), layout.size, 2))
+    directions = np.empty((len(flat), layout.size, 2))
+    rays_rows(flat, layout.mount_array(), layout.direction_array(), origins, directions)
+    shape = (*p.shape[:-1], layout.size, 2)
+    return origins.reshape(shape), directions.reshape(shape)
 
 
 def ranges(
@@ -192,6 +192,39 @@ def _half_plane_hit(origin: float, direction: float, line: float, below: bool) -
 
 
 @kernel
+def ray_of(
+    x: float, y: float, heading: float, mount_x: float, mount_y: float, direction: float
+) -> tuple[float, float, float, float]:
+    """World origin ``(ox, oy)`` and unit direction ``(dx, dy)`` of one sensor's ray at a pose."""
+    c, s = np.cos(heading), np.sin(heading)
+    angle = heading + direction
+    return (
+        x + mount_x * c - mount_y * s,
+        y + mount_x * s + mount_y * c,
+        np.cos(angle),
+        np.sin(angle),
+    )
+
+
+@kernel
+def rays_rows(
+    poses: FloatArray,
+    mounts: FloatArray,
+    directions: FloatArray,
+    origins: FloatArray,
+    unit: FloatArray,
+) -> None:
+    """:func:`ray_of` of every sensor at every pose ``(N, 3)`` into ``(N, S, 2)`` arrays."""
+    for j in range(poses.shape[0]):
+        for i in range(mounts.shape[0]):
+            ox, oy, dx, dy = ray_of(
+                poses[j, 0], poses[j, 1], poses[j, 2], mounts[i, 0], mounts[i, 1], directions[i]
+            )
+            origins[j, i, 0], origins[j, i, 1] = ox, oy
+            unit[j, i, 0], unit[j, i, 1] = dx, dy
+
+
+@kernel
 def range_row(
     x: float,
     y: float,
@@ -206,12 +239,8 @@ def range_row(
 ) -> None:
     """The readings ``(S,)`` at one pose against boxes ``(K, 4)`` and the two lines (exact:
     slabs for the boxes, a line crossing for the kerb and far lines)."""
-    c, s = np.cos(heading), np.sin(heading)
     for i in range(mounts.shape[0]):
-        ox = x + mounts[i, 0] * c - mounts[i, 1] * s
-        oy = y + mounts[i, 0] * s + mounts[i, 1] * c
-        angle = heading + directions[i]
-        dx, dy = np.cos(angle), np.sin(angle)
+        ox, oy, dx, dy = ray_of(x, y, heading, mounts[i, 0], mounts[i, 1], directions[i])
         nearest = np.inf
         for k in range(boxes.shape[0]):
             enter_x, leave_x = _slab(ox, dx, boxes[k, 0], boxes[k, 1])
