@@ -104,18 +104,34 @@ def collect(
     policy: Any | None = None,
     expert_share: float = 1.0,
     rng: np.random.Generator | None = None,
+    speed_scale_min: float = 1.0,
 ) -> Rollouts:
     """Run complete episodes in every scene until ``episodes`` have ended.
 
     Each step, each scene applies the expert's action with probability ``expert_share`` and
     otherwise the policy's deterministic one (the expert alone when ``policy`` is None); the
     expert labels every state either way. Episodes still running at the end are dropped.
+
+    With ``speed_scale_min`` < 1 the applied speed command is multiplied by a factor drawn
+    uniformly from [``speed_scale_min``, 1] for each episode (the labels stay the expert's):
+    unperturbed, the expert is slow only where it brakes for a stop, and a clone that reads its
+    own speed learns "slow → slower" and crawls (a noise-injected demonstration, as in DART).
     """
-    if policy is not None and rng is None:
-        raise ValueError("a policy-driven collection needs a random generator for the mixing")
+    if not 0 < speed_scale_min <= 1:
+        raise ValueError(f"speed_scale_min must be in (0, 1], got {speed_scale_min!r}")
+    if rng is None and (policy is not None or speed_scale_min < 1):
+        raise ValueError("a mixed or speed-scaled collection needs a random generator")
     labeller = ExpertLabeller(env)
     obs = env.reset()
     n = env.num_envs
+    speed_scale = np.ones(n)
+
+    def draw_scales(index: np.ndarray) -> None:
+        if speed_scale_min < 1:
+            assert rng is not None
+            speed_scale[index] = rng.uniform(speed_scale_min, 1.0, len(index))
+
+    draw_scales(np.arange(n))
     current: list[list[tuple[np.ndarray, np.ndarray, float]]] = [[] for _ in range(n)]
     done_obs: list[np.ndarray] = []
     done_act: list[np.ndarray] = []
@@ -131,6 +147,7 @@ def collect(
             learned = np.clip(np.asarray(learned, dtype=float), -1.0, 1.0)
             by_expert = rng.random(n) < expert_share
             action = np.where(by_expert[:, None], expert, learned)
+        action = np.column_stack([action[:, 0] * speed_scale, action[:, 1]])
         next_obs, rewards, dones, infos = env.step(action)
         for i in range(n):
             current[i].append((obs[i], expert[i], float(rewards[i])))
@@ -150,6 +167,7 @@ def collect(
             ended += 1
             current[i] = []
         labeller.restart(finished)
+        draw_scales(finished)
         obs = np.asarray(next_obs)
     return Rollouts(
         np.concatenate(done_obs).astype(np.float32),
@@ -300,7 +318,7 @@ def warm_start(
         for r in range(config.dagger_rounds + 1):
             driver = None if r == 0 else model.policy
             share = config.expert_share_decay**r
-            data = collect(env, config.episodes, gamma, driver, share, rng)
+            data = collect(env, config.episodes, gamma, driver, share, rng, config.speed_scale_min)
             observations.append(data.observations)
             actions.append(data.expert_actions)
             returns.append(data.returns)

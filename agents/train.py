@@ -16,6 +16,8 @@ One run, top to bottom (:func:`train`):
    ``policy.zero_init_action`` zeroes the actor's last layer: the initial deterministic action
    is 0, which in the residual env is the expert.
 4. Optional behaviour-cloning warm start from the expert (:mod:`agents.bc`).
+   Optional start curriculum (``curriculum``): training episodes start on the expert's path,
+   closer to the goal early in training (:class:`agents.train_config.CurriculumConfig`).
 5. ``model.learn`` with a progress bar, TensorBoard logs (when ``tensorboard`` is installed)
    and, every ``eval_freq`` env steps and once before training, a deterministic evaluation
    on the validation scenes (SB3's ``EvalCallback``; best model by mean return).
@@ -53,11 +55,17 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalC
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.utils import set_random_seed
-from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecMonitor
+from stable_baselines3.common.vec_env import (
+    DummyVecEnv,
+    SubprocVecEnv,
+    VecEnv,
+    VecEnvWrapper,
+    VecMonitor,
+)
 from tqdm import tqdm
 
 import park_env  # noqa: F401  (registers the env ids)
-from agents.train_config import TrainConfig, load_config
+from agents.train_config import CurriculumConfig, TrainConfig, load_config
 from park_env.envs.vector import ParkingVecEnv
 from park_env.suites import train_seed, validation_seed
 
@@ -92,6 +100,16 @@ def make_env(config: TrainConfig, n_envs: int, vectorised: str) -> VecEnv:
     return make_vec_env(
         config.env_id, n_envs=n_envs, env_kwargs={"config": env_config}, vec_env_cls=vec_cls
     )
+
+
+def batched_env(env: VecEnv) -> ParkingVecEnv:
+    """The :class:`ParkingVecEnv` inside SB3's wrappers (``ValueError`` if there is none)."""
+    inner = env
+    while isinstance(inner, VecEnvWrapper):
+        inner = inner.venv
+    if not isinstance(inner, ParkingVecEnv):
+        raise ValueError(f"expected a batched ParkingVecEnv, got {type(inner).__name__}")
+    return inner
 
 
 def make_eval_env(config: TrainConfig) -> VecEnv:
@@ -271,6 +289,33 @@ def _mean(rows: list[dict[str, Any]], key: str) -> float | None:
     return float(np.mean(values)) if values else None
 
 
+class StartCurriculum(BaseCallback):
+    """Sets the training env's episode starts from the curriculum before each rollout."""
+
+    def __init__(self, curriculum: CurriculumConfig, env: ParkingVecEnv, total: int) -> None:
+        super().__init__()
+        self.curriculum = curriculum
+        self.env = env
+        self.total = total
+        self.history: list[dict[str, Any]] = []  # the changes, for the run record
+
+    def _set(self) -> None:
+        low, high = self.curriculum.share_at(self.num_timesteps / self.total)
+        if not self.history or self.history[-1]["start_share"] != [low, high]:
+            self.env.set_start_share(low, high)
+            self.history.append({"timesteps": int(self.num_timesteps), "start_share": [low, high]})
+        self.logger.record("curriculum/start_share_high", high)
+
+    def _on_training_start(self) -> None:
+        self._set()
+
+    def _on_rollout_start(self) -> None:
+        self._set()
+
+    def _on_step(self) -> bool:
+        return True
+
+
 class WallClock(BaseCallback):
     """Stamps each validation record with the wall time since the run started."""
 
@@ -409,6 +454,10 @@ def train(
             warn=False,
         )
         callbacks += [validation, WallClock(validation, start)]
+    curriculum = None
+    if config.curriculum is not None:
+        curriculum = StartCurriculum(config.curriculum, batched_env(env), config.total_timesteps)
+        callbacks.append(curriculum)
     t0 = time.monotonic()
     model.learn(config.total_timesteps, callback=CallbackList(callbacks), tb_log_name=name)
     rl_time = time.monotonic() - t0
@@ -443,6 +492,7 @@ def train(
         "torch_threads": config.torch_threads,
         "env_steps": int(model.num_timesteps),
         "bc": bc_record,
+        "curriculum": None if curriculum is None else curriculum.history,
         "evaluations": history,
         "best_evaluation": best_eval,
         "policy": policy.name,

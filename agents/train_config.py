@@ -18,6 +18,8 @@ A config file holds one mapping::
     eval_episodes: 32
     eval_envs: 16
     bc: null                           # behaviour-cloning warm start, see BCConfig
+    curriculum: null                   # episode starts along the expert's path, see
+                                       # CurriculumConfig
 
 Every section is a frozen dataclass; :func:`load_config` reads a file with ``yaml.safe_load``
 and builds them. An unknown key, algorithm, env id or vectorisation, or a value of the wrong
@@ -282,6 +284,9 @@ class BCConfig:
       between the policy's deterministic action and the expert's).
     * ``stop_weight``: weight, in the action fit, of the samples where the expert commands a
       stop (speed 0) against 1 for the others.
+    * ``speed_scale_min``: in (0, 1]; below 1 each collected episode's applied speed command is
+      scaled by a factor drawn from [``speed_scale_min``, 1] while the labels stay the
+      expert's, so the data holds slow driving away from the stops (see :func:`agents.bc.collect`).
     * ``value_epochs``: PPO: epochs fitting the value net to the collected discounted returns
       (so that fine-tuning does not start from an untrained critic); 0: none.
     * ``validation_episodes``: after each round the cloned policy drives this many validation
@@ -297,6 +302,7 @@ class BCConfig:
     batch_size: int = 256
     learning_rate: float = 1e-3
     stop_weight: float = 1.0
+    speed_scale_min: float = 1.0
     value_epochs: int = 5
     validation_episodes: int = 0
 
@@ -314,6 +320,45 @@ class BCConfig:
             raise ValueError(
                 f"bc.expert_share_decay must be in [0, 1], got {self.expert_share_decay!r}"
             )
+        if not 0 < self.speed_scale_min <= 1:
+            raise ValueError(f"bc.speed_scale_min must be in (0, 1], got {self.speed_scale_min!r}")
+
+
+@dataclass(frozen=True)
+class CurriculumConfig:
+    """A start curriculum along the expert's path (a reverse curriculum), for the batched envs.
+
+    Each training episode starts stopped on the expert's planned path with a share drawn from
+    [lo, hi] of it already driven (the env config's ``start_share``); 0 is the scene's start
+    pose, the benchmark's task, which the validation episodes always have.
+
+    * ``start_share``: [lo, hi] when training starts; ``0 <= lo <= hi < 1``.
+    * ``final_share``: [lo, hi] from ``anneal_fraction`` of ``total_timesteps`` on; in between
+      both ends move linearly (set before each rollout).
+    """
+
+    start_share: tuple[float, ...] = (0.8, 0.95)
+    final_share: tuple[float, ...] = (0.0, 0.95)
+    anneal_fraction: float = 0.5
+
+    def __post_init__(self) -> None:
+        _check_fields(self, "curriculum")
+        for name in ("start_share", "final_share"):
+            share = getattr(self, name)
+            if len(share) != 2 or not 0 <= share[0] <= share[1] < 1:
+                raise ValueError(
+                    f"curriculum.{name} must be [lo, hi] with 0 <= lo <= hi < 1, got {list(share)}"
+                )
+        if not 0 < self.anneal_fraction <= 1:
+            raise ValueError(
+                f"curriculum.anneal_fraction must be in (0, 1], got {self.anneal_fraction!r}"
+            )
+
+    def share_at(self, progress: float) -> tuple[float, float]:
+        """[lo, hi] after ``progress`` (share of the total steps) of training."""
+        t = min(1.0, progress / self.anneal_fraction)
+        a, b = self.start_share, self.final_share
+        return a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])
 
 
 @dataclass(frozen=True)
@@ -336,6 +381,7 @@ class TrainConfig:
     eval_episodes: int = 32
     eval_envs: int = 16
     bc: BCConfig | None = None
+    curriculum: CurriculumConfig | None = None
 
     def __post_init__(self) -> None:
         if self.algo not in ALGORITHMS:
@@ -380,6 +426,13 @@ class TrainConfig:
                 f"bc warm start needs the free or the tracking env, got {self.env_id!r} "
                 "(the residual env starts from the expert already)"
             )
+        if self.curriculum is not None:
+            if self.vectorised != "batched":
+                raise ValueError(f"curriculum needs vectorised: batched, got {self.vectorised!r}")
+            if "start_share" in self.env_config:
+                raise ValueError(
+                    "env_config.start_share and curriculum both set the episode starts; keep one"
+                )
         if self.algo == "td3" and self.policy.log_std_init is not None:
             raise ValueError("policy.log_std_init does not apply to td3 (a deterministic actor)")
         if self.policy.frozen_actions and self.algo != "ppo":
@@ -425,7 +478,7 @@ def config_from_dict(values: Any, where: str = "config") -> TrainConfig:
     kwargs["algo"] = algo
     kwargs["policy"] = _build(PolicyConfig, values.get("policy"), "policy")
     kwargs["hyperparams"] = _build(HYPERPARAMS[algo], values.get("hyperparams"), "hyperparams")
-    for key, cls in (("her", HERConfig), ("bc", BCConfig)):
+    for key, cls in (("her", HERConfig), ("bc", BCConfig), ("curriculum", CurriculumConfig)):
         if values.get(key) is not None:
             kwargs[key] = _build(cls, values[key], key)
     if kwargs.get("env_config") is None:

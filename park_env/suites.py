@@ -45,7 +45,7 @@ Seeds
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields, replace
 from functools import cache
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -393,12 +393,18 @@ class EpisodeSpec:
     * ``start_pose``: (m, m, rad), where the ego starts stopped: the scene's start pose plus the
       drawn noise (equal to ``scene.start_pose`` without noise). Collision-free.
     * ``plan``: the expert's feasible plan of the scene (from ``scene.start_pose``).
+    * ``start_progress``: m of the plan's path already driven at the start; 0 for the
+      benchmark's episodes. Above 0 (a curriculum's episode, :func:`started_along_plan`) the ego
+      starts stopped on the path there: ``start_pose`` is the path's pose and ``start_steer``
+      (rad) the steering angle of the path's curvature.
     """
 
     scene: Scene
     disturbance: Disturbance
     start_pose: tuple[float, float, float]
     plan: Plan = field(compare=False, repr=False)
+    start_progress: float = 0.0
+    start_steer: float = 0.0
 
     @property
     def plant_vehicle(self) -> VehicleParams:
@@ -414,7 +420,32 @@ class EpisodeSpec:
             "vehicle": self.scene.vehicle.name,
             "disturbance": self.disturbance.to_dict(),
             "start_pose": list(self.start_pose),
+            **(
+                {"start_progress": self.start_progress, "start_steer": self.start_steer}
+                if self.start_progress > 0
+                else {}
+            ),
         }
+
+
+def started_along_plan(episode: EpisodeSpec, share: float) -> EpisodeSpec:
+    """``episode`` started stopped on its plan's path with ``share`` of the path driven: at the
+    first path sample at or beyond that arc length, heading along the path, steered to its
+    curvature (the preset's wheelbase, within the steering limit). The path is collision-free by
+    the planner's exact check, so the start is too; the disturbance's pose noise is not applied.
+    """
+    if not 0 <= share < 1:
+        raise ValueError(f"start share must be in [0, 1), got {share!r}")
+    path = episode.plan.path
+    if path is None:
+        raise ValueError("the episode has no planned path to start along")
+    if share == 0:
+        return episode
+    k = int(np.searchsorted(path.s, share * path.s[-1], side="left"))
+    v = episode.scene.vehicle
+    steer = float(np.clip(np.arctan(path.curvature[k] * v.wheelbase), -v.max_steer, v.max_steer))
+    pose = (float(path.x[k]), float(path.y[k]), float(path.heading[k]))
+    return replace(episode, start_pose=pose, start_progress=float(path.s[k]), start_steer=steer)
 
 
 MAX_SCENE_DRAWS = 20  # suites are tuned so that nearly every scene has a plan

@@ -24,6 +24,7 @@ from agents.train import (
     train,
 )
 from agents.train_config import (
+    CurriculumConfig,
     TrainConfig,
     apply_overrides,
     config_from_dict,
@@ -113,6 +114,13 @@ def test_minimal_config_takes_the_defaults(tmp_path):
         (MINIMAL + "policy: {frozen_actions: [2]}\n", "frozen_actions"),
         (MINIMAL + "her: {n_sampled_goal: 4}\n", "her"),
         (MINIMAL + "env_config: {suite: rainy}\n", "rainy"),
+        (MINIMAL + "bc: {speed_scale_min: 0}\n", "speed_scale_min"),
+        (MINIMAL + "curriculum: {start: [0.5, 0.9]}\n", "start"),
+        (MINIMAL + "curriculum: {start_share: [0.9, 0.5]}\n", "start_share"),
+        (MINIMAL + "curriculum: {final_share: [0.5, 1.0]}\n", "final_share"),
+        (MINIMAL + "curriculum: {anneal_fraction: 0}\n", "anneal_fraction"),
+        (MINIMAL + "vectorised: subproc\ncurriculum: {}\n", "batched"),
+        (MINIMAL + "env_config: {start_share: [0.1, 0.2]}\ncurriculum: {}\n", "keep one"),
         ("name: t\nalgo: sac\nenv_id: park_env/ParallelParkingGoal-v0\n", "batched"),
         (
             "name: t\nalgo: sac\nenv_id: park_env/ParallelParkingTrack-v0\npolicy: "
@@ -124,6 +132,15 @@ def test_minimal_config_takes_the_defaults(tmp_path):
 def test_bad_config_raises_naming_the_culprit(tmp_path, text, named):
     with pytest.raises(ValueError, match=named.replace(".", r"\.").replace("[", r"\[")):
         load_config(write_yaml(tmp_path, text))
+
+
+def test_curriculum_moves_linearly_from_start_to_final_share():
+    curriculum = CurriculumConfig(
+        start_share=(0.8, 0.9), final_share=(0.0, 0.5), anneal_fraction=0.5
+    )
+    assert curriculum.share_at(0.0) == (0.8, 0.9)
+    assert curriculum.share_at(0.25) == pytest.approx((0.4, 0.7))
+    assert curriculum.share_at(0.5) == curriculum.share_at(1.0) == (0.0, 0.5)
 
 
 def test_config_must_be_plain_yaml_data(tmp_path):
@@ -198,6 +215,44 @@ def test_policy_driven_collection_needs_a_generator():
     env = ParkingVecEnv("park_env/ParallelParkingTrack-v0", 2, {"vehicle": "car"})
     with pytest.raises(ValueError, match="random generator"):
         collect(env, 1, 0.99, policy=object(), expert_share=0.5)
+
+
+def test_speed_scaled_collection_drives_slower_with_the_experts_labels():
+    def run(**kwargs):
+        env = ParkingVecEnv("park_env/ParallelParkingTrack-v0", 4, {"vehicle": "car"})
+        env.seed(validation_seed(0))
+        return collect(env, 4, 0.99, rng=np.random.default_rng(0), **kwargs)
+
+    plain, scaled = run(), run(speed_scale_min=0.5)
+    assert len(scaled.observations) > 1.3 * len(plain.observations)  # slower: more steps
+    assert np.max(np.abs(scaled.expert_actions[:, 0])) == 1.0  # the labels are not scaled
+    with pytest.raises(ValueError, match=r"speed_scale_min must be in \(0, 1\], got 1.5"):
+        run(speed_scale_min=1.5)
+    env = ParkingVecEnv("park_env/ParallelParkingTrack-v0", 2, {"vehicle": "car"})
+    with pytest.raises(ValueError, match="random generator"):
+        collect(env, 1, 0.99, speed_scale_min=0.5)
+
+
+def test_curriculum_sets_the_training_starts_before_each_rollout(tmp_path):
+    config = load_config(
+        CONFIG_DIR / "shaping_on_ppo.yaml",
+        [
+            "env_config.vehicle=car",
+            "n_envs=2",
+            "hyperparams.n_steps=32",
+            "hyperparams.batch_size=64",
+            "hyperparams.n_epochs=1",
+            "total_timesteps=256",
+            "eval_freq=0",
+            "curriculum={start_share: [0.8, 0.9], final_share: [0.0, 0.5], anneal_fraction: 0.5}",
+        ],
+    )
+    record = train(config, tmp_path, command=["test"], progress=False).record
+    history = json.loads(record.read_text())["curriculum"]
+    assert [h["timesteps"] for h in history] == [0, 64, 128]  # unchanged afterwards
+    assert history[0]["start_share"] == [0.8, 0.9]
+    assert history[1]["start_share"] == pytest.approx([0.4, 0.7])
+    assert history[-1]["start_share"] == [0.0, 0.5]
 
 
 # -- determinism -------------------------------------------------------------------------------

@@ -201,8 +201,8 @@ def reset_scenes(
     for i, ep in zip(index.tolist(), episodes, strict=True):
         scene = ep.scene
         state.episodes[i] = ep
-        state.kin[i] = kinematics.make_state(*ep.start_pose)
-        state.steer_command[i] = 0.0
+        state.kin[i] = kinematics.make_state(*ep.start_pose, steer=ep.start_steer)
+        state.steer_command[i] = ep.start_steer
         state.steps[i] = 0
         state.boxes[i] = scene.boxes
         state.kerb_y[i] = scene.kerb_y
@@ -231,15 +231,23 @@ def reset_scenes(
         state.reference = ReferenceBatch.from_paths(paths, speeds)
     else:
         state.reference = state.reference.with_rows(index, paths, speeds)
+    # Progress along the reference at the start: 0, or a curriculum episode's start on the path.
+    ref = state.reference
+    start_progress = np.array([ep.start_progress for ep in episodes])
+    start_index = np.zeros(len(index), dtype=np.int64)
+    start_piece = np.zeros(len(index), dtype=np.int64)
+    for j, (i, progress) in enumerate(zip(index.tolist(), start_progress, strict=True)):
+        start_index[j] = np.searchsorted(ref.s[i], progress)
+        start_piece[j] = np.searchsorted(ref.piece_end[i], start_index[j])
     for t in (state.tracker, state.expert_tracker):
-        t.index[index] = 0
-        t.piece[index] = 0
+        t.index[index] = start_index
+        t.piece[index] = start_piece
         t.done[index] = False
     poses = state.poses
-    state.errors = errors_at(state.reference, state.tracker.index, poses[:, :2], poses[:, 2])
+    state.errors = errors_at(ref, state.tracker.index, poses[:, :2], poses[:, 2])
     state.goal_measure[index] = goal_measure(poses[index], task.vehicle.length)
-    state.progress[index] = 0.0
-    state.metrics.reset(index, poses[index], 0.0, 0.0, False)
+    state.progress[index] = start_progress
+    state.metrics.reset(index, poses[index], 0.0, state.kin[index, kinematics.STEER], False)
 
 
 def _shared_actuator(actuators: list[ActuatorParams]) -> Actuator:

@@ -50,6 +50,11 @@ def _checked(owner: str, name: str, value: Any, hint: Any) -> Any:
             return None
         (inner,) = [a for a in args if a is not type(None)]
         return _checked(owner, name, value, inner)
+    if origin is tuple:  # a fixed-length tuple; YAML and JSON give lists
+        args = typing.get_args(hint)
+        if not isinstance(value, (tuple, list)) or len(value) != len(args):
+            raise _type_error(owner, name, value, f"a sequence of {len(args)}")
+        return tuple(_checked(owner, name, v, a) for v, a in zip(value, args, strict=True))
     if origin is Literal:
         choices = typing.get_args(hint)
         if value not in choices:
@@ -89,7 +94,7 @@ def _check_fields(obj: Any) -> None:
         object.__setattr__(obj, f.name, value)
 
 
-def _require(owner: str, name: str, value: float, ok: bool, what: str) -> None:
+def _require(owner: str, name: str, value: object, ok: bool, what: str) -> None:
     if not ok:
         raise ValueError(f"{owner}.{name} must be {what}, got {value!r}")
 
@@ -190,6 +195,10 @@ class EnvConfig:
     * ``preview_points``: tracking env: reference points ahead in the observation.
     * ``preview_spacing``: m, arc length between preview points; ``None``: 0.1 vehicle length.
     * ``terminate_on_collision``: end the episode at the first collision.
+    * ``start_share``: (lo, hi), a training curriculum's episode starts: each episode starts
+      stopped on the expert's planned path with a share drawn uniformly from [lo, hi] of it
+      already driven (:func:`park_env.suites.started_along_plan`); ``0 ≤ lo ≤ hi < 1``.
+      (0, 0), the default and the benchmark's task: at the scene's start pose.
     * ``reward``: :class:`RewardWeights`.
     * ``success``: :class:`SuccessTolerance`; ``None``: the suite's tolerance.
     * ``render_width``, ``render_height``: px, size of rendered frames.
@@ -207,6 +216,7 @@ class EnvConfig:
     preview_points: int = 8
     preview_spacing: float | None = None
     terminate_on_collision: bool = True
+    start_share: tuple[float, float] = (0.0, 0.0)
     reward: RewardWeights = field(default_factory=RewardWeights)
     success: SuccessTolerance | None = None
     render_width: int = 600
@@ -233,6 +243,10 @@ class EnvConfig:
             value = getattr(self, name)
             if value is not None:
                 _require("EnvConfig", name, value, value > 0, "> 0")
+        low, high = self.start_share
+        _require(
+            "EnvConfig", "start_share", self.start_share, 0 <= low <= high < 1, "0 <= lo <= hi < 1"
+        )
         _require(
             "EnvConfig",
             "residual_bound",

@@ -69,7 +69,7 @@ from park_env.envs.batch import FREE, BatchState, ParkingBatch, TaskParams, Vari
 from park_env.envs.config import EnvConfig
 from park_env.render import RENDER_MODES, ParkingRenderer
 from park_env.sim.kinematics import HEADING, STEER, X, Y
-from park_env.suites import EpisodeSpec, sample_episode
+from park_env.suites import EpisodeSpec, sample_episode, started_along_plan
 
 RESET_OPTIONS = ("episode",)
 
@@ -89,14 +89,19 @@ def check_action(action: Any, shape: tuple[int, ...] = (2,)) -> np.ndarray:
 def draw_episode(
     rng: np.random.Generator, config: EnvConfig, options: dict[str, Any] | None
 ) -> EpisodeSpec:
-    """The next episode: ``options["episode"]`` if given, else one sampled from the suite."""
+    """The next episode: ``options["episode"]`` if given (as it is), else one sampled from the
+    suite and, with a curriculum's ``config.start_share``, started along its plan."""
     options = options or {}
     unknown = sorted(set(options) - set(RESET_OPTIONS))
     if unknown:
         raise ValueError(f"unknown reset option(s) {unknown}; known: {list(RESET_OPTIONS)}")
     episode = options.get("episode")
     if episode is None:
-        return sample_episode(rng, config.vehicle, config.suite)
+        episode = sample_episode(rng, config.vehicle, config.suite)
+        low, high = config.start_share
+        if high > 0:  # no draw otherwise: the benchmark's episodes stay as they were
+            episode = started_along_plan(episode, float(rng.uniform(low, high)))
+        return episode
     if not isinstance(episode, EpisodeSpec):
         raise ValueError(f"options['episode'] must be an EpisodeSpec, got {episode!r}")
     return episode

@@ -18,6 +18,7 @@ last one is in the info (SB3: ``infos[i]["terminal_observation"]``; gymnasium:
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 import gymnasium as gym
@@ -82,6 +83,12 @@ class BatchedScenes:
     @property
     def n(self) -> int:
         return self.batch.n
+
+    def set_start_share(self, low: float, high: float) -> None:
+        """Episodes started from now on begin with a share in [low, high] of the expert's path
+        driven (the config's ``start_share``, validated by it): a curriculum's step."""
+        self.config = replace(self.config, start_share=(low, high))
+        self.batch.config = self.config
 
     def reset(
         self, seeds: list[int | None], options: list[dict[str, Any]] | None = None
@@ -208,6 +215,10 @@ class ParkingVecEnv(VecEnv):
 
     def close(self) -> None:
         self.scenes.close()
+
+    def set_start_share(self, low: float, high: float) -> None:
+        """See :meth:`BatchedScenes.set_start_share` (all scenes share one config)."""
+        self.scenes.set_start_share(low, high)
 
     def get_images(self) -> list[np.ndarray | None]:
         """The frame of the chosen scene only (``render_index``): drawing every scene of a large
