@@ -16,8 +16,9 @@ One run, top to bottom (:func:`train`):
    ``policy.zero_init_action`` zeroes the actor's last layer: the initial deterministic action
    is 0, which in the residual env is the expert.
 4. Optional behaviour-cloning warm start from the expert (:mod:`agents.bc`).
-   Optional start curriculum (``curriculum``): training episodes start on the expert's path,
-   closer to the goal early in training (:class:`agents.train_config.CurriculumConfig`).
+   Optional reverse curriculum (``curriculum``): training episodes start on the expert's
+   path near the goal, further back as the policy succeeds
+   (:class:`agents.train_config.CurriculumConfig`).
 5. ``model.learn`` with a progress bar, TensorBoard logs (when ``tensorboard`` is installed)
    and, every ``eval_freq`` env steps and once before training, a deterministic evaluation
    on the validation scenes (SB3's ``EvalCallback``; best model by mean return).
@@ -290,30 +291,43 @@ def _mean(rows: list[dict[str, Any]], key: str) -> float | None:
 
 
 class StartCurriculum(BaseCallback):
-    """Sets the training env's episode starts from the curriculum before each rollout."""
+    """Moves the training episodes' starts back along the expert's path as the policy succeeds
+    from them (:class:`agents.train_config.CurriculumConfig`), between rollouts."""
 
-    def __init__(self, curriculum: CurriculumConfig, env: ParkingVecEnv, total: int) -> None:
+    def __init__(self, curriculum: CurriculumConfig, env: ParkingVecEnv) -> None:
         super().__init__()
         self.curriculum = curriculum
         self.env = env
-        self.total = total
-        self.history: list[dict[str, Any]] = []  # the changes, for the run record
+        self.low, self.high = curriculum.start_share
+        self.ended = self.succeeded = 0
+        self.history: list[dict[str, Any]] = []  # every change, for the run record
 
     def _set(self) -> None:
-        low, high = self.curriculum.share_at(self.num_timesteps / self.total)
-        if not self.history or self.history[-1]["start_share"] != [low, high]:
-            self.env.set_start_share(low, high)
-            self.history.append({"timesteps": int(self.num_timesteps), "start_share": [low, high]})
-        self.logger.record("curriculum/start_share_high", high)
+        self.env.set_start_share(self.low, self.high)
+        self.history.append(
+            {"timesteps": int(self.num_timesteps), "start_share": [self.low, self.high]}
+        )
 
     def _on_training_start(self) -> None:
         self._set()
 
-    def _on_rollout_start(self) -> None:
-        self._set()
-
     def _on_step(self) -> bool:
+        for done, info in zip(self.locals["dones"], self.locals["infos"], strict=True):
+            if done:
+                self.ended += 1
+                self.succeeded += bool(info.get("is_success"))
         return True
+
+    def _on_rollout_end(self) -> None:
+        c = self.curriculum
+        rate = self.succeeded / self.ended if self.ended else 0.0
+        self.logger.record("curriculum/start_share_low", self.low)
+        self.logger.record("curriculum/train_success_rate", rate)
+        if self.ended >= c.min_episodes and rate >= c.advance_at and self.low > 0:
+            self.low = c.advanced(self.low)
+            self._set()
+        if self.ended >= c.min_episodes:
+            self.ended = self.succeeded = 0
 
 
 class WallClock(BaseCallback):
@@ -456,7 +470,7 @@ def train(
         callbacks += [validation, WallClock(validation, start)]
     curriculum = None
     if config.curriculum is not None:
-        curriculum = StartCurriculum(config.curriculum, batched_env(env), config.total_timesteps)
+        curriculum = StartCurriculum(config.curriculum, batched_env(env))
         callbacks.append(curriculum)
     t0 = time.monotonic()
     model.learn(config.total_timesteps, callback=CallbackList(callbacks), tb_log_name=name)

@@ -326,39 +326,38 @@ class BCConfig:
 
 @dataclass(frozen=True)
 class CurriculumConfig:
-    """A start curriculum along the expert's path (a reverse curriculum), for the batched envs.
+    """A reverse curriculum along the expert's path, for the batched envs.
 
     Each training episode starts stopped on the expert's planned path with a share drawn from
-    [lo, hi] of it already driven (the env config's ``start_share``); 0 is the scene's start
-    pose, the benchmark's task, which the validation episodes always have.
+    [lo, hi] of it already driven (the env config's ``start_share``); share 0 is the scene's
+    start pose, the benchmark's task, which the validation episodes always have. ``lo`` moves
+    back along the path as the policy masters the starts it has:
 
-    * ``start_share``: [lo, hi] when training starts; ``0 <= lo <= hi < 1``.
-    * ``final_share``: [lo, hi] from ``anneal_fraction`` of ``total_timesteps`` on; in between
-      both ends move linearly (set before each rollout).
+    * ``start_share``: [lo, hi] at the start of training; ``0 <= lo <= hi < 1``.
+    * ``advance_at``: after a rollout in which at least ``min_episodes`` training episodes
+      ended and at least this share of them succeeded, ``lo`` decreases by ``step`` (down to 0,
+      where the starts cover the whole path up to ``hi``).
     """
 
-    start_share: tuple[float, ...] = (0.8, 0.95)
-    final_share: tuple[float, ...] = (0.0, 0.95)
-    anneal_fraction: float = 0.5
+    start_share: tuple[float, ...] = (0.9, 0.97)
+    step: float = 0.05
+    advance_at: float = 0.5
+    min_episodes: int = 32
 
     def __post_init__(self) -> None:
         _check_fields(self, "curriculum")
-        for name in ("start_share", "final_share"):
-            share = getattr(self, name)
-            if len(share) != 2 or not 0 <= share[0] <= share[1] < 1:
-                raise ValueError(
-                    f"curriculum.{name} must be [lo, hi] with 0 <= lo <= hi < 1, got {list(share)}"
-                )
-        if not 0 < self.anneal_fraction <= 1:
+        share = self.start_share
+        if len(share) != 2 or not 0 <= share[0] <= share[1] < 1:
             raise ValueError(
-                f"curriculum.anneal_fraction must be in (0, 1], got {self.anneal_fraction!r}"
+                f"curriculum.start_share must be [lo, hi] with 0 <= lo <= hi < 1, got {list(share)}"
             )
+        _positive(self, "curriculum", ("step", "min_episodes"))
+        if not 0 < self.advance_at <= 1:
+            raise ValueError(f"curriculum.advance_at must be in (0, 1], got {self.advance_at!r}")
 
-    def share_at(self, progress: float) -> tuple[float, float]:
-        """[lo, hi] after ``progress`` (share of the total steps) of training."""
-        t = min(1.0, progress / self.anneal_fraction)
-        a, b = self.start_share, self.final_share
-        return a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])
+    def advanced(self, low: float) -> float:
+        """The next ``lo`` after ``low``."""
+        return max(0.0, round(low - self.step, 9))
 
 
 @dataclass(frozen=True)

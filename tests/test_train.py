@@ -4,6 +4,7 @@ smoke run of every config (slow) that trains, saves, reloads and evaluates."""
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 from pathlib import Path
 
@@ -134,13 +135,11 @@ def test_bad_config_raises_naming_the_culprit(tmp_path, text, named):
         load_config(write_yaml(tmp_path, text))
 
 
-def test_curriculum_moves_linearly_from_start_to_final_share():
-    curriculum = CurriculumConfig(
-        start_share=(0.8, 0.9), final_share=(0.0, 0.5), anneal_fraction=0.5
-    )
-    assert curriculum.share_at(0.0) == (0.8, 0.9)
-    assert curriculum.share_at(0.25) == pytest.approx((0.4, 0.7))
-    assert curriculum.share_at(0.5) == curriculum.share_at(1.0) == (0.0, 0.5)
+def test_curriculum_steps_back_to_the_start_pose_and_stops_there():
+    curriculum = CurriculumConfig(start_share=(0.9, 0.95), step=0.4)
+    assert curriculum.advanced(0.9) == 0.5
+    assert curriculum.advanced(0.3) == 0.0
+    assert curriculum.advanced(0.0) == 0.0
 
 
 def test_config_must_be_plain_yaml_data(tmp_path):
@@ -233,26 +232,45 @@ def test_speed_scaled_collection_drives_slower_with_the_experts_labels():
         collect(env, 1, 0.99, speed_scale_min=0.5)
 
 
-def test_curriculum_sets_the_training_starts_before_each_rollout(tmp_path):
+def _curriculum_run(tmp_path, path, curriculum):
     config = load_config(
-        CONFIG_DIR / "shaping_on_ppo.yaml",
+        path,
         [
             "env_config.vehicle=car",
-            "n_envs=2",
-            "hyperparams.n_steps=32",
+            "env_config.suite=standard",
+            "n_envs=4",
+            "hyperparams.n_steps=64",
             "hyperparams.batch_size=64",
             "hyperparams.n_epochs=1",
-            "total_timesteps=256",
+            "total_timesteps=1024",
             "eval_freq=0",
-            "curriculum={start_share: [0.8, 0.9], final_share: [0.0, 0.5], anneal_fraction: 0.5}",
+            f"curriculum={curriculum}",
         ],
     )
     record = train(config, tmp_path, command=["test"], progress=False).record
-    history = json.loads(record.read_text())["curriculum"]
-    assert [h["timesteps"] for h in history] == [0, 64, 128]  # unchanged afterwards
-    assert history[0]["start_share"] == [0.8, 0.9]
-    assert history[1]["start_share"] == pytest.approx([0.4, 0.7])
-    assert history[-1]["start_share"] == [0.0, 0.5]
+    return json.loads(record.read_text())["curriculum"]
+
+
+def test_curriculum_moves_the_starts_back_as_the_policy_parks(tmp_path):
+    # The residual policy starts as the expert, which parks: every rollout moves lo back.
+    history = _curriculum_run(
+        tmp_path,
+        RESIDUAL,
+        "{start_share: [0.9, 0.95], step: 0.3, advance_at: 0.5, min_episodes: 2}",
+    )
+    lows = [h["start_share"][0] for h in history]
+    assert lows[0] == 0.9 and len(lows) >= 2
+    assert all(b == pytest.approx(max(0.0, a - 0.3)) for a, b in itertools.pairwise(lows))
+    assert all(h["start_share"][1] == 0.95 for h in history)
+
+
+def test_curriculum_holds_the_starts_while_the_policy_fails(tmp_path):
+    history = _curriculum_run(
+        tmp_path,
+        CONFIG_DIR / "shaping_on_ppo.yaml",
+        "{start_share: [0.5, 0.6], advance_at: 1.0, min_episodes: 1}",
+    )
+    assert history == [{"timesteps": 0, "start_share": [0.5, 0.6]}]
 
 
 # -- determinism -------------------------------------------------------------------------------
