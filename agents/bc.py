@@ -30,6 +30,7 @@ import torch
 
 from agents.train_config import BCConfig
 from park_env.envs.vector import ParkingVecEnv
+from park_env.sim.kinematics import SPEED
 from park_env.tracking import TrackerParams, TrackerState, track
 
 
@@ -91,6 +92,7 @@ class Rollouts:
 
     observations: np.ndarray  # (T, D)
     expert_actions: np.ndarray  # (T, 2)
+    speeds: np.ndarray  # (T,) m/s, the vehicle's speed in each state
     returns: np.ndarray  # (T,) discounted return from each state
     episodes: int
     success_rate: float
@@ -132,9 +134,10 @@ def collect(
             speed_scale[index] = rng.uniform(speed_scale_min, 1.0, len(index))
 
     draw_scales(np.arange(n))
-    current: list[list[tuple[np.ndarray, np.ndarray, float]]] = [[] for _ in range(n)]
+    current: list[list[tuple[np.ndarray, np.ndarray, float, float]]] = [[] for _ in range(n)]
     done_obs: list[np.ndarray] = []
     done_act: list[np.ndarray] = []
+    done_speed: list[np.ndarray] = []
     done_ret: list[np.ndarray] = []
     successes = collisions = ended = 0
     while ended < episodes:
@@ -148,9 +151,10 @@ def collect(
             by_expert = rng.random(n) < expert_share
             action = np.where(by_expert[:, None], expert, learned)
         action = np.column_stack([action[:, 0] * speed_scale, action[:, 1]])
+        speeds = env.scenes.batch.state.kin[:, SPEED].copy()
         next_obs, rewards, dones, infos = env.step(action)
         for i in range(n):
-            current[i].append((obs[i], expert[i], float(rewards[i])))
+            current[i].append((obs[i], expert[i], float(rewards[i]), float(speeds[i])))
         finished = np.flatnonzero(dones)
         for i in finished.tolist():
             steps = current[i]
@@ -161,6 +165,7 @@ def collect(
                 ret[t] = g
             done_obs.append(np.stack([s[0] for s in steps]))
             done_act.append(np.stack([s[1] for s in steps]))
+            done_speed.append(np.array([s[3] for s in steps]))
             done_ret.append(ret)
             successes += bool(infos[i]["success"])
             collisions += bool(infos[i]["collision"])
@@ -172,6 +177,7 @@ def collect(
     return Rollouts(
         np.concatenate(done_obs).astype(np.float32),
         np.concatenate(done_act).astype(np.float32),
+        np.concatenate(done_speed),
         np.concatenate(done_ret).astype(np.float32),
         ended,
         successes / ended,
@@ -212,12 +218,12 @@ def _fit_mse(
     rng: np.random.Generator,
     weights: np.ndarray | None = None,
 ) -> list[float]:
-    """Minimise the (per-sample ``weights``) mean squared error of ``predict(policy, inputs)``
-    to ``targets``; the loss of each epoch."""
+    """Minimise the weighted mean squared error of ``predict(policy, inputs)`` to ``targets``
+    (``weights`` of the targets' shape, default 1); the loss of each epoch."""
     x = torch.as_tensor(inputs, device=policy.device)
     y = torch.as_tensor(targets, device=policy.device)
     w = torch.as_tensor(
-        np.ones(len(inputs)) if weights is None else weights, dtype=y.dtype, device=policy.device
+        np.ones(targets.shape) if weights is None else weights, dtype=y.dtype, device=policy.device
     )
     optimiser = torch.optim.Adam(policy.parameters(), lr=config.learning_rate)
     policy.set_training_mode(True)
@@ -227,8 +233,7 @@ def _fit_mse(
         for idx in _batches(rng, len(x), config.batch_size):
             index = torch.as_tensor(idx, device=policy.device)
             error = (predict(policy, x[index]) - y[index]) ** 2
-            per_sample = error.reshape(len(idx), -1).mean(dim=1)
-            loss = (w[index] * per_sample).sum() / w[index].sum()
+            loss = (w[index] * error).sum() / w[index].sum()
             optimiser.zero_grad()
             loss.backward()
             optimiser.step()
@@ -238,20 +243,35 @@ def _fit_mse(
     return losses
 
 
+def action_weights(
+    actions: np.ndarray, speeds: np.ndarray, stopped_speed: float, config: BCConfig
+) -> np.ndarray:
+    """``(T, 2)`` weights of the action fit's errors.
+
+    Samples where the expert commands a stop (speed exactly 0) weigh ``config.stop_weight``:
+    at rest the clone's speed must stay below the stopped speed (a few per cent of the command
+    range), or it creeps while it steers. The steering error of samples moving slower than
+    ``config.slow_speed`` weighs ``config.slow_steer_weight`` more: a steering-rate error makes a
+    curvature rate per metre that grows as 1/speed.
+    """
+    weights = np.repeat(np.where(actions[:, 0] == 0.0, config.stop_weight, 1.0)[:, None], 2, 1)
+    slow = (np.abs(speeds) >= stopped_speed) & (np.abs(speeds) < config.slow_speed)
+    weights[slow, 1] *= config.slow_steer_weight
+    return weights
+
+
 def fit_actions(
     policy: Any,
     observations: np.ndarray,
     actions: np.ndarray,
+    speeds: np.ndarray,
+    stopped_speed: float,
     config: BCConfig,
     rng: np.random.Generator,
 ) -> list[float]:
-    """Fit the policy's deterministic action to ``actions`` by MSE; the loss of each epoch.
-
-    Samples where the expert commands a stop (speed exactly 0) weigh ``config.stop_weight``:
-    at rest the clone's speed must stay below the stopped speed (a few per cent of the command
-    range), or it creeps while it steers.
-    """
-    weights = np.where(actions[:, 0] == 0.0, config.stop_weight, 1.0)
+    """Fit the policy's deterministic action to ``actions`` by weighted MSE
+    (:func:`action_weights`); the loss of each epoch."""
+    weights = action_weights(actions, speeds, stopped_speed, config)
     return _fit_mse(
         policy,
         lambda p, obs: p._predict(obs, deterministic=True),
@@ -304,6 +324,7 @@ def warm_start(
         raise ValueError("bc.validation_episodes needs the validation scenes' seed")
     env = ParkingVecEnv(env_id, config.n_envs, env_config)
     env.seed(scene_seed)
+    stopped = env.scenes.batch.task.success.stopped_speed
     validation_env = (
         ParkingVecEnv(env_id, config.validation_episodes, env_config)
         if config.validation_episodes
@@ -312,6 +333,7 @@ def warm_start(
     best: tuple[float, int, dict[str, Any]] | None = None  # score, round, policy weights
     observations: list[np.ndarray] = []
     actions: list[np.ndarray] = []
+    speeds: list[np.ndarray] = []
     returns: list[np.ndarray] = []
     rounds = []
     try:
@@ -321,9 +343,12 @@ def warm_start(
             data = collect(env, config.episodes, gamma, driver, share, rng, config.speed_scale_min)
             observations.append(data.observations)
             actions.append(data.expert_actions)
+            speeds.append(data.speeds)
             returns.append(data.returns)
             obs_all, act_all = np.concatenate(observations), np.concatenate(actions)
-            action_losses = fit_actions(model.policy, obs_all, act_all, config, rng)
+            action_losses = fit_actions(
+                model.policy, obs_all, act_all, np.concatenate(speeds), stopped, config, rng
+            )
             rounds.append(
                 {
                     "round": r,

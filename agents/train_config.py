@@ -284,6 +284,8 @@ class BCConfig:
       between the policy's deterministic action and the expert's).
     * ``stop_weight``: weight, in the action fit, of the samples where the expert commands a
       stop (speed 0) against 1 for the others.
+    * ``slow_steer_weight``, ``slow_speed``: the steering error of samples moving (at least the
+      stopped speed) slower than ``slow_speed`` m/s weighs ``slow_steer_weight`` times more.
     * ``speed_scale_min``: in (0, 1]; below 1 each collected episode's applied speed command is
       scaled by a factor drawn from [``speed_scale_min``, 1] while the labels stay the
       expert's, so the data holds slow driving away from the stops (see :func:`agents.bc.collect`).
@@ -302,6 +304,8 @@ class BCConfig:
     batch_size: int = 256
     learning_rate: float = 1e-3
     stop_weight: float = 1.0
+    slow_steer_weight: float = 1.0
+    slow_speed: float = 0.1
     speed_scale_min: float = 1.0
     value_epochs: int = 5
     validation_episodes: int = 0
@@ -311,7 +315,16 @@ class BCConfig:
         _positive(
             self,
             "bc",
-            ("n_envs", "episodes", "epochs", "batch_size", "learning_rate", "stop_weight"),
+            (
+                "n_envs",
+                "episodes",
+                "epochs",
+                "batch_size",
+                "learning_rate",
+                "stop_weight",
+                "slow_steer_weight",
+                "slow_speed",
+            ),
         )
         _positive(
             self, "bc", ("dagger_rounds", "value_epochs", "validation_episodes"), strict=False
