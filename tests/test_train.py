@@ -13,7 +13,7 @@ import pytest
 import torch
 from stable_baselines3 import PPO, SAC
 
-from agents.bc import collect
+from agents.bc import action_weights, collect
 from agents.evaluate import evaluate
 from agents.learned import LearnedAgent
 from agents.train import (
@@ -25,6 +25,7 @@ from agents.train import (
     train,
 )
 from agents.train_config import (
+    BCConfig,
     CurriculumConfig,
     TrainConfig,
     apply_overrides,
@@ -214,6 +215,14 @@ def test_policy_driven_collection_needs_a_generator():
     env = ParkingVecEnv("park_env/ParallelParkingTrack-v0", 2, {"vehicle": "car"})
     with pytest.raises(ValueError, match="random generator"):
         collect(env, 1, 0.99, policy=object(), expert_share=0.5)
+
+
+def test_action_weights_favour_stops_and_the_steering_of_slow_motion():
+    bc = BCConfig(stop_weight=100.0, slow_steer_weight=30.0, slow_speed=0.1)
+    actions = np.array([[0.0, 0.5], [-1.0, 0.1], [-1.0, 0.1], [0.5, 0.0]])
+    speeds = np.array([0.0, -0.05, 0.005, 0.2])  # at rest, slow, below the stopped speed, fast
+    weights = action_weights(actions, speeds, 0.01, bc)
+    np.testing.assert_array_equal(weights, [[100, 100], [1, 30], [1, 1], [1, 1]])
 
 
 def test_speed_scaled_collection_drives_slower_with_the_experts_labels():
