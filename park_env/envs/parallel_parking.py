@@ -51,6 +51,8 @@ Arguments
 ``gym.make("park_env/ParallelParking-v0", config={...}, render_mode=None|"rgb_array"|"human")``;
 ``config`` keys are those of :class:`park_env.envs.config.EnvConfig`, nested dicts for
 ``reward`` and ``success``. ``reset(options={"episode": EpisodeSpec})`` replays a given episode.
+For training curricula, ``config["start_share"] = (lo, hi)`` starts each sampled episode on the
+expert's path with a share in [lo, hi] of it driven (default (0, 0): the scene's start pose).
 
 Version history
 ---------------
