@@ -1,0 +1,68 @@
+"""The shaping learning-curves script on the records of two real (tiny) training runs."""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+from agents.train import train
+from agents.train_config import load_config
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _script():
+    spec = importlib.util.spec_from_file_location(
+        "learning_curves", ROOT / "scripts/learning_curves.py"
+    )
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+TINY = [
+    "env_config.vehicle=car",
+    "n_envs=2",
+    "hyperparams.n_steps=32",
+    "hyperparams.batch_size=64",
+    "hyperparams.n_epochs=1",
+    "total_timesteps=128",
+    "eval_freq=64",
+    "eval_episodes=2",
+    "eval_envs=2",
+]
+
+
+def test_curves_and_csv_from_run_records(tmp_path):
+    runs = tmp_path / "runs"
+    for name in ("shaping_off_ppo", "shaping_on_curriculum_ppo"):
+        extra = ["curriculum.start_share=[0.6, 0.7]"] if "curriculum" in name else []
+        train(load_config(ROOT / "configs" / f"{name}.yaml", TINY + extra), runs, progress=False)
+    out = tmp_path / "curves"
+    assert _script().main(["--runs", str(runs), "--out", str(out)]) == 0
+    assert out.with_suffix(".png").stat().st_size > 10_000
+    with out.with_suffix(".csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert {r["setting"] for r in rows} == {"shaping_off_ppo", "shaping_on_curriculum_ppo"}
+    assert [int(r["timesteps"]) for r in rows if r["setting"] == "shaping_off_ppo"] == [0, 64, 128]
+    lows = {float(r["curriculum_low"]) for r in rows if "curriculum" in r["setting"]}
+    assert lows == {0.6}  # a random policy parks no training episode: the starts stay
+    assert {float(r["curriculum_low"]) for r in rows if r["setting"] == "shaping_off_ppo"} == {0.0}
+
+
+def test_no_records_is_an_error_naming_the_directory(tmp_path, capsys):
+    assert _script().main(["--runs", str(tmp_path), "--out", str(tmp_path / "c")]) == 2
+    assert str(tmp_path) in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("timesteps, low", [(0, 0.9), (99, 0.9), (100, 0.85), (10**9, 0.85)])
+def test_curriculum_low_in_force_at_a_step(timesteps, low):
+    changes = [
+        {"timesteps": 0, "start_share": [0.9, 0.97]},
+        {"timesteps": 100, "start_share": [0.85, 0.97]},
+    ]
+    assert _script().curriculum_low(changes, timesteps) == low
