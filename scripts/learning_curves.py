@@ -97,11 +97,12 @@ def save_figure(runs: dict[str, dict[int, list[dict[str, Any]]]], path: Path) ->
             if key == "curriculum_low" and "curriculum" not in name:
                 continue
             steps, mean, low, high = curve(runs[name], key)
-            ax.plot(steps, mean, style, color=colour, label=f"{label} ({seeds} seeds)")
+            seed_text = f"{seeds} seed" + ("s" if seeds != 1 else "")
+            ax.plot(steps, mean, style, color=colour, label=f"{label} ({seed_text})")
             ax.fill_between(steps, low, high, color=colour, alpha=0.2, linewidth=0)
     axes[0].set_ylabel("validation success rate (from the start pose)")
     axes[0].set_ylim(-0.02, 1.02)
-    axes[1].set_ylabel("curriculum: hardest training start (share of the path driven)")
+    axes[1].set_ylabel("curriculum lo: hardest start, share of path driven")
     axes[1].set_ylim(-0.02, 1.0)
     axes[2].set_ylabel("validation mean return (each setting's own reward)")
     for ax in axes:
