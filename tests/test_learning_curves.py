@@ -1,4 +1,4 @@
-"""The shaping learning-curves script on the records of two real (tiny) training runs."""
+"""The shaping scripts (learning curves, success by start) on real (tiny) training runs."""
 
 from __future__ import annotations
 
@@ -14,10 +14,8 @@ from agents.train_config import load_config
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _script():
-    spec = importlib.util.spec_from_file_location(
-        "learning_curves", ROOT / "scripts/learning_curves.py"
-    )
+def _script(name: str = "learning_curves"):
+    spec = importlib.util.spec_from_file_location(name, ROOT / f"scripts/{name}.py")
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
@@ -66,3 +64,22 @@ def test_curriculum_low_in_force_at_a_step(timesteps, low):
         {"timesteps": 100, "start_share": [0.85, 0.97]},
     ]
     assert _script().curriculum_low(changes, timesteps) == low
+
+
+def test_success_by_start_of_the_untrained_residual_is_the_experts(tmp_path):
+    """The zero-initialised residual policy is the expert, which parks from anywhere."""
+    config = load_config(
+        ROOT / "configs" / "residual_ppo.yaml",
+        [*TINY, "env_config.suite=standard", "total_timesteps=64", "eval_freq=0"],
+    )
+    result = train(config, tmp_path, progress=False)
+    out = tmp_path / "by_start"
+    policy = tmp_path / "residual_ppo_seed0" / "final_model.zip"  # the run's sidecar is found
+    script = _script("success_by_start")
+    argv = [str(policy), "--shares", "0.6", "0", "--episodes", "3", "--out", str(out)]
+    assert script.main(argv) == 0
+    with out.with_suffix(".csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert [(r["start_share"], r["success_rate"]) for r in rows] == [("0.6", "1.0"), ("0.0", "1.0")]
+    assert "residual_ppo_seed0/final_model" in out.with_suffix(".md").read_text()
+    assert script.main([str(result.policy), "--episodes", "0", "--out", str(out)]) == 2

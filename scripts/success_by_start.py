@@ -1,0 +1,106 @@
+"""Success of trained policies by where the episode starts along the expert's path.
+
+For each policy (an SB3 zip with its sidecar) and each start share f, drives one episode in
+each of N validation scenes (``validation_seed(i)``) starting stopped on the expert's path with
+the share f of it driven (the env's ``start_share = (f, f)``; f = 0 is the scene's start pose,
+the benchmark's task), deterministically, and writes a Markdown table and a CSV of the success
+and collision rates.
+
+    python scripts/success_by_start.py results/learned/shaping/*curriculum*_seed?/final_model.zip \\
+        [--shares 0.9 0.7 0.5 0.3 0.0] [--episodes 32] [--out results/learned/shaping_by_start]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from stable_baselines3 import PPO
+
+from agents.bc import validate
+from park_env.envs.vector import ParkingVecEnv
+from park_env.suites import validation_seed
+
+COLUMNS = ("policy", "start_share", "episodes", "success_rate", "collision_rate")
+
+
+def success_by_start(
+    policy: Path, shares: Sequence[float], episodes: int
+) -> list[dict[str, object]]:
+    """One row per start share: the policy's success and collision rates there. The sidecar is
+    ``<policy>.json``, or for a model inside a run directory (``<run>/final_model.zip``) the
+    run's ``<run>.json``."""
+    sidecar_file = policy.with_suffix(".json")
+    if not sidecar_file.is_file():
+        sidecar_file = policy.parent.with_suffix(".json")
+    sidecar = json.loads(sidecar_file.read_text())
+    if sidecar["algo"] != "ppo":
+        raise ValueError(f"{policy}: only PPO policies are supported, got {sidecar['algo']!r}")
+    model = PPO.load(policy, device="cpu")
+    rows: list[dict[str, object]] = []
+    for share in shares:
+        config = {**sidecar["env_config"], "start_share": (share, share)}
+        env = ParkingVecEnv(sidecar["env_id"], episodes, config)
+        success, collision = validate(env, model.policy, validation_seed(0))
+        env.close()
+        rows.append(
+            {
+                "policy": policy.stem
+                if sidecar_file.parent == policy.parent
+                else (f"{policy.parent.name}/{policy.stem}"),
+                "start_share": share,
+                "episodes": episodes,
+                "success_rate": success,
+                "collision_rate": collision,
+            }
+        )
+    return rows
+
+
+def markdown(rows: list[dict[str, object]], shares: Sequence[float]) -> str:
+    policies = list(dict.fromkeys(str(r["policy"]) for r in rows))
+    head = "| policy | " + " | ".join(f"from {s:g}" for s in shares) + " |"
+    lines = [head, "|---|" + "---:|" * len(shares)]
+    for p in policies:
+        cells = []
+        for s in shares:
+            (row,) = [r for r in rows if r["policy"] == p and r["start_share"] == s]
+            cells.append(f"{row['success_rate']:.2f} ({row['collision_rate']:.2f})")
+        lines.append(f"| `{p}` | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("policies", nargs="+", type=Path)
+    parser.add_argument("--shares", nargs="+", type=float, default=[0.9, 0.7, 0.5, 0.3, 0.0])
+    parser.add_argument("--episodes", type=int, default=32)
+    parser.add_argument("--out", type=Path, default=Path("results/learned/shaping_by_start"))
+    args = parser.parse_args(argv)
+    try:
+        if args.episodes < 1:
+            raise ValueError(f"--episodes must be at least 1, got {args.episodes}")
+        rows = [r for p in args.policies for r in success_by_start(p, args.shares, args.episodes)]
+    except (ValueError, OSError, KeyError) as e:
+        print(f"success_by_start: error: {e}", file=sys.stderr)
+        return 2
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    with args.out.with_suffix(".csv").open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(COLUMNS), lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+    table = markdown(rows, args.shares)
+    args.out.with_suffix(".md").write_text(
+        "Success rate (collision rate) from starts on the expert's path with the given share of "
+        f"it driven; {args.episodes} validation scenes each, deterministic policy.\n\n" + table
+    )
+    print(table, end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
