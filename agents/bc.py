@@ -185,22 +185,56 @@ def collect(
     )
 
 
-def validate(env: ParkingVecEnv, policy: Any, scene_seed: int) -> tuple[float, float]:
-    """Success and collision rates of ``policy`` driving one episode in each of the env's
-    scenes (scene i seeded with ``scene_seed + i``), deterministically."""
+@dataclass
+class Validation:
+    """A policy's validation episodes: success and collision rates, and the mean over the
+    episodes of their ``max_curv_rate`` (m⁻², NaN-free mean; NaN if no episode moved)."""
+
+    success_rate: float
+    collision_rate: float
+    max_curv_rate: float
+
+    @property
+    def score(self) -> float:
+        return self.success_rate - self.collision_rate
+
+
+def validate(env: ParkingVecEnv, policy: Any, scene_seed: int) -> Validation:
+    """``policy`` driving one episode in each of the env's scenes (scene i seeded with
+    ``scene_seed + i``), deterministically."""
     env.seed(scene_seed)
     obs = np.asarray(env.reset())
     running = np.ones(env.num_envs, dtype=bool)
     success = np.zeros(env.num_envs, dtype=bool)
     collision = np.zeros(env.num_envs, dtype=bool)
+    curv_rate = np.full(env.num_envs, np.nan)
     while running.any():
         action, _ = policy.predict(obs, deterministic=True)
         next_obs, _, dones, infos = env.step(np.clip(np.asarray(action, dtype=float), -1, 1))
         obs = np.asarray(next_obs)
         for i in np.flatnonzero(dones & running).tolist():
             success[i], collision[i] = bool(infos[i]["success"]), bool(infos[i]["collision"])
+            curv_rate[i] = infos[i]["max_curv_rate"]
             running[i] = False
-    return float(success.mean()), float(collision.mean())
+    moved = curv_rate[np.isfinite(curv_rate)]
+    return Validation(
+        float(success.mean()),
+        float(collision.mean()),
+        float(moved.mean()) if len(moved) else float("nan"),
+    )
+
+
+def better_round(new: Validation, best: Validation | None, prefer: str) -> bool:
+    """Whether a round validated as ``new`` replaces the best so far: a higher success rate
+    minus collision rate, or an equal one and (``prefer``) ``"latest"`` always, ``"smoothest"``
+    with a lower mean largest curvature rate."""
+    if best is None or new.score > best.score:
+        return True
+    if new.score < best.score:
+        return False
+    if prefer == "latest":
+        return True
+    return bool(np.nan_to_num(new.max_curv_rate, nan=np.inf) <= best.max_curv_rate)
 
 
 def _batches(rng: np.random.Generator, size: int, batch_size: int) -> list[np.ndarray]:
@@ -330,7 +364,7 @@ def warm_start(
         if config.validation_episodes
         else None
     )
-    best: tuple[float, int, dict[str, Any]] | None = None  # score, round, policy weights
+    best: tuple[Validation, int, dict[str, Any]] | None = None  # validation, round, weights
     observations: list[np.ndarray] = []
     actions: list[np.ndarray] = []
     speeds: list[np.ndarray] = []
@@ -364,12 +398,16 @@ def warm_start(
             validation = ""
             if validation_env is not None:
                 assert validation_scene_seed is not None
-                success, collision = validate(validation_env, model.policy, validation_scene_seed)
-                rounds[-1]["validation_success_rate"] = success
-                rounds[-1]["validation_collision_rate"] = collision
-                validation = f"; validation success {success:.2f}, collision {collision:.2f}"
-                if best is None or success - collision >= best[0]:
-                    best = (success - collision, r, copy.deepcopy(model.policy.state_dict()))
+                checked = validate(validation_env, model.policy, validation_scene_seed)
+                rounds[-1]["validation_success_rate"] = checked.success_rate
+                rounds[-1]["validation_collision_rate"] = checked.collision_rate
+                rounds[-1]["validation_max_curv_rate"] = checked.max_curv_rate
+                validation = (
+                    f"; validation success {checked.success_rate:.2f}, collision "
+                    f"{checked.collision_rate:.2f}, max_curv_rate {checked.max_curv_rate:.3f}"
+                )
+                if better_round(checked, None if best is None else best[0], config.prefer):
+                    best = (checked, r, copy.deepcopy(model.policy.state_dict()))
             print(
                 f"bc round {r}: expert share {share:.3f}, {data.episodes} episodes "
                 f"(success {data.success_rate:.2f}, collision {data.collision_rate:.2f}), "

@@ -293,7 +293,9 @@ class BCConfig:
       (so that fine-tuning does not start from an untrained critic); 0: none.
     * ``validation_episodes``: after each round the cloned policy drives this many validation
       episodes alone, and the warm start keeps the round with the highest success rate minus
-      collision rate (the latest on ties); 0: keep the last round.
+      collision rate; 0: keep the last round.
+    * ``prefer``: among rounds of equal validation score, keep the ``latest`` or the
+      ``smoothest`` (the lowest mean ``max_curv_rate`` of its validation episodes).
     """
 
     n_envs: int = 64
@@ -309,6 +311,7 @@ class BCConfig:
     speed_scale_min: float = 1.0
     value_epochs: int = 5
     validation_episodes: int = 0
+    prefer: Literal["latest", "smoothest"] = "latest"
 
     def __post_init__(self) -> None:
         _check_fields(self, "bc")

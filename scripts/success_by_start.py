@@ -45,7 +45,7 @@ def success_by_start(
     for share in shares:
         config = {**sidecar["env_config"], "start_share": (share, share)}
         env = ParkingVecEnv(sidecar["env_id"], episodes, config)
-        success, collision = validate(env, model.policy, validation_seed(0))
+        checked = validate(env, model.policy, validation_seed(0))
         env.close()
         rows.append(
             {
@@ -54,8 +54,8 @@ def success_by_start(
                 else (f"{policy.parent.name}/{policy.stem}"),
                 "start_share": share,
                 "episodes": episodes,
-                "success_rate": success,
-                "collision_rate": collision,
+                "success_rate": checked.success_rate,
+                "collision_rate": checked.collision_rate,
             }
         )
     return rows

@@ -13,7 +13,7 @@ import pytest
 import torch
 from stable_baselines3 import PPO, SAC
 
-from agents.bc import action_weights, collect
+from agents.bc import Validation, action_weights, better_round, collect, validate
 from agents.evaluate import evaluate
 from agents.learned import LearnedAgent
 from agents.train import (
@@ -117,6 +117,7 @@ def test_minimal_config_takes_the_defaults(tmp_path):
         (MINIMAL + "her: {n_sampled_goal: 4}\n", "her"),
         (MINIMAL + "env_config: {suite: rainy}\n", "rainy"),
         (MINIMAL + "bc: {speed_scale_min: 0}\n", "speed_scale_min"),
+        (MINIMAL + "bc: {prefer: newest}\n", "newest"),
         (MINIMAL + "curriculum: {start: [0.5, 0.9]}\n", "start"),
         (MINIMAL + "curriculum: {start_share: [0.9, 0.5]}\n", "start_share"),
         (MINIMAL + "curriculum: {final_share: [0.5, 1.0]}\n", "final_share"),
@@ -223,6 +224,28 @@ def test_action_weights_favour_stops_and_the_steering_of_slow_motion():
     speeds = np.array([0.0, -0.05, 0.005, 0.2])  # at rest, slow, below the stopped speed, fast
     weights = action_weights(actions, speeds, 0.01, bc)
     np.testing.assert_array_equal(weights, [[100, 100], [1, 30], [1, 1], [1, 1]])
+
+
+def test_round_selection_by_score_then_latest_or_smoothest():
+    best = Validation(1.0, 0.0, 1.2)
+    assert better_round(best, None, "latest")
+    assert better_round(Validation(0.9, 0.0, 0.1), best, "smoothest") is False  # score first
+    assert better_round(Validation(1.0, 0.0, 1.5), best, "latest")
+    assert better_round(Validation(1.0, 0.0, 1.5), best, "smoothest") is False
+    assert better_round(Validation(1.0, 0.0, 0.9), best, "smoothest")
+    assert better_round(Validation(1.0, 0.0, float("nan")), best, "smoothest") is False
+
+
+def test_validation_reports_the_episodes_curvature_rate():
+    env = ParkingVecEnv("park_env/ParallelParkingResidual-v0", 3, {"vehicle": "car"})
+
+    class Zero:  # the residual env's zero action is the expert
+        def predict(self, obs, deterministic=True):
+            return np.zeros((len(obs), 2)), None
+
+    checked = validate(env, Zero(), validation_seed(0))
+    assert checked.success_rate == 1.0 and checked.collision_rate == 0.0
+    assert np.isfinite(checked.max_curv_rate) and checked.max_curv_rate >= 0.0
 
 
 def test_speed_scaled_collection_drives_slower_with_the_experts_labels():
