@@ -12,7 +12,7 @@ env_config:
     reference_shaping: 1.0
 n_envs: 64
 vectorised: batched
-total_timesteps: 10000000
+total_timesteps: 20000000
 seed: 0
 torch_threads: 1
 policy:
