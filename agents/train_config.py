@@ -413,7 +413,8 @@ class TrainConfig:
             raise ValueError(f"config.env_config must be a mapping, got {self.env_config!r}")
         EnvConfig.from_overrides(None, dict(self.env_config))  # names an unknown key or value
         object.__setattr__(self, "env_config", types.MappingProxyType(dict(self.env_config)))
-        _positive(self, "config", ("n_envs", "total_timesteps", "torch_threads"))
+        _positive(self, "config", ("n_envs", "torch_threads"))
+        _positive(self, "config", ("total_timesteps",), strict=self.bc is None)
         _positive(self, "config", ("eval_episodes", "eval_envs"))
         _positive(self, "config", ("seed", "eval_freq"), strict=False)
         expected = HYPERPARAMS[self.algo]

@@ -1,10 +1,14 @@
 # Tracking: follow the expert's β-spline reference in the tracking env (standard suite).
 # Behaviour cloning from the expert tracker with DAgger rounds (the cloned policy drives more
-# and more of each round while the expert labels every state; the round that parks best on
-# the validation scenes is kept; the expert's stops weigh 100 in the fit, so the clone stands
-# still where the expert does), a value net fitted to the collected returns, then PPO
-# fine-tuning with a small learning rate and exploration std (the validation picks the
-# checkpoint, the warm start included).
+# and more of each round while the expert labels every state; the expert's stops weigh 100 in
+# the fit, so the clone stands still where the expert does). Each round is scored on the 64
+# validation scenes; the round that parks best is kept, the smoothest (lowest mean
+# max_curv_rate) among equals. Six DAgger rounds: in a 12-round run (results/learned/results.md)
+# round 6 was the smoothest of the rounds that parked every validation scene, and the rounds
+# before it are the same in both runs, so this config ships the same policy in half the time.
+# No RL steps (total_timesteps: 0): PPO fine-tuning (0.5 M steps at learning rate 3e-5) did not
+# raise the validation success and its checkpoint choice (by mean return) made the clone creep
+# at the stops (max_curv_rate 11.9 m^-2); the hyperparameters below apply to --total-steps N.
 name: tracking_ppo_bc
 algo: ppo
 env_id: park_env/ParallelParkingTrack-v0
@@ -12,7 +16,7 @@ env_config:
   suite: standard
 n_envs: 64
 vectorised: batched
-total_timesteps: 500000
+total_timesteps: 0
 seed: 0
 torch_threads: 1
 policy:
@@ -38,11 +42,12 @@ eval_envs: 32
 bc:
   n_envs: 64
   episodes: 128
-  dagger_rounds: 8
+  dagger_rounds: 6
   expert_share_decay: 0.5
   epochs: 30
   batch_size: 512
   learning_rate: 1.0e-3
   stop_weight: 100.0
-  value_epochs: 5
+  value_epochs: 0
   validation_episodes: 64
+  prefer: smoothest

@@ -137,6 +137,20 @@ def test_bad_config_raises_naming_the_culprit(tmp_path, text, named):
         load_config(write_yaml(tmp_path, text))
 
 
+def test_zero_rl_steps_ship_the_warm_start_and_need_bc(tmp_path):
+    with pytest.raises(ValueError, match="total_timesteps"):
+        load_config(TRACKING, ["bc=null", "total_timesteps=0"])
+    config = load_config(TRACKING, [*TINY, *TINY_BY_ALGO["ppo"], *TINY_BC, "total_timesteps=0"])
+    result = train(config, tmp_path, command=["test"], progress=False)
+    record = json.loads(result.record.read_text())
+    assert record["env_steps"] == 0 and record["selected"] == "best"
+    assert [e["timesteps"] for e in record["evaluations"]] == [0]  # the warm start, validated
+    shipped = PPO.load(result.policy, device="cpu")
+    final = PPO.load(tmp_path / "tracking_ppo_bc_seed0" / "final_model.zip", device="cpu")
+    for a, b in zip(shipped.policy.parameters(), final.policy.parameters(), strict=True):
+        assert torch.equal(a, b)  # no RL update happened
+
+
 def test_curriculum_steps_back_to_the_start_pose_and_stops_there():
     curriculum = CurriculumConfig(start_share=(0.9, 0.95), step=0.4)
     assert curriculum.advanced(0.9) == 0.5
