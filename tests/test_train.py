@@ -353,7 +353,9 @@ def test_same_seed_same_policy(tmp_path):
 
 # -- policies and their envs -------------------------------------------------------------------
 def test_policy_for_another_envs_spaces_is_refused_naming_it(tmp_path):
-    config = load_config(TRACKING, ["env_config.vehicle=car", "n_envs=2", "bc=null"])
+    config = load_config(
+        TRACKING, ["env_config.vehicle=car", "n_envs=2", "bc=null", "total_timesteps=256"]
+    )
     model = build_model(config, make_env(config, 2, "batched"), None)
     policy = tmp_path / "tracking.zip"
     model.save(policy)
