@@ -56,13 +56,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalC
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.utils import set_random_seed
-from stable_baselines3.common.vec_env import (
-    DummyVecEnv,
-    SubprocVecEnv,
-    VecEnv,
-    VecEnvWrapper,
-    VecMonitor,
-)
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecMonitor
 from tqdm import tqdm
 
 import park_env  # noqa: F401  (registers the env ids)
@@ -105,9 +99,7 @@ def make_env(config: TrainConfig, n_envs: int, vectorised: str) -> VecEnv:
 
 def batched_env(env: VecEnv) -> ParkingVecEnv:
     """The :class:`ParkingVecEnv` inside SB3's wrappers (``ValueError`` if there is none)."""
-    inner = env
-    while isinstance(inner, VecEnvWrapper):
-        inner = inner.venv
+    inner = env.unwrapped
     if not isinstance(inner, ParkingVecEnv):
         raise ValueError(f"expected a batched ParkingVecEnv, got {type(inner).__name__}")
     return inner

@@ -362,11 +362,10 @@ class CurriculumConfig:
 
     def __post_init__(self) -> None:
         _check_fields(self, "curriculum")
-        share = self.start_share
-        if len(share) != 2 or not 0 <= share[0] <= share[1] < 1:
-            raise ValueError(
-                f"curriculum.start_share must be [lo, hi] with 0 <= lo <= hi < 1, got {list(share)}"
-            )
+        try:  # the env config's own check of the value it will take
+            EnvConfig.from_overrides(None, {"start_share": self.start_share})
+        except ValueError as e:
+            raise ValueError(f"curriculum.start_share: {e}") from None
         _positive(self, "curriculum", ("step", "min_episodes"))
         if not 0 < self.advance_at <= 1:
             raise ValueError(f"curriculum.advance_at must be in (0, 1], got {self.advance_at!r}")

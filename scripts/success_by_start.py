@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -22,6 +21,7 @@ from pathlib import Path
 from stable_baselines3 import PPO
 
 from agents.bc import validate
+from agents.learned import read_sidecar, sidecar_path
 from park_env.envs.vector import ParkingVecEnv
 from park_env.suites import validation_seed
 
@@ -34,10 +34,13 @@ def success_by_start(
     """One row per start share: the policy's success and collision rates there. The sidecar is
     ``<policy>.json``, or for a model inside a run directory (``<run>/final_model.zip``) the
     run's ``<run>.json``."""
-    sidecar_file = policy.with_suffix(".json")
-    if not sidecar_file.is_file():
-        sidecar_file = policy.parent.with_suffix(".json")
-    sidecar = json.loads(sidecar_file.read_text())
+    in_run_dir = not sidecar_path(policy).is_file()
+    sidecar = read_sidecar(policy.parent if in_run_dir else policy)
+    if not sidecar:
+        raise ValueError(
+            f"no sidecar for {str(policy)!r}: neither {str(sidecar_path(policy))!r} "
+            f"nor {str(sidecar_path(policy.parent))!r}"
+        )
     if sidecar["algo"] != "ppo":
         raise ValueError(f"{policy}: only PPO policies are supported, got {sidecar['algo']!r}")
     model = PPO.load(policy, device="cpu")
@@ -49,9 +52,7 @@ def success_by_start(
         env.close()
         rows.append(
             {
-                "policy": policy.stem
-                if sidecar_file.parent == policy.parent
-                else (f"{policy.parent.name}/{policy.stem}"),
+                "policy": f"{policy.parent.name}/{policy.stem}" if in_run_dir else policy.stem,
                 "start_share": share,
                 "episodes": episodes,
                 "success_rate": checked.success_rate,
