@@ -7,6 +7,11 @@ with its own tracker progress, so it can label any state with its action: the st
 own rollouts (round 0) and, in the DAgger rounds, the states that the cloned policy visits when
 it drives.
 
+In the residual env the expert already drives, and the teacher is *privileged*
+(:class:`PlantWheelbaseTeacher`): the residual that turns the expert's steering command into
+the one the same tracker gives when it knows the plant's true wheelbase — information the
+policy does not observe (it may observe an estimate, ``observe_curvature_gain``).
+
 After each round the policy's deterministic action is fitted to the expert's by mean squared
 error on everything collected so far (a short supervised loop with Adam; the states where the
 expert stands still can weigh more), and, if asked, the round is scored on validation scenes
@@ -86,6 +91,58 @@ class ExpertLabeller:
         return np.clip(action, -1.0, 1.0)
 
 
+class PlantWheelbaseTeacher:
+    """Residual env: the residual toward the expert tracker that knows the plant's wheelbase.
+
+    While the vehicle moves, the steering entry is the difference between the tracker's
+    steering-rate command with each scene's plant wheelbase and with the model's (the
+    expert's), both from the expert's own progress, in units of the residual bound (clipped to
+    [−1, 1]). At rest it is 0: there the expert waits until the steering matches its own
+    target curvature before it sets off, and a correction held against that target would keep
+    it waiting. The speed entry is always 0 (the expert keeps the speed).
+    """
+
+    def __init__(self, env: ParkingVecEnv) -> None:
+        self.env = env
+
+    def restart(self, index: np.ndarray) -> None:
+        """Nothing to restart: the teacher reads the env's expert progress."""
+
+    def actions(self) -> np.ndarray:
+        """``(N, 2)`` residual labels in [−1, 1] for the current states."""
+        batch = self.env.scenes.batch
+        state, task = batch.state, batch.task
+        assert state.reference is not None, "reset the env first"
+        v = task.vehicle
+        if any(ep is None for ep in state.episodes):
+            raise RuntimeError("reset the env first")
+        plant = np.array([ep.plant_vehicle.wheelbase for ep in state.episodes])  # type: ignore[union-attr]
+        rates = [
+            track(
+                state.kin,
+                state.reference,
+                state.expert_tracker,
+                wheelbase,
+                v.max_steer,
+                v.max_steer_rate,
+                state.actuator.max_accel,
+                task.tracker,
+            )[1]
+            for wheelbase in (plant, v.wheelbase)
+        ]
+        moving = np.abs(state.kin[:, SPEED]) >= task.tracker.rest_speed
+        bound = batch.config.residual_bound * v.max_steer_rate
+        steer = np.where(moving, np.clip((rates[0] - rates[1]) / bound, -1.0, 1.0), 0.0)
+        return np.stack([np.zeros(len(steer)), steer], axis=1)
+
+
+def labeller_for(env: ParkingVecEnv) -> ExpertLabeller | PlantWheelbaseTeacher:
+    """The residual env's privileged teacher, or the expert for the free and tracking envs."""
+    if env.scenes.batch.variant.expert_drives:
+        return PlantWheelbaseTeacher(env)
+    return ExpertLabeller(env)
+
+
 @dataclass
 class Rollouts:
     """Labelled states of completed episodes."""
@@ -123,7 +180,7 @@ def collect(
         raise ValueError(f"speed_scale_min must be in (0, 1], got {speed_scale_min!r}")
     if rng is None and (policy is not None or speed_scale_min < 1):
         raise ValueError("a mixed or speed-scaled collection needs a random generator")
-    labeller = ExpertLabeller(env)
+    labeller = labeller_for(env)
     obs = env.reset()
     n = env.num_envs
     speed_scale = np.ones(n)

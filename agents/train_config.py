@@ -436,10 +436,9 @@ class TrainConfig:
                 )
         elif self.env_id in GOAL_ENV_IDS and self.algo == "ppo":
             pass  # PPO on a Dict observation: MultiInputPolicy, fine
-        if self.bc is not None and self.env_id not in BATCHED_ENV_IDS[:2]:
+        if self.bc is not None and self.env_id not in BATCHED_ENV_IDS:
             raise ValueError(
-                f"bc warm start needs the free or the tracking env, got {self.env_id!r} "
-                "(the residual env starts from the expert already)"
+                f"bc warm start needs the free, tracking or residual env, got {self.env_id!r}"
             )
         if self.curriculum is not None:
             if self.vectorised != "batched":

@@ -22,6 +22,9 @@ piece driven so far ``q / L`` and its remaining length ``r / L`` (to its stop, a
 reference, negative past it), the next piece's initial curvature ``κ_next · Rmin`` and
 direction (±1; on the last piece: its final curvature and 0); and for K preview points ahead
 along the reference (never behind the progress) the curvature ``κ · Rmin`` and direction (±1).
+``curvature gain`` (1 entry, with ``observe_curvature_gain``): ``10 (ĝ − 1)``, the odometry's
+estimate of the plant's curvature gain (:mod:`park_env.sim.odometry`). The residual task ends
+with the expert's normalised action (2 entries).
 The piece entries are what a memoryless driver needs to stop at a piece end, steer at rest where
 the curvature jumps and set off in the next gear; progress and pieces are those of
 :func:`park_env.tracking.follow_progress`.
@@ -53,6 +56,7 @@ from park_env.sim.kinematics import (
     X,
     Y,
 )
+from park_env.sim.odometry import CurvatureGainEstimate
 from park_env.sim.sensors import SensorLayout, default_layout
 from park_env.suites import EpisodeSpec
 from park_env.tracking import (
@@ -67,6 +71,7 @@ from park_env.tracking import (
 SCENE_FEATURES = 6
 BASE_FEATURES = 6 + SCENE_FEATURES  # + sensors
 REFERENCE_FEATURES = 8  # + 2 per preview point
+CURVATURE_GAIN_SCALE = 10.0  # observation entry 10 (ĝ − 1): order 1 for gains 0.9–1.1
 
 
 @dataclass(frozen=True)
@@ -84,6 +89,7 @@ class TaskParams:
     preview_points: int
     preview_spacing: float  # m
     terminate_on_collision: bool
+    observe_curvature_gain: bool
     tracker: TrackerParams
 
     @staticmethod
@@ -109,6 +115,7 @@ class TaskParams:
             preview_points=c.preview_points,
             preview_spacing=c.preview_spacing,
             terminate_on_collision=c.terminate_on_collision,
+            observe_curvature_gain=c.observe_curvature_gain,
             tracker=TrackerParams(),
         )
 
@@ -167,6 +174,9 @@ class BatchState:
         self.expert_tracker = TrackerState.start(n)  # the expert controller's own progress
         self.errors = TrackingErrors(np.zeros(n), np.zeros(n), np.zeros(n))
         self.metrics = MetricsAccumulator(n, v.wheelbase, v.max_steer_rate, task.success)
+        self.curvature_gain = (
+            CurvatureGainEstimate(n, v.wheelbase) if task.observe_curvature_gain else None
+        )
 
     @property
     def poses(self) -> FloatArray:
@@ -217,6 +227,8 @@ def reset_scenes(
         )
         state.collided[i] = False
     state.actuator = _shared_actuator(state.actuators)
+    if state.curvature_gain is not None:
+        state.curvature_gain.restart(index)
     if state.reference is None or len(index) == state.n:
         specs = state.episodes
     else:
@@ -296,6 +308,7 @@ def advance(
     ref = state.reference
     n = state.n
     act, lagged = state.actuator.kernel_rows
+    before = state.kin.copy() if state.curvature_gain is not None else None
     new_index, new_piece = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
     errors = np.empty((4, n))
     reward = np.empty(n)
@@ -349,6 +362,9 @@ def advance(
             state.kin, speed_cmd, rate_cmd, state.steer_command, state.actuator, lagged
         )
         raise AssertionError("the step kernel rejected inputs the validation accepts")
+    if state.curvature_gain is not None:
+        assert before is not None
+        state.curvature_gain.update(before, state.kin)
     state.tracker = TrackerState(new_index, new_piece, state.tracker.done)
     state.errors = TrackingErrors(errors[0], errors[1], errors[2])
     terminated, truncated, success, hit = outcome
@@ -467,6 +483,8 @@ class ParkingBatch:
         size = self.task.base_size
         if self.variant.reference_observation:
             size += self.task.reference_size
+        if self.task.observe_curvature_gain:
+            size += 1
         return size + (2 if self.variant.expert_drives else 0)
 
     def reset(self, index: NDArray[np.int64], episodes: list[EpisodeSpec]) -> None:
@@ -507,6 +525,10 @@ class ParkingBatch:
     def observe(self) -> NDArray[np.float32]:
         out = np.empty((self.n, self.observation_size), np.float32)
         observe_into(self.state, self.task, self.variant.reference_observation, out)
+        gain = self.state.curvature_gain
+        if gain is not None:
+            column = out.shape[1] - 1 - (2 if self.variant.expert_drives else 0)
+            out[:, column] = CURVATURE_GAIN_SCALE * (gain.gain - 1.0)
         if self.variant.expert_drives:
             out[:, -2:] = self.expert_action
         return out

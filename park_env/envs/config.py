@@ -195,6 +195,9 @@ class EnvConfig:
     * ``preview_points``: tracking env: reference points ahead in the observation.
     * ``preview_spacing``: m, arc length between preview points; ``None``: 0.1 vehicle length.
     * ``terminate_on_collision``: end the episode at the first collision.
+    * ``observe_curvature_gain``: append the odometry's curvature-gain estimate ĝ
+      (:mod:`park_env.sim.odometry`) to the observation as ``10 (ĝ − 1)``, one entry (before
+      the residual env's expert action).
     * ``start_share``: (lo, hi), a training curriculum's episode starts: each episode starts
       stopped on the expert's planned path with a share drawn uniformly from [lo, hi] of it
       already driven (:func:`park_env.suites.started_along_plan`); ``0 ≤ lo ≤ hi < 1``.
@@ -216,6 +219,7 @@ class EnvConfig:
     preview_points: int = 8
     preview_spacing: float | None = None
     terminate_on_collision: bool = True
+    observe_curvature_gain: bool = False
     start_share: tuple[float, float] = (0.0, 0.0)
     reward: RewardWeights = field(default_factory=RewardWeights)
     success: SuccessTolerance | None = None

@@ -21,7 +21,9 @@ Observation space
 -----------------
 ``Box(-inf, inf, (12 + S,), float32)``: ego pose relative to the goal, speed, steering angle,
 six scene features and S range-sensor readings (layout in :mod:`park_env.sim.sensors`); the
-exact list is in :mod:`park_env.envs.batch`.
+exact list is in :mod:`park_env.envs.batch`. With ``config["observe_curvature_gain"]`` one
+more entry: the odometry's estimate of the plant's curvature gain
+(:mod:`park_env.sim.odometry`), which tells a wheelbase mismatch once the vehicle turns.
 
 Rewards
 -------
@@ -56,7 +58,8 @@ expert's path with a share in [lo, hi] of it driven (default (0, 0): the scene's
 
 Version history
 ---------------
-* v0: initial version.
+* v0: initial version; the opt-in ``observe_curvature_gain`` entry came later (off by
+  default: the default observation is unchanged).
 """
 
 from __future__ import annotations

@@ -1,0 +1,100 @@
+"""The curvature-gain observation (``observe_curvature_gain``) and the residual env's
+privileged teacher (:class:`agents.bc.PlantWheelbaseTeacher`), on the real envs."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import park_env  # noqa: F401  (registers the ids)
+from agents.bc import PlantWheelbaseTeacher, labeller_for
+from park_env.envs.batch import CURVATURE_GAIN_SCALE
+from park_env.envs.vector import ParkingVecEnv
+from park_env.suites import eval_seed
+
+FREE, TRACK, RESIDUAL = (
+    "park_env/ParallelParking-v0",
+    "park_env/ParallelParkingTrack-v0",
+    "park_env/ParallelParkingResidual-v0",
+)
+GAIN = {"observe_curvature_gain": True}
+
+
+@pytest.mark.parametrize(
+    ("env_id", "size", "column"), [(FREE, 22, -1), (TRACK, 46, -1), (RESIDUAL, 48, -3)]
+)
+def test_the_entry_is_appended_only_when_asked(env_id, size, column):
+    plain = gym.make(env_id, config={"suite": "disturbed"})
+    with_gain = gym.make(env_id, config={"suite": "disturbed", **GAIN})
+    assert plain.observation_space.shape == (size,)
+    assert with_gain.observation_space.shape == (size + 1,)
+    gain_index = size + 1 + column
+    a, _ = plain.reset(seed=eval_seed(3))
+    b, _ = with_gain.reset(seed=eval_seed(3))
+    assert b[gain_index] == 0.0  # the prior ĝ = 1
+    np.testing.assert_array_equal(np.delete(b, gain_index), a)
+    action = np.array([-0.5, 0.3], np.float32)  # reverse while turning: the estimate moves
+    for _ in range(30):
+        a, *_ = plain.step(action)
+        b, *_ = with_gain.step(action)
+    assert b[gain_index] != 0.0
+    np.testing.assert_array_equal(np.delete(b, gain_index), a)
+
+
+def residual_episode(suite: str, i: int, config: dict | None = None):
+    """The expert's episode (zero residual) in the residual env with the entry; its gains."""
+    env = gym.make(RESIDUAL, config={"suite": suite, **GAIN, **(config or {})})
+    obs, _ = env.reset(seed=eval_seed(i))
+    gains = [1 + obs[-3] / CURVATURE_GAIN_SCALE]
+    done = False
+    while not done:
+        obs, _, terminated, truncated, _ = env.step(np.zeros(2, np.float32))
+        gains.append(1 + obs[-3] / CURVATURE_GAIN_SCALE)
+        done = terminated or truncated
+    return np.array(gains), env.unwrapped.state.episodes[0]
+
+
+@pytest.mark.parametrize("i", [0, 1, 2])
+def test_the_estimate_finds_the_wheelbase_ratio(i):
+    gains, episode = residual_episode("disturbed", i)
+    assert gains[-1] == pytest.approx(1 / episode.disturbance.wheelbase_scale, rel=2e-3)
+
+
+def test_the_estimate_stays_at_one_without_a_mismatch():
+    gains, _ = residual_episode("standard", 0)
+    np.testing.assert_allclose(gains, 1.0, atol=1e-4)
+
+
+def test_teacher_is_zero_without_a_mismatch_and_at_rest():
+    env = ParkingVecEnv(RESIDUAL, 8, {"suite": "standard", **GAIN})
+    env.seed(eval_seed(0))
+    env.reset()
+    teacher = labeller_for(env)
+    assert isinstance(teacher, PlantWheelbaseTeacher)
+    for _ in range(200):
+        assert not teacher.actions().any()
+        env.step(np.zeros((8, 2)))
+    disturbed = ParkingVecEnv(RESIDUAL, 8, {"suite": "disturbed", **GAIN})
+    disturbed.seed(eval_seed(0))
+    disturbed.reset()
+    teacher = PlantWheelbaseTeacher(disturbed)
+    labels = []
+    for _ in range(400):
+        label = teacher.actions()
+        moving = np.abs(disturbed.scenes.batch.state.kin[:, 3]) >= 0.01
+        assert not label[:, 0].any() and not label[~moving, 1].any()
+        assert np.all(np.abs(label) <= 1)
+        labels.append(label[:, 1])
+        disturbed.step(label)
+    assert np.count_nonzero(labels) > 100  # it does correct the mismatch
+    env.close()
+    disturbed.close()
+
+
+def test_tracking_env_still_labels_with_the_expert():
+    env = ParkingVecEnv(TRACK, 2, {"suite": "standard"})
+    env.seed(eval_seed(0))
+    env.reset()
+    assert not isinstance(labeller_for(env), PlantWheelbaseTeacher)
+    env.close()
