@@ -100,10 +100,16 @@ class PlantWheelbaseTeacher:
     [−1, 1]). At rest it is 0: there the expert waits until the steering matches its own
     target curvature before it sets off, and a correction held against that target would keep
     it waiting. The speed entry is always 0 (the expert keeps the speed).
+
+    ``estimated``: use the odometry's wheelbase estimate ``l / ĝ`` (the env's
+    ``observe_curvature_gain``) instead of the true one — an adaptive tracker, not privileged.
     """
 
-    def __init__(self, env: ParkingVecEnv) -> None:
+    def __init__(self, env: ParkingVecEnv, estimated: bool = False) -> None:
+        if estimated and env.scenes.batch.state.curvature_gain is None:
+            raise ValueError("estimated=True needs the env's observe_curvature_gain")
         self.env = env
+        self.estimated = estimated  # the odometry's estimate l / ĝ instead of the true wheelbase
 
     def restart(self, index: np.ndarray) -> None:
         """Nothing to restart: the teacher reads the env's expert progress."""
@@ -116,7 +122,11 @@ class PlantWheelbaseTeacher:
         v = task.vehicle
         if any(ep is None for ep in state.episodes):
             raise RuntimeError("reset the env first")
-        plant = np.array([ep.plant_vehicle.wheelbase for ep in state.episodes])  # type: ignore[union-attr]
+        if self.estimated:
+            assert state.curvature_gain is not None
+            plant = v.wheelbase / state.curvature_gain.gain
+        else:
+            plant = np.array([ep.plant_vehicle.wheelbase for ep in state.episodes])  # type: ignore[union-attr]
         rates = [
             track(
                 state.kin,

@@ -3,6 +3,9 @@ privileged teacher (:class:`agents.bc.PlantWheelbaseTeacher`), on the real envs.
 
 from __future__ import annotations
 
+import importlib.util
+from pathlib import Path
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -98,3 +101,26 @@ def test_tracking_env_still_labels_with_the_expert():
     env.reset()
     assert not isinstance(labeller_for(env), PlantWheelbaseTeacher)
     env.close()
+
+
+def test_the_estimated_teacher_needs_the_gain_entry():
+    env = ParkingVecEnv(RESIDUAL, 1, {"suite": "disturbed"})
+    with pytest.raises(ValueError, match="observe_curvature_gain"):
+        PlantWheelbaseTeacher(env, estimated=True)
+    env.close()
+
+
+def test_teacher_script_writes_its_table(tmp_path):
+    spec = importlib.util.spec_from_file_location(
+        "residual_teacher", Path(__file__).resolve().parents[1] / "scripts/residual_teacher.py"
+    )
+    assert spec is not None and spec.loader is not None
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    out = tmp_path / "teacher.md"
+    assert script.main(["--episodes", "3", "--suites", "standard", "--out", str(out)]) == 0
+    rows = [line for line in out.read_text().splitlines() if line.startswith("| `standard`")]
+    assert len(rows) == 3
+    # Without a mismatch the teacher's residual is 0: all three drive the expert's episodes.
+    assert len({row.split("|", 3)[3] for row in rows}) == 1
+    assert script.main(["--episodes", "0", "--out", str(out)]) == 2

@@ -126,6 +126,11 @@ def test_minimal_config_takes_the_defaults(tmp_path):
         (MINIMAL + "env_config: {start_share: [0.1, 0.2]}\ncurriculum: {}\n", "keep one"),
         ("name: t\nalgo: sac\nenv_id: park_env/ParallelParkingGoal-v0\n", "batched"),
         (
+            "name: t\nalgo: sac\nenv_id: park_env/ParallelParkingGoal-v0\nvectorised: dummy\n"
+            "bc: {}\n",
+            "bc warm start needs the free, tracking or residual env",
+        ),
+        (
             "name: t\nalgo: sac\nenv_id: park_env/ParallelParkingTrack-v0\npolicy: "
             "{frozen_actions: [0]}\n",
             "frozen_actions",
@@ -378,7 +383,8 @@ def test_config_trains_saves_reloads_and_evaluates(tmp_path, path):
     assert record["versions"]["stable_baselines3"]
     assert json.loads(result.sidecar.read_text())["env_id"] == config.env_id
     if config.bc is not None:
-        assert record["bc"]["rounds"][0]["driver_success_rate"] == 1.0  # the expert parks
+        if config.env_id != "park_env/ParallelParkingResidual-v0":  # there the teacher drives
+            assert record["bc"]["rounds"][0]["driver_success_rate"] == 1.0  # the expert parks
         scores = np.array(
             [
                 r["validation_success_rate"] - r["validation_collision_rate"]
