@@ -118,15 +118,14 @@ class PlantWheelbaseTeacher:
         """``(N, 2)`` residual labels in [−1, 1] for the current states."""
         batch = self.env.scenes.batch
         state, task = batch.state, batch.task
-        assert state.reference is not None, "reset the env first"
-        v = task.vehicle
-        if any(ep is None for ep in state.episodes):
+        if state.reference is None or any(ep is None for ep in state.episodes):
             raise RuntimeError("reset the env first")
+        v = task.vehicle
         if self.estimated:
             assert state.curvature_gain is not None
             plant = v.wheelbase / state.curvature_gain.gain
         else:
-            plant = np.array([ep.plant_vehicle.wheelbase for ep in state.episodes])  # type: ignore[union-attr]
+            plant = np.array([ep.plant_vehicle.wheelbase for ep in state.episodes if ep])
         rates = [
             track(
                 state.kin,

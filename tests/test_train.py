@@ -393,11 +393,9 @@ def test_config_trains_saves_reloads_and_evaluates(tmp_path, path):
         )
         # the best round on the validation scenes is kept, the latest of equals
         assert record["bc"]["kept_round"] == np.flatnonzero(scores == scores.max())[-1]
-    if config.her is not None:
-        # SB3 needs an env to load a HER model (agents/learned.py loads without one).
+    if config.her is not None:  # SB3 loads a HER model with an env (agents/learned.py too)
         model = SAC.load(result.policy, env=make_env(config, 1, "dummy"), device="cpu")
         assert model.policy is not None
-        return
     summary = evaluate(
         ["expert", str(result.policy)], "standard", 1, 0, tmp_path / "eval", "car", 1, False
     )

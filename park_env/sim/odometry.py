@@ -10,7 +10,8 @@ steering angle over the step). The estimate is the least-squares gain with a pri
     ĝ = (Σ Δθ_model · Δθ + λ) / (Σ Δθ_model² + λ),    λ = PRIOR_WEIGHT rad²,
 
 so it starts at 1, stays there while the vehicle drives straight or stands still, and
-converges within a few steps of turning (without slip and lag it is ``l / l_plant``).
+converges within a few steps of turning (without slip it is ``l / l_plant``; φ is the
+actual steering angle, so a steering lag does not bias it).
 """
 
 from __future__ import annotations
