@@ -110,13 +110,18 @@ def test_the_estimated_teacher_needs_the_gain_entry():
     env.close()
 
 
-def test_teacher_script_writes_its_table(tmp_path):
+def _script(name: str):
     spec = importlib.util.spec_from_file_location(
-        "residual_teacher", Path(__file__).resolve().parents[1] / "scripts/residual_teacher.py"
+        name, Path(__file__).resolve().parents[1] / f"scripts/{name}.py"
     )
     assert spec is not None and spec.loader is not None
-    script = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(script)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_teacher_script_writes_its_table(tmp_path):
+    script = _script("residual_teacher")
     out = tmp_path / "teacher.md"
     assert script.main(["--episodes", "3", "--suites", "standard", "--out", str(out)]) == 0
     rows = [line for line in out.read_text().splitlines() if line.startswith("| `standard`")]
@@ -124,3 +129,21 @@ def test_teacher_script_writes_its_table(tmp_path):
     # Without a mismatch the teacher's residual is 0: all three drive the expert's episodes.
     assert len({row.split("|", 3)[3] for row in rows}) == 1
     assert script.main(["--episodes", "0", "--out", str(out)]) == 2
+
+
+def test_outcomes_by_wheelbase_script(tmp_path):
+    from agents.evaluate import evaluate
+
+    for suite in ("disturbed", "standard"):
+        evaluate(["expert"], suite, 4, 0, tmp_path / suite, "romeo-4r", 1, False)
+    script = _script("outcomes_by_wheelbase")
+    out = tmp_path / "by_wheelbase"
+    assert script.main([str(tmp_path / "disturbed"), "--bins", "2", "--out", str(out)]) == 0
+    table = out.with_suffix(".md").read_text()
+    expert_row = next(line for line in table.splitlines() if line.startswith("| expert |"))
+    counted = [cell.split("(")[-1].split(")")[0] for cell in expert_row.split("|")[2:-1]]
+    assert sum(int(c.split("/")[1]) for c in counted) == 4  # every episode in one bin
+    assert out.with_suffix(".png").stat().st_size > 0
+    assert script.main([str(tmp_path / "standard"), "--out", str(out)]) == 2  # no mismatch
+    assert script.main([str(tmp_path / "missing"), "--out", str(out)]) == 2
+    assert script.main([str(tmp_path / "disturbed"), "--bins", "0", "--out", str(out)]) == 2
