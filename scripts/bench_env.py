@@ -115,11 +115,14 @@ def benches() -> list[Bench]:
     ]
     for env_id in park_env.ENV_IDS:
         out.append(Bench(env_id, ours(env_id)))
+    residual = "park_env/ParallelParkingResidual-v0"
+    gain = {"observe_curvature_gain": True}  # the shipped residual policy's observation
+    out.append(Bench(f"{residual} + observe_curvature_gain", ours(residual, gain)))
     return out
 
 
-def ours(env_id: str) -> Callable[[], gym.Env]:
-    return lambda: gym.make(env_id)
+def ours(env_id: str, config: dict[str, Any] | None = None) -> Callable[[], gym.Env]:
+    return lambda: gym.make(env_id, config=config)
 
 
 def measure(items: list[Bench], seconds: float, rounds: int) -> None:
@@ -149,7 +152,7 @@ def table(items: list[Bench]) -> str:
 
 
 def report(items: list[Bench], seconds: float, rounds: int) -> str:
-    ours = [b for b in items if b.name in park_env.ENV_IDS]
+    ours = [b for b in items if b.name.startswith("park_env/")]
     base = statistics.median(next(b for b in items if b.name == BASELINE).rates)
     worst = min(statistics.median(b.rates) for b in ours) / base
     verdict = "meets" if worst >= TARGET_RATIO else "does not meet"
@@ -167,8 +170,9 @@ def report(items: list[Bench], seconds: float, rounds: int) -> str:
             f"actions. Median of {rounds} round-robin rounds, {seconds:g} s of stepping per env in",
             "all; steps/s exclude resets (timed separately: the last two columns). Every env",
             "simulates 0.1 s per step. park_env envs at their defaults (romeo-4r, `standard`",
-            "suite, 10 Hz policy); `parking-v0` at policy_frequency 10 with simulation_frequency",
-            "10 (the ratio's baseline) or 50.",
+            "suite, 10 Hz policy; the last row with the opt-in curvature-gain entry);",
+            "`parking-v0` at policy_frequency 10 with simulation_frequency 10 (the ratio's",
+            "baseline) or 50.",
             "",
             table(items),
             "",
