@@ -1,4 +1,6 @@
-# Residual: bounded corrections on top of the expert, trained on the disturbed suite.
+# Residual by PPO: bounded corrections on top of the expert, trained on the disturbed suite.
+# Not shipped (results/learned/residual_ppo/: 3 collisions against the expert's 4 of 200); the
+# shipped residual is residual_ppo_bc.yaml, cloned from a teacher that knows the wheelbase.
 # The speed residual is frozen at 0 (PolicyConfig.frozen_actions: the expert's tracker stalls
 # at a stop under any small speed bias); the steering-rate residual's output layer starts at
 # zero and its std at e^-2.5 ≈ 0.08 of the residual range (itself 0.25 of the action range),
