@@ -4,11 +4,14 @@ privileged teacher (:class:`agents.bc.PlantWheelbaseTeacher`), on the real envs.
 from __future__ import annotations
 
 import importlib.util
+import warnings
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 import pytest
+from gymnasium.utils.env_checker import check_env as gym_check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import park_env  # noqa: F401  (registers the ids)
 from agents.bc import PlantWheelbaseTeacher, labeller_for
@@ -43,6 +46,17 @@ def test_the_entry_is_appended_only_when_asked(env_id, size, column):
         b, *_ = with_gain.step(action)
     assert b[gain_index] != 0.0
     np.testing.assert_array_equal(np.delete(b, gain_index), a)
+
+
+@pytest.mark.parametrize("env_id", [RESIDUAL, "park_env/ParallelParkingTrackGoal-v0"])
+def test_checkers_pass_with_the_entry(env_id):
+    env = gym.make(env_id, config=GAIN)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        gym_check_env(env.unwrapped, skip_render_check=True)
+        sb3_check_env(env.unwrapped, warn=True)
+    unexpected = [str(w.message) for w in caught if "infinity" not in str(w.message)]
+    assert unexpected == []
 
 
 def residual_episode(suite: str, i: int, config: dict | None = None):
