@@ -59,9 +59,9 @@ def test_checkers_pass_with_the_entry(env_id):
     assert unexpected == []
 
 
-def residual_episode(suite: str, i: int, config: dict | None = None):
+def residual_episode(suite: str, i: int):
     """The expert's episode (zero residual) in the residual env with the entry; its gains."""
-    env = gym.make(RESIDUAL, config={"suite": suite, **GAIN, **(config or {})})
+    env = gym.make(RESIDUAL, config={"suite": suite, **GAIN})
     obs, _ = env.reset(seed=eval_seed(i))
     gains = [1 + obs[-3] / CURVATURE_GAIN_SCALE]
     done = False
