@@ -132,3 +132,22 @@ def test_bad_input_raises():
         draw_frame(SCENE, np.zeros(3), 0.0, view=(1.0, 0.0, 0.0, 1.0))
     with pytest.raises(ValueError, match="uint8"):
         save_png(np.zeros((4, 4, 3)), "never.png")
+
+
+def test_episode_gif_script(tmp_path):
+    import importlib.util
+    from pathlib import Path
+
+    from PIL import Image
+
+    path = Path(__file__).resolve().parents[1] / "scripts/episode_gif.py"
+    spec = importlib.util.spec_from_file_location("episode_gif", path)
+    assert spec is not None and spec.loader is not None
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    out = tmp_path / "episode.gif"
+    assert script.main(["--vehicle", "car", "--every", "50", "--out", str(out)]) == 0
+    with Image.open(out) as gif:
+        assert gif.size == (600, 300) and gif.n_frames > 2
+    assert script.main(["--agent", "nobody", "--out", str(out)]) == 2
+    assert script.main(["--every", "0", "--out", str(out)]) == 2
