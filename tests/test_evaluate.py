@@ -241,3 +241,22 @@ def test_a_policy_for_another_env_exits_2(policy_file, tmp_path, capsys):
         sidecar.unlink()
     err = capsys.readouterr().err
     assert "observation space mismatch" in err and str(policy_file) in err
+
+
+def test_leaderboard_script(tmp_path):
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "scripts/leaderboard.py"
+    spec = importlib.util.spec_from_file_location("leaderboard", path)
+    assert spec is not None and spec.loader is not None
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    argv = ["--episodes", "2", "--agents", "expert,discontinuous", "--workers", "1"]
+    assert script.main([*argv, "--suites", "standard", "tight", "--out", str(tmp_path)]) == 0
+    table = (tmp_path / "leaderboard.md").read_text().splitlines()
+    rows = {line.split(" | ")[0][2:]: line for line in table if line.startswith("| ")}
+    assert set(rows) >= {"expert", "discontinuous"}
+    assert rows["expert"].count("(2/2)") == 2  # the expert parks both scenes of both suites
+    assert (tmp_path / "tight" / "summary.md").is_file()
+    assert script.main([*argv, "--suites", "rainy", "--out", str(tmp_path)]) == 2

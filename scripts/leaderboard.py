@@ -1,0 +1,85 @@
+"""Every agent on every randomised suite: one table of the headline metrics.
+
+Runs ``park-bench evaluate`` (:func:`agents.evaluate.evaluate`) for each suite with the same
+agents (default: the main command's, the built-in agents and every policy under
+``results/policies/``), each evaluation in ``<out>/<suite>/`` (its summary, CSV, figures and
+run record; the trajectory logs are not kept in git), and writes ``<out>/leaderboard.md``:
+per agent and suite the success rate [95 % Wilson interval], the collisions and the mean
+episode time [95 % t interval].
+
+    python scripts/leaderboard.py [--suites standard tight disturbed] [--episodes 50] \\
+        [--agents expert,discontinuous,...] [--out results/suites]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from agents.evaluate import default_agent_specs, evaluate, parse_agent_list
+from agents.report import t_interval, wilson_interval
+
+DEFAULT_SUITES = ("standard", "tight", "disturbed")
+
+
+def cells(rows: Sequence[dict[str, Any]], agent: str) -> str:
+    mine = [r for r in rows if r["agent"] == agent]
+    parked = sum(r["success"] for r in mine)
+    success = wilson_interval(parked, len(mine)).cell(2)
+    time = t_interval([r["time"] for r in mine]).cell(1)
+    return f"{success} ({parked}/{len(mine)}) | {sum(r['collision'] for r in mine)} | {time}"
+
+
+def leaderboard(
+    results: dict[str, list[dict[str, Any]]], agents: Sequence[str], episodes: int
+) -> str:
+    suites = list(results)
+    lines = [
+        "# Leaderboard: every agent on every suite (`scripts/leaderboard.py`)",
+        "",
+        f"Vehicle `romeo-4r`, evaluation episodes 0–{episodes - 1} of each suite (`eval_seed(i)`, "
+        "the same scenes for every agent). Per suite: success rate [95 % Wilson interval] "
+        "(parked / episodes), collisions, mean episode time in s [95 % t interval]; the full "
+        "tables are in `<suite>/summary.md`.",
+        "",
+        "| agent | " + " | ".join(f"`{s}` success | coll. | time (s)" for s in suites) + " |",
+        "|---|" + "---|---:|---|" * len(suites),
+    ]
+    for agent in agents:
+        lines.append(f"| {agent} | " + " | ".join(cells(results[s], agent) for s in suites) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--suites", nargs="+", default=list(DEFAULT_SUITES))
+    parser.add_argument("--episodes", type=int, default=50)
+    parser.add_argument("--agents", default=None, help="comma-separated, as for evaluate")
+    parser.add_argument("--vehicle", default="romeo-4r")
+    parser.add_argument("--workers", type=int, default=None)
+    parser.add_argument("--out", type=Path, default=Path("results/suites"))
+    args = parser.parse_args(argv)
+    try:
+        specs = default_agent_specs() if args.agents is None else parse_agent_list(args.agents)
+        results, names = {}, []
+        for suite in args.suites:
+            result = evaluate(
+                specs, suite, args.episodes, 0, args.out / suite, args.vehicle, args.workers, False
+            )
+            results[suite] = result.rows
+            names = list(dict.fromkeys(r["agent"] for r in result.rows))
+            print(f"evaluated {suite}", file=sys.stderr)
+    except ValueError as e:  # a bad agent, suite, vehicle or count: named by the error
+        print(e, file=sys.stderr)
+        return 2
+    out = args.out / "leaderboard.md"
+    out.write_text(leaderboard(results, names, args.episodes))
+    print(f"wrote {out}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
