@@ -16,10 +16,13 @@ actual steering angle, so a steering lag does not bias it).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
 from park_env.core.geometry import FloatArray
+from park_env.core.jit import kernel
 from park_env.sim.kinematics import HEADING, STEER, X, Y
 
 PRIOR_WEIGHT = 1e-6  # rad²: the prior of ĝ = 1 weighs as one step turning 0.001 rad
@@ -42,17 +45,29 @@ class CurvatureGainEstimate:
 
     def update(self, before: FloatArray, after: FloatArray) -> None:
         """Add one step of every vehicle, from its states ``(N, 5)`` before and after it."""
-        heading_change = after[:, HEADING] - before[:, HEADING]  # the state's θ is continuous
-        mean_heading = 0.5 * (before[:, HEADING] + after[:, HEADING])
-        travel = (after[:, X] - before[:, X]) * np.cos(mean_heading) + (
-            after[:, Y] - before[:, Y]
-        ) * np.sin(mean_heading)
-        mean_steer = 0.5 * (before[:, STEER] + after[:, STEER])
-        model_change = travel * np.tan(mean_steer) / self.wheelbase
-        self.cross += model_change * heading_change
-        self.model_square += model_change**2
+        add_steps(before, after, self.wheelbase, self.cross, self.model_square)
 
     @property
     def gain(self) -> FloatArray:
         """ĝ of every vehicle (1 before any turning)."""
         return (self.cross + PRIOR_WEIGHT) / (self.model_square + PRIOR_WEIGHT)
+
+
+@kernel
+def add_steps(
+    before: FloatArray,
+    after: FloatArray,
+    wheelbase: float,
+    cross: FloatArray,
+    model_square: FloatArray,
+) -> None:
+    """Add each row's step to the sums ``cross`` and ``model_square`` (in place)."""
+    for i in range(before.shape[0]):
+        heading_change = after[i, HEADING] - before[i, HEADING]  # the state's θ is continuous
+        mean_heading = 0.5 * (before[i, HEADING] + after[i, HEADING])
+        travel = (after[i, X] - before[i, X]) * math.cos(mean_heading) + (
+            after[i, Y] - before[i, Y]
+        ) * math.sin(mean_heading)
+        model_change = travel * math.tan(0.5 * (before[i, STEER] + after[i, STEER])) / wheelbase
+        cross[i] += model_change * heading_change
+        model_square[i] += model_change * model_change
