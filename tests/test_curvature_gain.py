@@ -3,9 +3,7 @@ privileged teacher (:class:`agents.bc.PlantWheelbaseTeacher`), on the real envs.
 
 from __future__ import annotations
 
-import importlib.util
 import warnings
-from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -124,18 +122,8 @@ def test_the_estimated_teacher_needs_the_gain_entry():
     env.close()
 
 
-def _script(name: str):
-    spec = importlib.util.spec_from_file_location(
-        name, Path(__file__).resolve().parents[1] / f"scripts/{name}.py"
-    )
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def test_teacher_script_writes_its_table(tmp_path):
-    script = _script("residual_teacher")
+def test_teacher_script_writes_its_table(tmp_path, load_script):
+    script = load_script("residual_teacher")
     out = tmp_path / "teacher.md"
     assert script.main(["--episodes", "3", "--suites", "standard", "--out", str(out)]) == 0
     rows = [line for line in out.read_text().splitlines() if line.startswith("| `standard`")]
@@ -145,12 +133,12 @@ def test_teacher_script_writes_its_table(tmp_path):
     assert script.main(["--episodes", "0", "--out", str(out)]) == 2
 
 
-def test_outcomes_by_wheelbase_script(tmp_path):
+def test_outcomes_by_wheelbase_script(tmp_path, load_script):
     from agents.evaluate import evaluate
 
     for suite in ("disturbed", "standard"):
         evaluate(["expert"], suite, 4, 0, tmp_path / suite, "romeo-4r", 1, False)
-    script = _script("outcomes_by_wheelbase")
+    script = load_script("outcomes_by_wheelbase")
     out = tmp_path / "by_wheelbase"
     assert script.main([str(tmp_path / "disturbed"), "--bins", "2", "--out", str(out)]) == 0
     table = out.with_suffix(".md").read_text()

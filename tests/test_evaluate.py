@@ -243,15 +243,8 @@ def test_a_policy_for_another_env_exits_2(policy_file, tmp_path, capsys):
     assert "observation space mismatch" in err and str(policy_file) in err
 
 
-def test_leaderboard_script(tmp_path):
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parents[1] / "scripts/leaderboard.py"
-    spec = importlib.util.spec_from_file_location("leaderboard", path)
-    assert spec is not None and spec.loader is not None
-    script = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(script)
+def test_leaderboard_script(tmp_path, load_script):
+    script = load_script("leaderboard")
     argv = ["--episodes", "2", "--agents", "expert,discontinuous", "--workers", "1"]
     assert script.main([*argv, "--suites", "standard", "tight", "--out", str(tmp_path)]) == 0
     table = (tmp_path / "leaderboard.md").read_text().splitlines()

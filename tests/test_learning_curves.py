@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import csv
-import importlib.util
 from pathlib import Path
 
 import pytest
@@ -12,14 +11,6 @@ from agents.train import train
 from agents.train_config import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def _script(name: str = "learning_curves"):
-    spec = importlib.util.spec_from_file_location(name, ROOT / f"scripts/{name}.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 TINY = [
@@ -35,13 +26,13 @@ TINY = [
 ]
 
 
-def test_curves_and_csv_from_run_records(tmp_path):
+def test_curves_and_csv_from_run_records(tmp_path, load_script):
     runs = tmp_path / "runs"
     for name in ("shaping_off_ppo", "shaping_on_curriculum_ppo"):
         extra = ["curriculum.start_share=[0.6, 0.7]"] if "curriculum" in name else []
         train(load_config(ROOT / "configs" / f"{name}.yaml", TINY + extra), runs, progress=False)
     out = tmp_path / "curves"
-    assert _script().main(["--runs", str(runs), "--out", str(out)]) == 0
+    assert load_script("learning_curves").main(["--runs", str(runs), "--out", str(out)]) == 0
     assert out.with_suffix(".png").stat().st_size > 10_000
     with out.with_suffix(".csv").open() as f:
         rows = list(csv.DictReader(f))
@@ -52,21 +43,24 @@ def test_curves_and_csv_from_run_records(tmp_path):
     assert {float(r["curriculum_low"]) for r in rows if r["setting"] == "shaping_off_ppo"} == {0.0}
 
 
-def test_no_records_is_an_error_naming_the_directory(tmp_path, capsys):
-    assert _script().main(["--runs", str(tmp_path), "--out", str(tmp_path / "c")]) == 2
+def test_no_records_is_an_error_naming_the_directory(tmp_path, capsys, load_script):
+    assert (
+        load_script("learning_curves").main(["--runs", str(tmp_path), "--out", str(tmp_path / "c")])
+        == 2
+    )
     assert str(tmp_path) in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("timesteps, low", [(0, 0.9), (99, 0.9), (100, 0.85), (10**9, 0.85)])
-def test_curriculum_low_in_force_at_a_step(timesteps, low):
+def test_curriculum_low_in_force_at_a_step(timesteps, low, load_script):
     changes = [
         {"timesteps": 0, "start_share": [0.9, 0.97]},
         {"timesteps": 100, "start_share": [0.85, 0.97]},
     ]
-    assert _script().curriculum_low(changes, timesteps) == low
+    assert load_script("learning_curves").curriculum_low(changes, timesteps) == low
 
 
-def test_success_by_start_of_the_untrained_residual_is_the_experts(tmp_path):
+def test_success_by_start_of_the_untrained_residual_is_the_experts(tmp_path, load_script):
     """The zero-initialised residual policy is the expert, which parks from anywhere."""
     config = load_config(
         ROOT / "configs" / "residual_ppo.yaml",
@@ -75,7 +69,7 @@ def test_success_by_start_of_the_untrained_residual_is_the_experts(tmp_path):
     result = train(config, tmp_path, progress=False)
     out = tmp_path / "by_start"
     policy = tmp_path / "residual_ppo_seed0" / "final_model.zip"  # the run's sidecar is found
-    script = _script("success_by_start")
+    script = load_script("success_by_start")
     argv = [str(policy), "--shares", "0.6", "0", "--episodes", "3", "--out", str(out)]
     assert script.main(argv) == 0
     with out.with_suffix(".csv").open() as f:

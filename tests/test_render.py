@@ -134,17 +134,10 @@ def test_bad_input_raises():
         save_png(np.zeros((4, 4, 3)), "never.png")
 
 
-def test_episode_gif_script(tmp_path):
-    import importlib.util
-    from pathlib import Path
-
+def test_episode_gif_script(tmp_path, load_script):
     from PIL import Image
 
-    path = Path(__file__).resolve().parents[1] / "scripts/episode_gif.py"
-    spec = importlib.util.spec_from_file_location("episode_gif", path)
-    assert spec is not None and spec.loader is not None
-    script = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(script)
+    script = load_script("episode_gif")
     out = tmp_path / "episode.gif"
     assert script.main(["--vehicle", "car", "--every", "50", "--out", str(out)]) == 0
     with Image.open(out) as gif:
