@@ -125,11 +125,17 @@ def test_the_estimated_teacher_needs_the_gain_entry():
 def test_teacher_script_writes_its_table(tmp_path, load_script):
     script = load_script("residual_teacher")
     out = tmp_path / "teacher.md"
-    assert script.main(["--episodes", "3", "--suites", "standard", "--out", str(out)]) == 0
-    rows = [line for line in out.read_text().splitlines() if line.startswith("| `standard`")]
-    assert len(rows) == 3
-    # Without a mismatch the teacher's residual is 0: all three drive the expert's episodes.
-    assert len({row.split("|", 3)[3] for row in rows}) == 1
+    argv = ["--episodes", "3", "--suites", "standard", "disturbed", "--out", str(out)]
+    assert script.main(argv) == 0
+    lines = out.read_text().splitlines()
+    standard = [line.split(" | ") for line in lines if line.startswith("| `standard`")]
+    assert [row[1] for row in standard] == list(script.DRIVERS)
+    # Without a mismatch the teacher's residual is 0 and the plan is the scene's own: every
+    # driver drives the expert's episodes.
+    assert len({tuple(row[2:5]) for row in standard}) == 1
+    disturbed = [line.split(" | ") for line in lines if line.startswith("| `disturbed`")]
+    for row in disturbed:  # the quarters hold every episode
+        assert sum(int(q.split("/")[1]) for q in row[5].split(", ")) == 3
     assert script.main(["--episodes", "0", "--out", str(out)]) == 2
 
 
