@@ -1,14 +1,19 @@
 """The residual env's teacher driving alone, against the expert, on the evaluation scenes.
 
 Drives one episode in each of the first N evaluation scenes (``eval_seed(i)``, the scenes of
-``park-bench evaluate``) of each suite with residuals on top of the expert: zero (the expert),
-:class:`agents.bc.PlantWheelbaseTeacher` (the privileged teacher that the shipped residual
-policy learns from: the tracker told the plant's wheelbase), the same with the odometry's
-wheelbase estimate (an adaptive tracker without privileged information), and the teacher on
-plans made with the plant's wheelbase as well (privileged planning: for the plant in every
-scene, or only where the plant's turning radius is the larger, so that the plan stays within
-both vehicles' reach). Writes a Markdown table of the success and collision counts, the mean
-episode time and the parked episodes per quarter of the suite's wheelbase-scale range.
+``park-bench evaluate``) of each suite, in the residual env, for every combination of
+
+* a plan: the scene's own (the expert's, planned for the model's wheelbase); one planned for
+  the plant's vehicle (privileged); one planned for the plant only where its wheelbase is the
+  longer, so that the plan stays within both vehicles' turning radii (privileged); or one
+  planned for the longest wheelbase of the suite's range in every scene (a margin: no
+  knowledge of the scene's plant);
+* a steering correction: none (the expert), :class:`agents.bc.PlantWheelbaseTeacher` (the
+  privileged teacher the shipped residual policy learns from: the tracker told the plant's
+  wheelbase), or the same tracker with the odometry's wheelbase estimate (not privileged).
+
+Writes a Markdown table of the success and collision counts, the mean episode time and the
+parked episodes per quarter of the suite's wheelbase-scale range.
 
 The expert here is the residual env's own controller, on the env's exact state; the
 evaluation's ``expert`` agent reads its state from the ``float32`` observation, so some of its
@@ -36,30 +41,42 @@ from park_env.envs.vector import ParkingVecEnv
 from park_env.suites import EpisodeSpec, eval_seed, get_suite, sample_episode
 
 RESIDUAL_ENV = "park_env/ParallelParkingResidual-v0"
+# How the steering is corrected: not at all (the expert), by the privileged teacher, or by the
+# same tracker with the odometry's wheelbase estimate.
 EXPERT, TEACHER, ESTIMATED = "expert", "teacher (plant wheelbase)", "tracker, estimated wheelbase"
-PLANT_PLAN = "teacher on a plan for the plant"
-REACHABLE_PLAN = "teacher on a plan within both turning radii"
-DRIVERS = (EXPERT, TEACHER, ESTIMATED, PLANT_PLAN, REACHABLE_PLAN)
+TRACKERS = (EXPERT, TEACHER, ESTIMATED)
+# Which plan is driven: the scene's own (for the model), one for the plant (privileged), one for
+# the plant only where its turning radius is the larger (privileged), or one for the longest
+# wheelbase of the suite's range (a margin; no knowledge of the scene's plant).
+OWN, PLANT, REACHABLE, MARGIN = (
+    "own",
+    "for the plant",
+    "within both turning radii",
+    "for the suite's longest wheelbase",
+)
+PLANS = (OWN, PLANT, REACHABLE, MARGIN)
 QUARTERS = 4  # bins of the suite's wheelbase-scale range in the table
 
 
-def replanned(spec: EpisodeSpec, driver: str) -> tuple[EpisodeSpec, bool]:
-    """The episode with the plan the driver uses, and whether the planner found it.
-
-    ``PLANT_PLAN`` plans for the plant's vehicle; ``REACHABLE_PLAN`` does so only where the
-    plant's wheelbase is the longer (its smallest turning radius the larger), so that the plan's
-    curvature is within the reach of both the model and the plant; otherwise, and where the
-    planning fails, the episode keeps its plan. The scene geometry and the start stay.
-    """
-    plant = spec.plant_vehicle
-    longer = plant.wheelbase > spec.scene.vehicle.wheelbase
-    if plant is spec.scene.vehicle or (driver == REACHABLE_PLAN and not longer):
+def replanned(spec: EpisodeSpec, plan: str, suite: str) -> tuple[EpisodeSpec, bool]:
+    """The episode with the plan ``plan`` names, and whether the planner found it (where it
+    does not, and where the plan would be the model's, the episode keeps its own plan). The
+    scene geometry and the start stay."""
+    model, planned_for = spec.scene.vehicle, spec.plant_vehicle
+    if plan == MARGIN:
+        longest = get_suite(suite).disturbance.wheelbase_scale[1]
+        planned_for = model.with_changes(wheelbase=model.wheelbase * longest)
+    if (
+        plan == OWN
+        or planned_for.wheelbase == model.wheelbase
+        or (plan == REACHABLE and planned_for.wheelbase < model.wheelbase)
+    ):
         return spec, True
-    plan = plan_parking(build_scene(plant, SceneParams.from_dict(spec.scene.to_dict())))
-    return (replace(spec, plan=plan), True) if plan.feasible else (spec, False)
+    found = plan_parking(build_scene(planned_for, SceneParams.from_dict(spec.scene.to_dict())))
+    return (replace(spec, plan=found), True) if found.feasible else (spec, False)
 
 
-def drive(suite: str, driver: str, episodes: int) -> dict[str, Any]:
+def drive(suite: str, plan: str, tracker: str, episodes: int) -> dict[str, Any]:
     """One episode per evaluation scene: success and collision counts, mean time (s), the
     parked episodes per quarter of the wheelbase-scale range, the scenes left unplanned."""
     env = ParkingVecEnv(RESIDUAL_ENV, episodes, {"suite": suite, "observe_curvature_gain": True})
@@ -68,17 +85,15 @@ def drive(suite: str, driver: str, episodes: int) -> dict[str, Any]:
         sample_episode(np.random.default_rng(eval_seed(i)), vehicle, suite) for i in range(episodes)
     ]
     scales = np.array([spec.disturbance.wheelbase_scale for spec in specs])
-    unplanned = 0
-    if driver in (PLANT_PLAN, REACHABLE_PLAN):
-        options = []
-        for spec in specs:
-            spec, planned = replanned(spec, driver)
-            options.append({"episode": spec})
-            unplanned += not planned
-        env.set_options(options)
+    options, unplanned = [], 0
+    for spec in specs:
+        spec, found = replanned(spec, plan, suite)
+        options.append({"episode": spec})
+        unplanned += not found
+    env.set_options(options)
     env.seed(eval_seed(0))
     env.reset()
-    teacher = None if driver == EXPERT else PlantWheelbaseTeacher(env, driver == ESTIMATED)
+    teacher = None if tracker == EXPERT else PlantWheelbaseTeacher(env, tracker == ESTIMATED)
     running = np.ones(episodes, dtype=bool)
     success, collision, time = np.zeros(episodes), np.zeros(episodes), np.zeros(episodes)
     try:
@@ -104,7 +119,7 @@ def drive(suite: str, driver: str, episodes: int) -> dict[str, Any]:
         "collision": int(collision.sum()),
         "time": float(time.mean()),
         "by_quarter": by_quarter,
-        "unplanned": unplanned if driver in (PLANT_PLAN, REACHABLE_PLAN) else "—",
+        "unplanned": unplanned,
     }
 
 
@@ -125,18 +140,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         " residual env's own controller on the exact state (zero residual); the evaluation's"
         " `expert` agent reads the `float32` observation, so some episodes end a step apart.",
         "",
-        "| suite | driver | success | collision | mean time (s) | parked by wheelbase quarter |"
-        " no plan found |",
-        "|---|---|---|---|---|---|---|",
+        "| suite | plan | steering | success | collision | mean time (s) |"
+        " parked by wheelbase quarter | no plan found |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for suite in args.suites:
-        for driver in DRIVERS:
-            r = drive(suite, driver, args.episodes)
-            lines.append(
-                f"| `{suite}` | {driver} | {r['success']} / {args.episodes} | {r['collision']} "
-                f"| {r['time']:.3f} | {r['by_quarter']} | {r['unplanned']} |"
-            )
-            print(lines[-1], file=sys.stderr)
+        for plan in PLANS:
+            for tracker in TRACKERS:
+                r = drive(suite, plan, tracker, args.episodes)
+                lines.append(
+                    f"| `{suite}` | {plan} | {tracker} | {r['success']} / {args.episodes} "
+                    f"| {r['collision']} | {r['time']:.3f} | {r['by_quarter']} "
+                    f"| {r['unplanned']} |"
+                )
+                print(lines[-1], file=sys.stderr)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text("\n".join(lines) + "\n")
     print(f"wrote {args.out}", file=sys.stderr)

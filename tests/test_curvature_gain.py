@@ -129,13 +129,14 @@ def test_teacher_script_writes_its_table(tmp_path, load_script):
     assert script.main(argv) == 0
     lines = out.read_text().splitlines()
     standard = [line.split(" | ") for line in lines if line.startswith("| `standard`")]
-    assert [row[1] for row in standard] == list(script.DRIVERS)
-    # Without a mismatch the teacher's residual is 0 and the plan is the scene's own: every
-    # driver drives the expert's episodes.
-    assert len({tuple(row[2:5]) for row in standard}) == 1
+    combinations = [(plan, tracker) for plan in script.PLANS for tracker in script.TRACKERS]
+    assert [(row[1], row[2]) for row in standard] == combinations
+    # Without a mismatch the teacher's residual is 0 and every plan is the scene's own: every
+    # combination drives the expert's episodes.
+    assert len({tuple(row[3:]) for row in standard}) == 1
     disturbed = [line.split(" | ") for line in lines if line.startswith("| `disturbed`")]
     for row in disturbed:  # the quarters hold every episode
-        assert sum(int(q.split("/")[1]) for q in row[5].split(", ")) == 3
+        assert sum(int(q.split("/")[1]) for q in row[6].split(", ")) == 3
     assert script.main(["--episodes", "0", "--out", str(out)]) == 2
 
 
