@@ -40,6 +40,7 @@ import gymnasium as gym
 import numpy as np
 from tqdm import tqdm
 
+from agents.adaptive import AdaptiveExpertAgent
 from agents.base import DEFAULT_VEHICLE, Agent
 from agents.discontinuous import DiscontinuousAgent
 from agents.expert import ExpertAgent
@@ -51,7 +52,11 @@ from park_env.core.vehicle import vehicle_preset
 from park_env.metrics import METRIC_NAMES
 from park_env.suites import EVAL_SEEDS, EpisodeSpec, eval_seed, get_suite, sample_episode
 
-BUILTIN_AGENTS = {"expert": ExpertAgent, "discontinuous": DiscontinuousAgent}
+BUILTIN_AGENTS = {
+    "expert": ExpertAgent,
+    "discontinuous": DiscontinuousAgent,
+    "adaptive": AdaptiveExpertAgent,
+}
 DEFAULT_AGENTS = ("expert", "discontinuous")
 POLICY_DIR = Path("results/policies")
 DEFAULT_SUITE = "standard"

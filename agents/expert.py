@@ -51,6 +51,10 @@ class TrackingAgent(Agent):
         assert plan.path is not None and plan.speed is not None
         return plan.path, plan.speed
 
+    def wheelbase(self, observation: Any, config: EnvConfig) -> float:
+        """m, the wheelbase the tracker assumes: the model's (the config's vehicle)."""
+        return config.vehicle_params.wheelbase
+
     def reset(self, observation: Any, info: dict[str, Any]) -> None:
         plan = info.get("plan")
         if not isinstance(plan, Plan):
@@ -81,7 +85,7 @@ class TrackingAgent(Agent):
             state,
             self._reference,
             self._tracker,
-            v.wheelbase,
+            self.wheelbase(observation, config),
             v.max_steer,
             v.max_steer_rate,
             actuator_of(config).max_accel,

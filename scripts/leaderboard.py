@@ -1,11 +1,11 @@
 """Every agent on every randomised suite: one table of the headline metrics.
 
 Runs ``park-bench evaluate`` (:func:`agents.evaluate.evaluate`) for each suite with the same
-agents (default: the main command's, the built-in agents and every policy under
-``results/policies/``), each evaluation in ``<out>/<suite>/`` (its summary, CSV, figures and
-run record; the trajectory logs are not kept in git), and writes ``<out>/leaderboard.md``:
-per agent and suite the success rate [95 % Wilson interval], the collisions and the mean
-episode time [95 % t interval].
+agents (default: the main command's — the expert, the stop-and-steer baseline and every policy
+under ``results/policies/`` — and the adaptive expert, :mod:`agents.adaptive`), each evaluation
+in ``<out>/<suite>/`` (its summary, CSV, figures and run record; the trajectory logs are not
+kept in git), and writes ``<out>/leaderboard.md``: per agent and suite the success rate [95 %
+Wilson interval], the collisions and the mean episode time [95 % t interval].
 
     python scripts/leaderboard.py [--suites standard tight disturbed] [--episodes 50] \\
         [--agents expert,discontinuous,...] [--out results/suites]
@@ -19,7 +19,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from agents.evaluate import default_agent_specs, evaluate, parse_agent_list
+from agents.evaluate import DEFAULT_AGENTS, default_agent_specs, evaluate, parse_agent_list
 from agents.report import t_interval, wilson_interval
 
 DEFAULT_SUITES = ("standard", "tight", "disturbed")
@@ -63,7 +63,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("results/suites"))
     args = parser.parse_args(argv)
     try:
-        specs = default_agent_specs() if args.agents is None else parse_agent_list(args.agents)
+        if args.agents is None:  # the main command's agents, and the adaptive expert
+            specs = default_agent_specs()
+            specs.insert(len(DEFAULT_AGENTS), "adaptive")
+        else:
+            specs = parse_agent_list(args.agents)
         results, names = {}, []
         for suite in args.suites:
             result = evaluate(
