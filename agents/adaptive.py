@@ -27,12 +27,19 @@ from agents.base import DEFAULT_VEHICLE
 from agents.expert import TrackingAgent
 from park_env.core.path import PathSamples
 from park_env.core.planner import Plan, plan_parking
-from park_env.core.scene import SceneParams, build_scene
+from park_env.core.scene import Scene, SceneParams, build_scene
 from park_env.envs.batch import CURVATURE_GAIN_SCALE
 from park_env.envs.config import EnvConfig
 from park_env.tracking import TrackerParams
 
 DEFAULT_MARGIN = 1.08  # the disturbed suite's longest plant wheelbase, × the model's
+
+
+def plan_for_wheelbase(scene: Scene, wheelbase: float) -> Plan:
+    """The planner's plan of ``scene``'s geometry (slot, gaps, street, start) for its vehicle
+    with another wheelbase (m): a plan within that vehicle's turning radius."""
+    vehicle = scene.vehicle.with_changes(wheelbase=wheelbase)
+    return plan_parking(build_scene(vehicle, SceneParams.from_dict(scene.to_dict())))
 
 
 class AdaptiveExpertAgent(TrackingAgent):
@@ -57,12 +64,9 @@ class AdaptiveExpertAgent(TrackingAgent):
         return {"observe_curvature_gain": True}
 
     def reference(self, plan: Plan) -> tuple[PathSamples, float]:
-        model = plan.scene.vehicle
         self.replanned = False
         if self.margin > 1:
-            longer = model.with_changes(wheelbase=model.wheelbase * self.margin)
-            scene = build_scene(longer, SceneParams.from_dict(plan.scene.to_dict()))
-            margin_plan = plan_parking(scene)
+            margin_plan = plan_for_wheelbase(plan.scene, plan.scene.vehicle.wheelbase * self.margin)
             if margin_plan.feasible:
                 plan, self.replanned = margin_plan, True
         return super().reference(plan)

@@ -34,9 +34,8 @@ from typing import Any
 
 import numpy as np
 
+from agents.adaptive import plan_for_wheelbase
 from agents.bc import PlantWheelbaseTeacher
-from park_env.core.planner import plan_parking
-from park_env.core.scene import SceneParams, build_scene
 from park_env.envs.vector import ParkingVecEnv
 from park_env.suites import EpisodeSpec, eval_seed, get_suite, sample_episode
 
@@ -62,17 +61,13 @@ def replanned(spec: EpisodeSpec, plan: str, suite: str) -> tuple[EpisodeSpec, bo
     """The episode with the plan ``plan`` names, and whether the planner found it (where it
     does not, and where the plan would be the model's, the episode keeps its own plan). The
     scene geometry and the start stay."""
-    model, planned_for = spec.scene.vehicle, spec.plant_vehicle
+    model = spec.scene.vehicle.wheelbase
+    wheelbase = spec.plant_vehicle.wheelbase  # m, the wheelbase to plan for
     if plan == MARGIN:
-        longest = get_suite(suite).disturbance.wheelbase_scale[1]
-        planned_for = model.with_changes(wheelbase=model.wheelbase * longest)
-    if (
-        plan == OWN
-        or planned_for.wheelbase == model.wheelbase
-        or (plan == REACHABLE and planned_for.wheelbase < model.wheelbase)
-    ):
+        wheelbase = model * get_suite(suite).disturbance.wheelbase_scale[1]
+    if plan == OWN or wheelbase == model or (plan == REACHABLE and wheelbase < model):
         return spec, True
-    found = plan_parking(build_scene(planned_for, SceneParams.from_dict(spec.scene.to_dict())))
+    found = plan_for_wheelbase(spec.scene, wheelbase)
     return (replace(spec, plan=found), True) if found.feasible else (spec, False)
 
 
