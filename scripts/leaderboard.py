@@ -34,13 +34,13 @@ def cells(rows: Sequence[dict[str, Any]], agent: str) -> str:
 
 
 def leaderboard(
-    results: dict[str, list[dict[str, Any]]], agents: Sequence[str], episodes: int
+    results: dict[str, list[dict[str, Any]]], agents: Sequence[str], episodes: int, vehicle: str
 ) -> str:
     suites = list(results)
     lines = [
         "# Leaderboard: every agent on every suite (`scripts/leaderboard.py`)",
         "",
-        f"Vehicle `romeo-4r`, evaluation episodes 0–{episodes - 1} of each suite (`eval_seed(i)`, "
+        f"Vehicle `{vehicle}`, evaluation episodes 0–{episodes - 1} of each suite (`eval_seed(i)`, "
         "the same scenes for every agent). Per suite: success rate [95 % Wilson interval] "
         "(parked / episodes), collisions, mean episode time in s [95 % t interval]; the full "
         "tables are in `<suite>/summary.md`.",
@@ -80,7 +80,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(e, file=sys.stderr)
         return 2
     out = args.out / "leaderboard.md"
-    out.write_text(leaderboard(results, names, args.episodes))
+    out.write_text(leaderboard(results, names, args.episodes, args.vehicle))
     print(f"wrote {out}", file=sys.stderr)
     return 0
 
