@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import copy
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -34,6 +35,7 @@ import numpy as np
 import torch
 
 from agents.train_config import BCConfig
+from park_env.envs.batch import track_expert
 from park_env.envs.vector import ParkingVecEnv
 from park_env.sim.kinematics import SPEED
 from park_env.tracking import TrackerParams, TrackerState, track
@@ -126,22 +128,11 @@ class PlantWheelbaseTeacher:
             plant = v.wheelbase / state.curvature_gain.gain
         else:
             plant = np.array([ep.plant_vehicle.wheelbase for ep in state.episodes if ep])
-        rates = [
-            track(
-                state.kin,
-                state.reference,
-                state.expert_tracker,
-                wheelbase,
-                v.max_steer,
-                v.max_steer_rate,
-                state.actuator.max_accel,
-                task.tracker,
-            )[1]
-            for wheelbase in (plant, v.wheelbase)
-        ]
+        knowing = track_expert(state, task, plant)[1]
+        expert = track_expert(state, task)[1]
         moving = np.abs(state.kin[:, SPEED]) >= task.tracker.rest_speed
         bound = batch.config.residual_bound * v.max_steer_rate
-        steer = np.where(moving, np.clip((rates[0] - rates[1]) / bound, -1.0, 1.0), 0.0)
+        steer = np.where(moving, np.clip((knowing - expert) / bound, -1.0, 1.0), 0.0)
         return np.stack([np.zeros(len(steer)), steer], axis=1)
 
 
@@ -265,27 +256,39 @@ class Validation:
         return self.success_rate - self.collision_rate
 
 
-def validate(env: ParkingVecEnv, policy: Any, scene_seed: int) -> Validation:
-    """``policy`` driving one episode in each of the env's scenes (scene i seeded with
-    ``scene_seed + i``), deterministically."""
+def episode_ends(
+    env: ParkingVecEnv, act: Callable[[np.ndarray], np.ndarray], scene_seed: int
+) -> list[dict[str, Any]]:
+    """One episode in each of the env's scenes (scene i seeded with ``scene_seed + i``), the
+    actions ``act(observations)`` ``(N, 2)`` every step; the end-of-episode info of each scene
+    (later episodes of a scene that ended early are not waited for)."""
     env.seed(scene_seed)
     obs = np.asarray(env.reset())
     running = np.ones(env.num_envs, dtype=bool)
-    success = np.zeros(env.num_envs, dtype=bool)
-    collision = np.zeros(env.num_envs, dtype=bool)
-    curv_rate = np.full(env.num_envs, np.nan)
+    ends: list[dict[str, Any]] = [{} for _ in range(env.num_envs)]
     while running.any():
-        action, _ = policy.predict(obs, deterministic=True)
-        next_obs, _, dones, infos = env.step(np.clip(np.asarray(action, dtype=float), -1, 1))
+        next_obs, _, dones, infos = env.step(act(obs))
         obs = np.asarray(next_obs)
         for i in np.flatnonzero(dones & running).tolist():
-            success[i], collision[i] = bool(infos[i]["success"]), bool(infos[i]["collision"])
-            curv_rate[i] = infos[i]["max_curv_rate"]
+            ends[i] = infos[i]
             running[i] = False
+    return ends
+
+
+def validate(env: ParkingVecEnv, policy: Any, scene_seed: int) -> Validation:
+    """``policy`` driving one episode in each of the env's scenes (scene i seeded with
+    ``scene_seed + i``), deterministically."""
+
+    def act(obs: np.ndarray) -> np.ndarray:
+        action, _ = policy.predict(obs, deterministic=True)
+        return np.clip(np.asarray(action, dtype=float), -1, 1)
+
+    ends = episode_ends(env, act, scene_seed)
+    curv_rate = np.array([info["max_curv_rate"] for info in ends], dtype=float)
     moved = curv_rate[np.isfinite(curv_rate)]
     return Validation(
-        float(success.mean()),
-        float(collision.mean()),
+        float(np.mean([bool(info["success"]) for info in ends])),
+        float(np.mean([bool(info["collision"]) for info in ends])),
         float(moved.mean()) if len(moved) else float("nan"),
     )
 

@@ -47,16 +47,21 @@ def episode_plants(run: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
     return np.array(scales), np.array(beyond)
 
 
+def bin_of(scales: Sequence[float], edges: np.ndarray) -> np.ndarray:
+    """The bin ``k`` of each scale, ``edges[k] <= scale < edges[k + 1]`` (the last bin closed)."""
+    return np.clip(np.searchsorted(edges, scales, side="right") - 1, 0, len(edges) - 2)
+
+
 def outcomes_by_bin(
-    rows: Sequence[dict[str, Any]], scales: Sequence[float], edges: np.ndarray
+    rows: Sequence[dict[str, Any]], bins: np.ndarray, count: int
 ) -> dict[str, list[tuple[Estimate, int]]]:
-    """Per agent, per bin ``[edges[k], edges[k + 1])``: the success estimate and collisions."""
-    bins = np.clip(np.searchsorted(edges, scales, side="right") - 1, 0, len(edges) - 2)
+    """Per agent, per bin ``0 … count − 1`` of the episodes: the success estimate and
+    collisions."""
     out: dict[str, list[tuple[Estimate, int]]] = {}
     for agent in dict.fromkeys(r["agent"] for r in rows):
         mine = [r for r in rows if r["agent"] == agent]
         cells = []
-        for k in range(len(edges) - 1):
+        for k in range(count):
             in_bin = [r for r in mine if bins[r["episode"]] == k]
             parked = sum(r["success"] for r in in_bin)
             cells.append(
@@ -71,7 +76,7 @@ def markdown(
     edges: np.ndarray,
     source: Path,
     rows: Sequence[dict[str, Any]],
-    scales: np.ndarray,
+    bins: np.ndarray,
     beyond: np.ndarray,
 ) -> str:
     labels = [f"{a:.2f}–{b:.2f}" for a, b in itertools.pairwise(edges)]
@@ -88,7 +93,6 @@ def markdown(
     for agent, cells in table.items():
         text = [f"{e.cell(2)} ({round(e.mean * e.n)}/{e.n}), {hits} coll." for e, hits in cells]
         lines.append(f"| {agent} | " + " | ".join(text) + " |")
-    bins = np.clip(np.searchsorted(edges, scales, side="right") - 1, 0, len(edges) - 2)
     counts = [
         f"{int(beyond[bins == k].sum())}/{int((bins == k).sum())}" for k in range(len(labels))
     ]
@@ -153,10 +157,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     edges = np.linspace(low, high, args.bins + 1)
     scales, beyond = episode_plants(run)
-    table = outcomes_by_bin(rows, scales, edges)
+    bins = bin_of(scales, edges)
+    table = outcomes_by_bin(rows, bins, args.bins)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.with_suffix(".md").write_text(
-        markdown(table, edges, args.evaluation, rows, scales, beyond)
+        markdown(table, edges, args.evaluation, rows, bins, beyond)
     )
     save_figure(table, edges, args.out.with_suffix(".png"))
     print(

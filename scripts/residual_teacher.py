@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from agents.adaptive import plan_for_wheelbase
-from agents.bc import PlantWheelbaseTeacher
+from agents.bc import PlantWheelbaseTeacher, episode_ends
 from park_env.envs.vector import ParkingVecEnv
 from park_env.suites import EpisodeSpec, eval_seed, get_suite, sample_episode
 
@@ -86,21 +86,18 @@ def drive(suite: str, plan: str, tracker: str, episodes: int) -> dict[str, Any]:
         options.append({"episode": spec})
         unplanned += not found
     env.set_options(options)
-    env.seed(eval_seed(0))
-    env.reset()
     teacher = None if tracker == EXPERT else PlantWheelbaseTeacher(env, tracker == ESTIMATED)
-    running = np.ones(episodes, dtype=bool)
-    success, collision, time = np.zeros(episodes), np.zeros(episodes), np.zeros(episodes)
     try:
-        while running.any():
-            action = np.zeros((episodes, 2)) if teacher is None else teacher.actions()
-            _, _, dones, infos = env.step(action)
-            for i in np.flatnonzero(dones & running).tolist():
-                success[i], collision[i] = infos[i]["success"], infos[i]["collision"]
-                time[i] = infos[i]["time"]
-                running[i] = False
+        ends = episode_ends(
+            env,
+            lambda obs: np.zeros((episodes, 2)) if teacher is None else teacher.actions(),
+            eval_seed(0),
+        )
     finally:
         env.close()
+    success = np.array([bool(info["success"]) for info in ends])
+    collision = np.array([bool(info["collision"]) for info in ends])
+    time = np.array([info["time"] for info in ends])
     low, high = get_suite(suite).disturbance.wheelbase_scale
     by_quarter = "—"
     if high > low:

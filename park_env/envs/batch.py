@@ -38,7 +38,7 @@ from functools import cached_property
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from park_env.core.geometry import BoolArray, FloatArray
 from park_env.core.path import MAX_SAMPLE_SPACING
@@ -373,8 +373,12 @@ def advance(
     )
 
 
-def expert_commands(state: BatchState, task: TaskParams) -> tuple[FloatArray, FloatArray]:
-    """The expert tracker's (speed m/s, steering rate rad/s) commands; advances its pieces."""
+def track_expert(
+    state: BatchState, task: TaskParams, wheelbase: ArrayLike | None = None
+) -> tuple[FloatArray, FloatArray, TrackerState]:
+    """The expert tracker's (speed m/s, steering rate rad/s) commands from its own progress, and
+    its progress after them (not stored); ``wheelbase`` (m, one or one per scene) replaces the
+    model's, the one the expert assumes."""
     assert state.reference is not None
     v = task.vehicle
     accel = state.actuator.max_accel  # one value, or one per scene when they differ
@@ -382,13 +386,18 @@ def expert_commands(state: BatchState, task: TaskParams) -> tuple[FloatArray, Fl
         state.kin,
         state.reference,
         state.expert_tracker,
-        v.wheelbase,
+        v.wheelbase if wheelbase is None else wheelbase,
         v.max_steer,
         v.max_steer_rate,
         accel,
         task.tracker,
     )
-    state.expert_tracker = tracker
+    return speed, rate, tracker
+
+
+def expert_commands(state: BatchState, task: TaskParams) -> tuple[FloatArray, FloatArray]:
+    """The expert tracker's (speed m/s, steering rate rad/s) commands; advances its pieces."""
+    speed, rate, state.expert_tracker = track_expert(state, task)
     return speed, rate
 
 
