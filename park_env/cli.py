@@ -21,7 +21,7 @@ import sys
 from collections.abc import Callable, Sequence
 
 from park_env.core.plan_file import plan_to_dict, write_plan
-from park_env.core.planner import Plan, PlannerConfig, plan_parking
+from park_env.core.planner import SPLINES, Plan, PlannerConfig, plan_parking
 from park_env.core.scene import SceneParams, build_scene
 from park_env.core.selector import SELECTORS
 from park_env.core.vehicle import PRESETS, VehicleParams, vehicle_preset
@@ -66,6 +66,12 @@ def add_plan_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--selector", choices=sorted(SELECTORS), default="fuzzy", help="how Lp is chosen"
     )
+    p.add_argument(
+        "--spline",
+        choices=list(SPLINES),
+        default="clothoid",
+        help="β-spline construction: clothoid target (default) or the seed's vertices on arcs",
+    )
     p.add_argument("--json", metavar="PATH", help="write the plan file here ('-': stdout)")
     p.add_argument("--plot", metavar="PNG", help="write a figure of the plan here")
     p.set_defaults(func=cmd_plan)
@@ -90,13 +96,14 @@ def plan_summary_line(plan: Plan) -> str:
     head = f"{v.name}, slot {plan.scene.slot_length:.3f} m"
     if not plan.feasible:
         return f"{head}: infeasible: {plan.reason}"
-    assert plan.manoeuvre is not None and plan.path is not None and plan.outcome is not None
-    m = plan.manoeuvre
+    assert plan.design is not None and plan.path is not None and plan.outcome is not None
+    r1, r2, lp = plan.design
     delta = f" delta={plan.delta:.3f} m" if plan.delta is not None else ""
     return (
-        f"{head}: {plan.outcome.value} at {plan.speed:.3f} m/s; R1={m.r1:.3f} R2={m.r2:.3f} "
-        f"Lp={m.lp:.3f} m{delta}; path {plan.path.length:.2f} m, {len(plan.path)} samples, "
-        f"{len(plan.stop_points)} stop(s) before the goal"
+        f"{head}: {plan.outcome.value} at {plan.speed:.3f} m/s; R1={r1:.3f} R2={r2:.3f} "
+        f"Lp={lp:.3f} m{delta}; path {plan.path.length:.2f} m, {len(plan.path)} samples, "
+        f"{plan.moves} move(s), {len(plan.stop_points)} stop(s) before the goal, "
+        f"max steering-rate ratio {plan.max_rate_ratio:.3f}"
     )
 
 
@@ -105,7 +112,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         vehicle = _vehicle(args)
         params = SceneParams(**{field: getattr(args, field) for field in SCENE_OPTIONS.values()})
         scene = build_scene(vehicle, params)
-        plan = plan_parking(scene, PlannerConfig(selector=args.selector))
+        plan = plan_parking(scene, PlannerConfig(selector=args.selector, spline=args.spline))
     except ValueError as e:
         _error(str(e))
         return EXIT_BAD_INPUT

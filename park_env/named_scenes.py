@@ -1,11 +1,13 @@
-"""Named ROMEO scenes that reproduce each outcome of the seed's section 3.8 algorithm.
+"""Named ROMEO scenes that reproduce each outcome of the planner.
 
 Each :class:`NamedScene` fixes a preset and the scene parameters (metres) and states the
-outcome the planner should reach there: a β-spline at the cruise speed v_ini, a β-spline at a
-reduced speed vmax(δ_col) > v_thr, or the discontinuous two-arc manoeuvre with stops. They mirror
-the seed's experiments: Fig. 17(b) (ROMEO-3R, speed cut), Fig. 19(a) (ROMEO-4R, speed cut) and
-Fig. 19(b) (ROMEO-4R, stop-and-steer). ``scripts/planner_outcomes.py`` plots them and
-``tests/test_cli.py`` checks that each still gives its outcome.
+outcome the planner (default configuration) should reach there: a β-spline at the cruise speed
+v_ini, a β-spline at a reduced speed above v_thr (both by the exact steering-rate bound), or the
+discontinuous two-arc manoeuvre with stops. They follow the seed's experiments: Fig. 17(b)
+(ROMEO-3R, speed cut), Fig. 19(a) (ROMEO-4R, speed cut; the seed's scene is continuous at v_ini
+for the clothoid construction, so a shorter slot stands in) and Fig. 19(b) (ROMEO-4R,
+stop-and-steer). ``scripts/planner_outcomes.py`` plots them and ``tests/test_cli.py`` checks
+that each still gives its outcome.
 """
 
 from __future__ import annotations
@@ -46,14 +48,15 @@ NAMED_SCENES: dict[str, NamedScene] = {
             "romeo-3r",
             SceneParams(slot_length=2.15),
             Outcome.REDUCED_SPEED,
-            "ROMEO-3R, slot 1.6 L: δ_col < δ_vel at v_ini, β-spline at vmax (cf. seed Fig. 17(b))",
+            "ROMEO-3R, slot 1.6 L: below the clothoid path's limit at v_ini, β-spline at a cut "
+            "speed (cf. seed Fig. 17(b))",
         ),
         NamedScene(
             "romeo4r_reduced_speed",
             "romeo-4r",
-            SceneParams(slot_length=4.2, lateral_offset=1.44, street_width=2.94),
+            SceneParams(slot_length=3.73),
             Outcome.REDUCED_SPEED,
-            "ROMEO-4R, slot 2.0 L, driving line 0.2 W beside the parked cars, street gap 0.75 W: "
+            "ROMEO-4R, slot 1.78 L: between the clothoid path's limits at v_thr and v_ini, "
             "speed cut below v_ini (cf. seed Fig. 19(a))",
         ),
         NamedScene(
@@ -62,8 +65,8 @@ NAMED_SCENES: dict[str, NamedScene] = {
             SceneParams(slot_length=3.633, lateral_offset=1.296, street_width=2.496),
             Outcome.DISCONTINUOUS,
             "ROMEO-4R, slot 1.73 L, driving line 0.08 W beside the parked cars, street gap "
-            "0.5 W: every design's vmax(δ_col) ≤ v_thr, two-arc manoeuvre with stops "
-            "(cf. seed Fig. 19(b))",
+            "0.5 W: no β-spline passes the exact checks above v_thr, two-arc manoeuvre with "
+            "stops (cf. seed Fig. 19(b))",
         ),
     )
 }

@@ -78,7 +78,10 @@ def test_the_estimate_finds_the_wheelbase_ratio(i):
 
 def test_the_estimate_stays_at_one_without_a_mismatch():
     gains, _ = residual_episode("standard", 0)
-    np.testing.assert_allclose(gains, 1.0, atol=1e-4)
+    # Δs · tan φ̄ / l is exact for constant steering; while the steering turns during a step
+    # (continuous-curvature plans) the first turning steps carry a transient of a few 1e-3.
+    np.testing.assert_allclose(gains, 1.0, atol=5e-3)
+    np.testing.assert_allclose(gains[-20:], 1.0, atol=1e-4)
 
 
 def test_teacher_is_zero_without_a_mismatch_and_at_rest():

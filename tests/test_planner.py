@@ -7,9 +7,9 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from park_env.core.delta import Outcome, choose_delta_and_speed, max_speed_for_delta
+from park_env.core.delta import Outcome, choose_delta_and_speed
 from park_env.core.path import MAX_SAMPLE_SPACING
-from park_env.core.planner import PlannerConfig, plan_parking
+from park_env.core.planner import SPLINE_CLEARANCE, PlannerConfig, plan_parking
 from park_env.core.scene import SceneParams, build_scene
 from park_env.core.vehicle import PRESETS
 
@@ -63,26 +63,59 @@ def check_plan(plan):
             assert p.curvature[i] == pytest.approx(0, abs=1e-9)
             assert p.curvature[i + 1] == pytest.approx(0, abs=1e-9)
             assert p.direction[i] != p.direction[i + 1]
-    choice = choose_delta_and_speed(scene, plan.manoeuvre)
-    b = plan.bounds
+    check_speed_and_labels(plan)
+
+
+def needed_rate_ratio(plan):
+    """max φ̇ / φ̇max the sampled path needs at the planned speed, by finite differences over
+    moving samples (a mean over each ≤ 2 cm step, so at most the planner's exact value)."""
+    p, v = plan.path, plan.scene.vehicle
+    ds = np.diff(p.s)
+    moving = (ds > 0) & (p.direction[1:] == p.direction[:-1])
+    slope = np.abs(np.diff(p.curvature))[moving] / ds[moving]
+    kappa = 0.5 * (p.curvature[1:] + p.curvature[:-1])[moving]
+    need = plan.speed * v.wheelbase * slope / (1 + (v.wheelbase * kappa) ** 2)
+    return float(np.max(need, initial=0.0)) / v.max_steer_rate
+
+
+def check_speed_and_labels(plan):
+    """The outcome follows the exact steering-rate bound; the seed's section 3.8 is reported."""
+    scene, v, p = plan.scene, plan.scene.vehicle, plan.path
+    assert plan.moves == 1 + len(plan.path.direction_changes())
+    seed = choose_delta_and_speed(scene, plan.manoeuvre) if plan.manoeuvre else None
+    assert plan.seed_outcome is not None and plan.bounds is not None
+    if plan.continuous:
+        assert plan.max_rate_ratio <= 1.0 + 1e-9
+        assert needed_rate_ratio(plan) <= plan.max_rate_ratio * (1 + 1e-3) + 1e-9
+        assert plan.delta is not None and plan.delta > 0
     if plan.outcome is Outcome.CONTINUOUS:
-        assert choice.outcome is Outcome.CONTINUOUS
-        assert b.delta_vel <= plan.delta <= b.delta_col and plan.speed == v.cruise_speed
+        assert plan.speed == v.cruise_speed
     elif plan.outcome is Outcome.REDUCED_SPEED:
-        assert choice.outcome is Outcome.REDUCED_SPEED
-        assert plan.delta == b.delta_col < b.delta_vel
-        vmax = max_speed_for_delta(plan.manoeuvre, b.delta_col, v.wheelbase, v.max_steer_rate)
-        assert plan.speed == pytest.approx(vmax) and v.min_speed < plan.speed < v.cruise_speed
+        assert v.min_speed < plan.speed < v.cruise_speed
+        # Not feasible at v_ini: the ratio scales with the speed.
+        assert plan.max_rate_ratio * v.cruise_speed / plan.speed > 1.0
     else:
-        assert plan.delta is None
-        fell_back = any("spline" in r for r in plan.exact_rejections)
-        assert choice.outcome is Outcome.DISCONTINUOUS or fell_back
+        assert plan.delta is None and plan.max_rate_ratio == 0.0
+        assert plan.speed == v.cruise_speed and seed is not None
+    if plan.vertices is not None:  # a β-spline keeps its clearance
+        reverse = p.direction < 0
+        assert np.min(scene.clearance(p.poses[reverse])) >= SPLINE_CLEARANCE - 1e-9
+    if plan.manoeuvre is not None:  # the stop-and-steer manoeuvre is verified too
+        assert not scene.path_collides(plan.two_arc_path.poses)
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
-@given(scenes(), st.sampled_from(["fuzzy", "clearance"]))
-def test_every_plan_is_verified_and_admissible(scene, selector):
-    check_plan(plan_parking(scene, PlannerConfig(selector=selector)))
+@given(scenes(), st.sampled_from(["fuzzy", "clearance"]), st.sampled_from(["clothoid", "arcs"]))
+def test_every_plan_is_verified_and_admissible(scene, selector, spline):
+    check_plan(plan_parking(scene, PlannerConfig(selector=selector, spline=spline)))
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@given(scenes(), st.floats(1.05, 2.5))
+def test_plans_hold_for_any_cruise_speed(scene, speed_factor):
+    v = scene.vehicle
+    vehicle = v.with_changes(cruise_speed=v.min_speed * speed_factor)
+    check_plan(plan_parking(build_scene(vehicle, SceneParams(**scene.to_dict()))))
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
@@ -113,10 +146,32 @@ def test_narrow_street_is_infeasible_not_colliding():
 
 def test_discontinuous_plan_stops_where_curvature_jumps():
     v = PRESETS["romeo-4r"]
-    plan = plan_parking(build_scene(v, SceneParams(slot_length=1.8 * v.length)))
+    plan = plan_parking(build_scene(v, SceneParams(slot_length=1.69 * v.length)))
     assert plan.outcome is Outcome.DISCONTINUOUS
     check_plan(plan)
     assert len(plan.stop_points) == 2  # gear change at P2, stop-and-steer at P1
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_seed_spline_is_labelled_by_the_exact_bound(name):
+    """The seed's construction on the default scene: section 3.8 calls it continuous at v_ini,
+    the exact bound cuts the speed."""
+    scene = build_scene(PRESETS[name])
+    plan = plan_parking(scene, PlannerConfig(spline="arcs"))
+    check_plan(plan)
+    assert plan.seed_outcome is Outcome.CONTINUOUS
+    assert plan.outcome is Outcome.REDUCED_SPEED
+
+
+def test_a_delta_too_long_for_the_manoeuvre_is_a_rejection_not_an_error():
+    v = PRESETS["romeo-4r"]
+    scene = build_scene(
+        v,
+        SceneParams(slot_length=3, goal_rear_gap=0.09, parked_width=0.24, lateral_offset=0.36),
+    )
+    for spline in ("clothoid", "arcs"):
+        plan = plan_parking(scene, PlannerConfig(spline=spline))
+        check_plan(plan)
 
 
 def test_bad_planner_options():
@@ -124,3 +179,5 @@ def test_bad_planner_options():
         PlannerConfig(selector="nope")
     with pytest.raises(ValueError, match="r1_ladder"):
         PlannerConfig(r1_ladder=(0.5,))
+    with pytest.raises(ValueError, match="'bezier'"):
+        PlannerConfig(spline="bezier")

@@ -43,8 +43,11 @@ def basis_weights(u: FloatArray, derivative: int = 0) -> FloatArray:
         powers = np.stack([3 * u**2, 2 * u, np.ones_like(u), np.zeros_like(u)], axis=-1)
     elif derivative == 2:
         powers = np.stack([6 * u, 2 * np.ones_like(u), np.zeros_like(u), np.zeros_like(u)], axis=-1)
+    elif derivative == 3:
+        zero = np.zeros_like(u)
+        powers = np.stack([6 * np.ones_like(u), zero, zero, zero], axis=-1)
     else:
-        raise ValueError(f"derivative must be 0, 1 or 2, got {derivative!r}")
+        raise ValueError(f"derivative must be 0, 1, 2 or 3, got {derivative!r}")
     return powers @ BASIS
 
 
@@ -101,3 +104,33 @@ def end_vertices(point: FloatArray, tangent: FloatArray, spacing: float) -> Floa
     t = t / np.hypot(t[0], t[1])
     p = np.asarray(point, dtype=float)
     return np.stack([p - spacing * t, p, p + spacing * t])
+
+
+def curvature_slope(
+    vertices: FloatArray, samples_per_segment: int
+) -> tuple[FloatArray, FloatArray]:
+    """Signed curvature κ and its arc-length derivative dκ/ds along the curve, exactly.
+
+    Each segment is sampled at ``samples_per_segment + 1`` parameters from u = 0 to u = 1
+    inclusive, so both one-sided values at every knot are included (dκ/ds of a cubic B-spline
+    jumps there, with its third derivative). Returns two ``(n_seg · (k + 1),)`` arrays.
+    """
+    v = np.asarray(vertices, dtype=float)
+    if v.ndim != 2 or v.shape[1] != 2 or len(v) < 4:
+        raise ValueError(f"vertices must have shape (M >= 4, 2), got {v.shape}")
+    if samples_per_segment < 1:
+        raise ValueError(f"samples_per_segment must be >= 1, got {samples_per_segment!r}")
+    n_seg = len(v) - 3
+    windows = np.stack([v[i : i + n_seg] for i in range(4)], axis=1)
+    u = np.linspace(0.0, 1.0, int(samples_per_segment) + 1)
+    d1, d2, d3 = (
+        np.einsum("sk,nkc->nsc", basis_weights(u, d), windows).reshape(-1, 2) for d in (1, 2, 3)
+    )
+    cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+    cross_rate = d1[:, 0] * d3[:, 1] - d1[:, 1] * d3[:, 0]
+    dot = d1[:, 0] * d2[:, 0] + d1[:, 1] * d2[:, 1]
+    speed = np.hypot(d1[:, 0], d1[:, 1])
+    kappa = cross / speed**3
+    # dκ/du = (x′y‴ − y′x‴)/|p′|³ − 3 (x′y″ − y′x″)(p′·p″)/|p′|⁵, and ds/du = |p′|.
+    dkappa_du = cross_rate / speed**3 - 3.0 * cross * dot / speed**5
+    return np.asarray(kappa), np.asarray(dkappa_du / speed)

@@ -6,8 +6,8 @@ from ``kappa0`` to ``kappa0 + sharpness · length`` (sharpness 0: an arc, or a s
 continuous-curvature path wherever consecutive pieces meet at the same curvature.
 
 The heading along a piece is exact, θ(s) = θ0 + d (κ0 s + σ s²/2) for direction d; the position
-is its integral, computed by the composite Simpson rule on a fine grid (:data:`INTEGRATION_STEP`):
-the error per metre is below 1e-9 m for the curvatures and sharpnesses of the presets.
+is its integral by Gauss–Legendre quadrature in a numba kernel, exact to round-off (tested
+against the arcs' closed form and the Fresnel integrals).
 """
 
 from __future__ import annotations
@@ -19,9 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from park_env.core.geometry import FloatArray
+from park_env.core.jit import kernel
 from park_env.core.path import SAMPLE_SPACING, PathSamples
-
-INTEGRATION_STEP = 0.004  # m, the Simpson step of the position integral
 
 
 @dataclass(frozen=True)
@@ -58,40 +57,104 @@ def clothoid_to(kappa0: float, kappa1: float, sharpness: float) -> CurvaturePiec
     return CurvaturePiece(kappa0, math.copysign(sharpness, kappa1 - kappa0), length)
 
 
-def profile_samples(pieces: Sequence[CurvaturePiece], spacing: float) -> tuple[FloatArray, ...]:
-    """Arc length and curvature of the whole profile at ≤ ``spacing``, with every piece's ends.
-
-    Returns ``(s, kappa, piece_index)``; a junction appears once, as the start of the later piece.
-    """
-    s_out, k_out, i_out = [], [], []
+def profile_samples(pieces: Sequence[CurvaturePiece], spacing: float) -> FloatArray:
+    """Arc lengths along the whole profile at ≤ ``spacing``, with every piece's ends (a junction
+    appears once)."""
+    out = []
     offset = 0.0
-    for i, p in enumerate(pieces):
+    for p in pieces:
         if p.length == 0:
             continue
         n = max(1, math.ceil(p.length / spacing))
-        local = np.linspace(0.0, p.length, n + 1)[:-1]
-        s_out.append(offset + local)
-        k_out.append(p.kappa0 + p.sharpness * local)
-        i_out.append(np.full(len(local), i))
+        out.append(offset + np.linspace(0.0, p.length, n + 1)[:-1])
         offset += p.length
-    last = next((p for p in reversed(pieces) if p.length > 0), None)
-    s_out.append(np.array([offset]))
-    k_out.append(np.array([last.kappa1 if last else 0.0]))
-    i_out.append(np.array([len(pieces) - 1]))
-    return np.concatenate(s_out), np.concatenate(k_out), np.concatenate(i_out)
+    out.append(np.array([offset]))
+    return np.concatenate(out)
 
 
-def _heading_at(pieces: Sequence[CurvaturePiece], s: FloatArray) -> FloatArray:
-    """Forward heading change θ(s) − θ(0) of the profile at arc lengths ``s`` (sorted)."""
-    out = np.empty_like(s)
-    start, turned = 0.0, 0.0
-    for j, p in enumerate(pieces):
-        end = start + p.length
-        mask = (s >= start) & ((s < end) | (j == len(pieces) - 1))
-        local = s[mask] - start
-        out[mask] = turned + p.kappa0 * local + 0.5 * p.sharpness * local**2
-        start, turned = end, turned + p.turn
-    return out
+# 4-point Gauss–Legendre nodes and weights on [0, 1].
+_GL_NODES = np.array(
+    [0.0694318442029737, 0.3300094782075719, 0.6699905217924281, 0.9305681557970263]
+)
+_GL_WEIGHTS = np.array(
+    [0.1739274225851528, 0.3260725774148472, 0.3260725774148472, 0.1739274225851528]
+)
+QUADRATURE_STEP = 0.05  # m: Gauss–Legendre panels at most this long (error far below 1e-12 m)
+
+
+@kernel
+def _local_poses_rows(
+    kappa0: FloatArray,
+    sharpness: FloatArray,
+    s: FloatArray,
+    nodes: FloatArray,
+    weights: FloatArray,
+    step: float,
+    out: FloatArray,
+) -> None:
+    """Row kernel of :func:`local_poses`: ``out[i] = (x, y, heading)`` of row i."""
+    for i in range(s.shape[0]):
+        k0, sig, length = kappa0[i], sharpness[i], s[i]
+        x = 0.0
+        y = 0.0
+        if length > 0.0:
+            panels = max(1, math.ceil(length / step))
+            h = length / panels
+            for p in range(panels):
+                for q in range(nodes.shape[0]):
+                    u = (p + nodes[q]) * h
+                    theta = k0 * u + 0.5 * sig * u * u
+                    x += weights[q] * h * math.cos(theta)
+                    y += weights[q] * h * math.sin(theta)
+        out[i, 0] = x
+        out[i, 1] = y
+        out[i, 2] = k0 * length + 0.5 * sig * length * length
+
+
+def local_poses(
+    kappa0: FloatArray, sharpness: FloatArray, s: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Poses ``(x, y, heading)`` after ``s`` metres of pieces with these ``kappa0`` and
+    ``sharpness`` (1-D arrays of one length), each driven forward from the origin: the heading
+    θ(s) = κ0 s + σ s²/2 exactly, the position ∫(cos θ, sin θ) by Gauss–Legendre quadrature on
+    panels of at most :data:`QUADRATURE_STEP` (θ is a quadratic, so the error is below 1e-12 m
+    per metre)."""
+    k0, sig, s = (np.ascontiguousarray(a, dtype=float) for a in (kappa0, sharpness, s))
+    out = np.empty((len(s), 3))
+    _local_poses_rows(k0, sig, s, _GL_NODES, _GL_WEIGHTS, QUADRATURE_STEP, out)
+    return out[:, 0], out[:, 1], out[:, 2]
+
+
+def arc_end(kappa: float, length: float) -> tuple[float, float, float]:
+    """End pose of an arc (or straight) of curvature ``kappa`` driven forward from the origin."""
+    t = kappa * length
+    if abs(t) < 1e-9:
+        return length * (1 - t * t / 6), length * t / 2 * (1 - t * t / 12), t
+    return math.sin(t) / kappa, (1.0 - math.cos(t)) / kappa, t
+
+
+def piece_ends(pieces: Sequence[CurvaturePiece]) -> list[tuple[float, float, float]]:
+    """End pose of each piece driven forward from the origin (one vectorised evaluation)."""
+    k0 = np.array([p.kappa0 for p in pieces], dtype=float)
+    sig = np.array([p.sharpness for p in pieces], dtype=float)
+    length = np.array([p.length for p in pieces], dtype=float)
+    x, y, h = local_poses(k0, sig, length)
+    return [(float(a), float(b), float(c)) for a, b, c in zip(x, y, h, strict=True)]
+
+
+def piece_end(piece: CurvaturePiece) -> tuple[float, float, float]:
+    """End pose of ``piece`` driven forward from the origin."""
+    if piece.sharpness == 0.0:
+        return arc_end(piece.kappa0, piece.length)
+    return piece_ends([piece])[0]
+
+
+def compose(
+    a: tuple[float, float, float], b: tuple[float, float, float]
+) -> tuple[float, float, float]:
+    """Pose ``b``, given in the frame of pose ``a``, in the frame ``a`` is given in."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], a[2] + b[2]
 
 
 def integrate(
@@ -101,62 +164,44 @@ def integrate(
     s: FloatArray,
 ) -> PathSamples:
     """The path of ``pieces`` driven in ``direction`` (+1 / −1) from ``pose``, at arc lengths
-    ``s`` (sorted, within the profile's length)."""
+    ``s`` (within the profile's length; at a junction, the later piece). Reversing mirrors the
+    forward path in the start frame's x axis."""
     if direction not in (1, -1):
         raise ValueError(f"direction must be +1 or -1, got {direction!r}")
-    total = sum(p.length for p in pieces)
+    if not pieces:
+        raise ValueError("a path needs at least one piece")
     s = np.asarray(s, dtype=float)
-    # Simpson on an even grid that contains 0 and total; positions at s by interpolating the
-    # cumulative integral with its local derivative (Hermite), exact to the grid's order.
-    n = max(2, 2 * math.ceil(total / (2 * INTEGRATION_STEP)))
-    grid = np.linspace(0.0, total, n + 1)
+    lengths = np.array([p.length for p in pieces], dtype=float)
+    starts_s = np.concatenate([[0.0], np.cumsum(lengths)[:-1]])
+    # Each sample's piece: the last one that starts at or before it (zero-length pieces never
+    # hold a sample but the final one).
+    j = np.clip(np.searchsorted(starts_s, s, side="right") - 1, 0, len(pieces) - 1)
+    while True:
+        empty = (lengths[j] == 0) & (j > 0)
+        if not np.any(empty):
+            break
+        j = np.where(empty, j - 1, j)
+    starts = [(0.0, 0.0, 0.0)]
+    for end in piece_ends(pieces)[:-1]:
+        starts.append(compose(starts[-1], end))
+    sx, sy, sh = (np.array(c)[j] for c in zip(*starts, strict=True))
+    k0 = np.array([p.kappa0 for p in pieces])[j]
+    sig = np.array([p.sharpness for p in pieces])[j]
+    local = s - starts_s[j]
+    lx, ly, lh = local_poses(k0, sig, local)
+    c, sn = np.cos(sh), np.sin(sh)
+    x, y, h = sx + c * lx - sn * ly, sy + sn * lx + c * ly, sh + lh
+    # In the start frame: a reverse drive with steering κ is the forward one mirrored in x.
     x0, y0, h0 = pose
-    theta = h0 + direction * _heading_at(pieces, grid)
-    # Travel direction: the nose heading, flipped when reversing.
-    ux, uy = direction * np.cos(theta), direction * np.sin(theta)
-    h = total / n
-    cx = _cumulative_simpson(ux, h)
-    cy = _cumulative_simpson(uy, h)
-    heading = h0 + direction * _heading_at(pieces, s)
-    x = x0 + _hermite(grid, cx, ux, s)
-    y = y0 + _hermite(grid, cy, uy, s)
-    kappa = _curvature_at(pieces, s)
-    return PathSamples(x, y, heading, kappa, s.copy(), np.full_like(s, float(direction)))
-
-
-def _curvature_at(pieces: Sequence[CurvaturePiece], s: FloatArray) -> FloatArray:
-    out = np.empty_like(s)
-    start = 0.0
-    for j, p in enumerate(pieces):
-        end = start + p.length
-        mask = (s >= start) & ((s < end) | (j == len(pieces) - 1))
-        out[mask] = p.kappa0 + p.sharpness * (s[mask] - start)
-        start = end
-    return out
-
-
-def _cumulative_simpson(f: FloatArray, h: float) -> FloatArray:
-    """∫ f from the first grid point to every grid point (Simpson on pairs of intervals, the
-    odd points by the trapezoid-corrected half-step rule)."""
-    out = np.zeros_like(f)
-    pair = h / 3.0 * (f[:-2:2] + 4.0 * f[1:-1:2] + f[2::2])
-    out[2::2] = np.cumsum(pair)
-    # Odd points: integral over the first half of each pair, (h/12)(5 f0 + 8 f1 − f2).
-    out[1::2] = out[:-2:2] + h / 12.0 * (5.0 * f[:-2:2] + 8.0 * f[1:-1:2] - f[2::2])
-    return out
-
-
-def _hermite(grid: FloatArray, value: FloatArray, slope: FloatArray, s: FloatArray) -> FloatArray:
-    """Cubic Hermite interpolation of ``value`` (with derivative ``slope``) at ``s``."""
-    i = np.clip(np.searchsorted(grid, s, side="right") - 1, 0, len(grid) - 2)
-    h = grid[i + 1] - grid[i]
-    t = (s - grid[i]) / h
-    h00 = 2 * t**3 - 3 * t**2 + 1
-    h10 = t**3 - 2 * t**2 + t
-    h01 = -2 * t**3 + 3 * t**2
-    h11 = t**3 - t**2
-    return np.asarray(
-        h00 * value[i] + h10 * h * slope[i] + h01 * value[i + 1] + h11 * h * slope[i + 1]
+    fx, fh = direction * x, direction * h
+    c0, s0 = math.cos(h0), math.sin(h0)
+    return PathSamples(
+        x0 + c0 * fx - s0 * y,
+        y0 + s0 * fx + c0 * y,
+        h0 + fh,
+        k0 + sig * local,
+        s.copy(),
+        np.full_like(s, float(direction)),
     )
 
 
@@ -176,5 +221,4 @@ def sampled(
     spacing: float = SAMPLE_SPACING,
 ) -> PathSamples:
     """The path of ``pieces`` sampled at ≤ ``spacing``, every piece junction a sample."""
-    s, _, _ = profile_samples(pieces, spacing)
-    return integrate(pose, pieces, direction, s)
+    return integrate(pose, pieces, direction, profile_samples(pieces, spacing))

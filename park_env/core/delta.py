@@ -20,6 +20,15 @@ k1 = 6.6, k2 = 3.2, k3 = 6.6:
     δ5 = k1 ρ1 v l / (3 φ̇max),  δ6 = k2 (ρ1 + ρ2) v l / (3 φ̇max),  δ7 = k3 ρ2 v l / (3 φ̇max)
     δ_vel = max(δ5, δ6, δ7)
 
+These are fitted, not derived: the exact requirement of a path is the steering rate it needs.
+With φ = atan(l κ), driving it at speed v takes
+
+    φ̇ = v · l · |dκ/ds| / (1 + (l κ)²)                                     (exact bound)
+
+so a path whose largest ratio φ̇ / φ̇max at speed v is r can be driven without stopping at any
+speed up to v / r (:func:`rate_ratio`, :func:`max_rate_speed`). The planner labels its outcomes
+by this bound; δ5…δ7 and the section 3.8 decision are still computed and reported.
+
 Speed for a chosen δf (eq. 26): v_i is the speed at which δ_{4+i} = δf; vmax = min(v1, v2, v3).
 
 The section 3.8 algorithm: at v = v_ini, δf = δ_vel; if δf ≤ δ_col the manoeuvre is continuous at
@@ -33,6 +42,9 @@ import math
 from dataclasses import asdict, dataclass
 from enum import Enum
 
+import numpy as np
+
+from park_env.core.geometry import FloatArray
 from park_env.core.scene import Scene
 from park_env.core.two_arc import TwoArc, r2_min
 
@@ -116,11 +128,32 @@ def max_speed_for_delta(
     return min(num / (K1 * rho1), num / (K2 * (rho1 + rho2)), num / (K3 * rho2))
 
 
+def rate_ratio(
+    kappa: FloatArray, dkappa_ds: FloatArray, speed: float, wheelbase: float, max_steer_rate: float
+) -> float:
+    """max φ̇ / φ̇max of the exact bound along samples with curvature ``kappa`` and slope
+    ``dkappa_ds``, driven at ``speed``; 0 for no samples."""
+    if len(kappa) == 0:
+        return 0.0
+    k, dk = np.asarray(kappa, dtype=float), np.asarray(dkappa_ds, dtype=float)
+    need = speed * wheelbase * np.abs(dk) / (1.0 + (wheelbase * k) ** 2)
+    return float(np.max(need)) / max_steer_rate
+
+
+def max_rate_speed(ratio_at_speed: float, speed: float) -> float:
+    """The fastest speed at which the exact bound holds, given the ratio at ``speed`` (the
+    needed rate is proportional to the speed); infinite for a path that needs no steering."""
+    return math.inf if ratio_at_speed <= 0 else speed / ratio_at_speed
+
+
 class Outcome(str, Enum):
     """The three outcomes of the section 3.8 algorithm."""
 
+    # The planner labels by the exact rate bound: continuous = the β-spline is rate-feasible at
+    # v_ini; reduced_speed = only below v_ini (and above v_thr). choose_delta_and_speed labels by
+    # the seed's δ bounds (vmax(δ_col) for the reduced speed), for reporting.
     CONTINUOUS = "continuous"  # β-spline at v_ini
-    REDUCED_SPEED = "reduced_speed"  # β-spline at vmax(δ_col) < v_ini, above v_thr
+    REDUCED_SPEED = "reduced_speed"  # β-spline below v_ini, above v_thr
     DISCONTINUOUS = "discontinuous"  # two-arc manoeuvre with stop-and-steer
 
 

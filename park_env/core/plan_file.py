@@ -1,11 +1,14 @@
 """The plan file of the benchmark contract (``park-bench plan --json``).
 
 A JSON object with ``scene`` (every scene parameter as used), ``vehicle``, ``feasible``,
-``reason``, ``continuous``, ``outcome``, ``R1``, ``R2``, ``Lp``, ``delta``, ``speed``,
-``delta_bounds`` (``delta1``…``delta7``, ``delta_pi6``, ``delta_col``, ``delta_vel``, evaluated at
-v_ini), ``closed_forms`` (R1max, R2min, R2T, θT, Lp_min, Lp_max for the chosen R1),
-``selector``, ``stops`` and ``path`` (list of ``{x, y, heading, curvature, s, direction}``).
-Numbers are SI (m, rad, m/s); a value that does not apply is ``null``.
+``reason``, ``continuous``, ``outcome``, ``R1``, ``R2``, ``Lp`` (of the manoeuvre driven),
+``delta``, ``speed``, ``moves``, ``max_rate_ratio``, ``delta_bounds`` (``delta1``…``delta7``,
+``delta_pi6``, ``delta_col``, ``delta_vel`` of the seed's preferred design at v_ini),
+``seed_outcome`` (section 3.8's label for it), ``spline``, ``clothoid`` (the clothoid target),
+``two_arc`` (the verified stop-and-steer manoeuvre) with its ``closed_forms`` (R1max, R2min,
+R2T, θT, Lp_min, Lp_max), ``selector``, ``stops`` and ``path`` (list of
+``{x, y, heading, curvature, s, direction}``). Numbers are SI (m, rad, m/s); a value that does
+not apply is ``null``.
 """
 
 from __future__ import annotations
@@ -41,7 +44,8 @@ def _number(x: float | None) -> float | None:
 
 def plan_to_dict(plan: Plan) -> dict[str, Any]:
     v = plan.scene.vehicle
-    m, f = plan.manoeuvre, plan.forms
+    m, f, cc = plan.manoeuvre, plan.forms, plan.cc
+    design = plan.design
     return {
         "scene": plan.scene.to_dict(),
         "vehicle": {k: getattr(v, k) for k in VEHICLE_FIELDS},
@@ -49,16 +53,35 @@ def plan_to_dict(plan: Plan) -> dict[str, Any]:
         "reason": plan.reason,
         "continuous": plan.continuous,
         "outcome": plan.outcome.value if plan.outcome else None,
+        "seed_outcome": plan.seed_outcome.value if plan.seed_outcome else None,
         "selector": plan.selector,
-        "R1": _number(m.r1) if m else None,
-        "R2": _number(m.r2) if m else None,
-        "Lp": _number(m.lp) if m else None,
-        "theta1": _number(m.theta1) if m else None,
+        "spline": plan.spline,
+        "R1": _number(design[0]) if design else None,
+        "R2": _number(design[1]) if design else None,
+        "Lp": _number(design[2]) if design else None,
         "delta": _number(plan.delta),
         "speed": _number(plan.speed),
+        "moves": plan.moves,
+        "max_rate_ratio": _number(plan.max_rate_ratio),
         "delta_bounds": (
             {k: _number(x) for k, x in plan.bounds.to_dict().items()} if plan.bounds else None
         ),
+        "clothoid": (
+            {
+                "kappa1": cc.kappa1,
+                "kappa2": cc.kappa2,
+                "sharpness": cc.sharpness,
+                "arc1": cc.arc1,
+                "arc2": cc.arc2,
+                "Lp": cc.lp,
+            }
+            if cc
+            else None
+        ),
+        "two_arc": (
+            {"R1": m.r1, "R2": m.r2, "Lp": m.lp, "theta1": _number(m.theta1)} if m else None
+        ),
+        "theta1": _number(m.theta1) if m else None,
         "closed_forms": (
             {
                 "R_min": _number(f.r_min),
