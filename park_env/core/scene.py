@@ -4,7 +4,8 @@ World frame: x along the kerb in the direction of traffic, y towards the street;
 the rear-axle midpoint of the ego vehicle in its goal pose, heading 0. Obstacles are the parked
 car behind the slot, the parked car ahead of it (both rectangles with their kerb-side edge on the
 line ``y = −W/2``), the kerb line ``y = −(W/2 + kerb_gap)`` and the far side of the street
-``y = street_width``. The ego starts stopped at ``(start_x, lateral_offset)``, heading 0.
+``y = street_width``. The ego starts stopped at ``(start_x, start_y)`` with heading
+``start_heading``; by default on the driving line, ``start_y = lateral_offset``, heading 0.
 
 :class:`SceneParams` holds the parameters as given (``None`` means the vehicle-dependent
 default); :func:`build_scene` resolves the defaults and returns a :class:`Scene` with every
@@ -39,6 +40,8 @@ class SceneParams:
     street_width: float | None = None
     lateral_offset: float | None = None
     start_x: float | None = None
+    start_y: float | None = None
+    start_heading: float | None = None
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> SceneParams:
@@ -61,6 +64,8 @@ class Scene:
     street_width: float
     lateral_offset: float
     start_x: float
+    start_y: float
+    start_heading: float
     vehicle: VehicleParams
 
     # -- derived geometry -------------------------------------------------------------------
@@ -105,7 +110,12 @@ class Scene:
 
     @property
     def start_pose(self) -> tuple[float, float, float]:
-        return (self.start_x, self.lateral_offset, 0.0)
+        return (self.start_x, self.start_y, self.start_heading)
+
+    @property
+    def starts_on_driving_line(self) -> bool:
+        """Whether the start pose is on the driving line, heading 0 (the one-shot start)."""
+        return self.start_y == self.lateral_offset and self.start_heading == 0.0
 
     @property
     def goal_pose(self) -> tuple[float, float, float]:
@@ -185,6 +195,12 @@ def build_scene(vehicle: VehicleParams, params: SceneParams | None = None) -> Sc
         start_x = -rear_gap  # rear bumper abreast the front face of the car behind
     require_finite("start_x", start_x)
     values["start_x"] = float(start_x)
+    start_y = values["lateral_offset"] if params.start_y is None else params.start_y
+    require_finite("start_y", start_y)
+    values["start_y"] = float(start_y)
+    start_heading = 0.0 if params.start_heading is None else params.start_heading
+    require_finite("start_heading", start_heading)
+    values["start_heading"] = float(start_heading)
 
     if values["street_width"] <= values["lateral_offset"]:
         raise ValueError(
@@ -194,8 +210,8 @@ def build_scene(vehicle: VehicleParams, params: SceneParams | None = None) -> Sc
     scene = Scene(vehicle=vehicle, **values)
     if scene.collides(np.array(scene.start_pose)):
         raise ValueError(
-            f"the start pose (start_x={scene.start_x!r}, lateral_offset={scene.lateral_offset!r}) "
-            f"overlaps an obstacle (street_width={scene.street_width!r}, "
+            f"the start pose (start_x={scene.start_x!r}, start_y={scene.start_y!r}, "
+            f"start_heading={scene.start_heading!r}) overlaps an obstacle (street_width={scene.street_width!r}, "
             f"parked_width={scene.parked_width!r})"
         )
     return scene
