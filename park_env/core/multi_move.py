@@ -1,0 +1,566 @@
+"""Multi-move parallel parking from any start pose, with continuous curvature in every move.
+
+:func:`plan_multi_move` plans forward and reverse moves from the scene's start pose to the goal
+pose. Every move is built from CC turns (clothoid 0 → ±κ, arc, clothoid ±κ → 0, with
+|κ| ≤ 1/Rmin and sharpness σ = 0.9 φ̇max / (l v) at the planned speed v) and straights, so the
+curvature is continuous along a move, zero at every stop, and the steering rate the path needs,
+v · l · |dκ/ds| / (1 + (lκ)²), stays within 0.9 φ̇max.
+
+The design, in three parts (see docs/planner.md, "Multi-move plans and any start pose"):
+
+1. **Leaving the slot** from the goal pose: try a one-move exit, a forward S-curve (CC turn to a
+   mid heading, straight, CC turn back to heading 0) that ends on the driving line; while none is
+   collision-free, shuffle: alternate forward and reverse CC turns that raise the heading, each
+   the largest collision-free one (bisection on its heading change). Both first directions are
+   tried; parking drives the sequence backwards.
+2. **Reaching the driving line** from the start pose the same way (S-curves forward or reverse,
+   shuffles of either turning sense when none is free); a start on the line, heading 0, is
+   already there.
+3. **Joining** the two along the driving line with a straight. The plan with the fewest moves
+   (then the shortest) is verified by the exact check: ``Scene.collides`` on every sample
+   (≤ 2 cm apart), |κ| ≤ 1/Rmin, the rate bound, exact start and goal poses.
+
+The search checks footprints with a small clearance margin (:data:`CLEARANCE_SHARE` of the
+width, less where the start or goal pose is closer than that to an obstacle); the returned path
+is judged by the exact check alone. A scene with no plan gives ``feasible = False`` and a reason.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from park_env.core.cc_sampling import sample_profile
+from park_env.core.clothoid import CurvaturePiece, clothoid_to
+from park_env.core.geometry import footprint_collides
+from park_env.core.path import MAX_SAMPLE_SPACING, SAMPLE_SPACING, PathSamples, concatenate, straight
+from park_env.core.scene import Scene
+from park_env.core.vehicle import VehicleParams, require_positive
+
+Pose = tuple[float, float, float]
+
+SHARPNESS_SHARE = 0.9  # σ = 0.9 φ̇max / (l v): the rate bound holds with 10 % to spare
+CURVATURE_TOLERANCE = 1e-9  # m⁻¹, round-off allowed in |κ| ≤ 1/Rmin
+RATE_TOLERANCE = 1e-9  # round-off allowed in max_rate_ratio ≤ 1
+CLEARANCE_SHARE = 0.01  # × width: the search's footprint margin
+HEADING_CAP = 1.3  # rad: no shuffle ends with |heading| above this
+BISECTION_STEPS = 10  # for the longest collision-free shuffle
+MAX_LEAVE_MOVES = 16  # moves of one leaving sequence (shuffles and the exit)
+SHUFFLE_PEAKS = (1.0, 0.5, 0.0)  # × κmax, sign 1: raises the heading in the search's sense
+SHUFFLE_LENGTHS = 1.0  # × vehicle length: the longest shuffle
+EARLY_TURNS: tuple[float, ...] = ()  # rad, heading changes of the turn-then-straight shuffles
+BEAM_WIDTH = 4  # nodes kept per depth
+# Weight of y / W against heading in the beam's score: the one-move exit needs about
+# heading + 0.7 y / W above a threshold (measured for every preset at 1.15 L).
+EXIT_Y_WEIGHT = 0.7
+# Mid headings of the S-curves to the driving line (rad, by magnitude).
+LINE_HEADINGS = (0.15, 0.25, 0.35, 0.45, 0.55, 0.7, 0.85, 1.0, 1.15, 1.3)
+MAX_MOVE_LENGTHS = 50.0  # × vehicle length: the longest move the search builds
+MAX_PATH_SAMPLES = 250_000  # bound on the returned path (≈ 4.7 km at SAMPLE_SPACING)
+
+
+@dataclass(frozen=True)
+class TurnLimits:
+    """What a CC turn may use: peak curvature κmax (m⁻¹) and sharpness σ (m⁻²)."""
+
+    max_curvature: float
+    sharpness: float
+
+    @staticmethod
+    def at_speed(vehicle: VehicleParams, speed: float) -> TurnLimits:
+        sharpness = SHARPNESS_SHARE * vehicle.max_steer_rate / (vehicle.wheelbase * speed)
+        return TurnLimits(vehicle.max_curvature, sharpness)
+
+
+@dataclass(frozen=True)
+class Move:
+    """One CC-curvature piece of driving in a constant direction, sampled."""
+
+    direction: int
+    path: PathSamples
+
+    @property
+    def end(self) -> Pose:
+        p = self.path
+        return float(p.x[-1]), float(p.y[-1]), float(p.heading[-1])
+
+    @property
+    def length(self) -> float:
+        return self.path.length
+
+    def backwards(self) -> PathSamples:
+        """The same path driven the other way (the same steering retraces it)."""
+        p = self.path
+        return PathSamples(
+            p.x[::-1].copy(),
+            p.y[::-1].copy(),
+            p.heading[::-1].copy(),
+            p.curvature[::-1].copy(),
+            p.s[-1] - p.s[::-1],
+            -p.direction[::-1],
+        )
+
+
+@dataclass(frozen=True)
+class MultiMovePlan:
+    """The result of :func:`plan_multi_move`. Lengths in m, speed in m/s.
+
+    ``moves``: constant-direction pieces driven (the approach included); ``max_rate_ratio``:
+    the largest v · l · |dκ/ds| / ((1 + (lκ)²) φ̇max) over moving samples at ``speed``.
+    """
+
+    scene: Scene
+    feasible: bool
+    reason: str
+    path: PathSamples | None = None
+    moves: int = 0
+    speed: float | None = None
+    max_rate_ratio: float | None = None
+    timings: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def stop_points(self) -> list[tuple[float, float]]:
+        """Where the vehicle stops to change direction (before the goal)."""
+        if self.path is None:
+            return []
+        p = self.path
+        return [(float(p.x[i]), float(p.y[i])) for i in p.direction_changes()]
+
+
+class _Checker:
+    """Footprint test of the search: the exact check with the footprint grown by ``margin``."""
+
+    def __init__(self, scene: Scene, margin: float) -> None:
+        v = scene.vehicle
+        self.scene, self.margin = scene, margin
+        self.dims = (v.length + 2 * margin, v.width + 2 * margin, v.rear_overhang + margin)
+
+    def hits(self, path: PathSamples) -> np.ndarray:
+        s = self.scene
+        return np.asarray(footprint_collides(path.poses, s.boxes, s.kerb_y, s.far_y, *self.dims))
+
+    def free(self, path: PathSamples) -> bool:
+        return not bool(np.any(self.hits(path)))
+
+
+def search_margin(scene: Scene) -> float:
+    """The search's clearance margin: CLEARANCE_SHARE × width, at most half the clearance of
+    the start and goal poses (so that neither counts as blocked)."""
+    ends = np.array([scene.start_pose, scene.goal_pose])
+    return float(min(CLEARANCE_SHARE * scene.vehicle.width, 0.5 * scene.clearance(ends).min()))
+
+
+# -- primitives -----------------------------------------------------------------------------------
+def cc_turn(change: float, direction: int, limits: TurnLimits) -> list[CurvaturePiece]:
+    """The CC turn that changes the heading by ``change`` (rad, signed) driven in
+    ``direction``: clothoid up, arc at κmax (when the change allows one), clothoid down."""
+    magnitude = abs(change)
+    if magnitude == 0:
+        return []
+    sign = math.copysign(1.0, change) * direction
+    k_max, sigma = limits.max_curvature, limits.sharpness
+    full = k_max**2 / sigma  # heading change of the two clothoids up to κmax and back
+    peak = k_max if magnitude >= full else math.sqrt(magnitude * sigma)
+    pieces = [clothoid_to(0.0, sign * peak, sigma)]
+    if magnitude > full:
+        pieces.append(CurvaturePiece(sign * peak, 0.0, (magnitude - full) / k_max))
+    pieces.append(clothoid_to(sign * peak, 0.0, sigma))
+    return pieces
+
+
+def cc_by_length(length: float, peak: float, sharpness: float) -> list[CurvaturePiece]:
+    """The CC turn of ``length`` metres towards steering curvature ``peak`` (signed; 0: a
+    straight): up to ``peak``, hold, back to 0; a short one peaks at σ · length / 2."""
+    if peak == 0:
+        return [CurvaturePiece(0.0, 0.0, length)]
+    ramp = abs(peak) / sharpness
+    if length >= 2 * ramp:
+        return [
+            clothoid_to(0.0, peak, sharpness),
+            CurvaturePiece(peak, 0.0, length - 2 * ramp),
+            clothoid_to(peak, 0.0, sharpness),
+        ]
+    top = math.copysign(sharpness * length / 2, peak)
+    return [clothoid_to(0.0, top, sharpness), clothoid_to(top, 0.0, sharpness)]
+
+
+def length_for_turn(change: float, peak: float, sharpness: float) -> float:
+    """The length of :func:`cc_by_length` that turns the heading by ``change`` (≥ 0, rad)."""
+    ramp = abs(peak) / sharpness
+    if change <= abs(peak) * ramp:
+        return 2 * math.sqrt(change / sharpness)
+    return change / abs(peak) + ramp
+
+
+def make_move(pose: Pose, pieces: Sequence[CurvaturePiece], direction: int) -> Move:
+    return Move(direction, sample_profile(pose, pieces, direction))
+
+
+@functools.lru_cache(maxsize=4096)
+def _turn_offset(heading: float, change: float, direction: int, limits: TurnLimits) -> Pose:
+    """Displacement (dx, dy) and length of the CC turn ``change`` from ``heading``."""
+    pieces = cc_turn(change, direction, limits)
+    end = sample_profile((0.0, 0.0, heading), pieces, direction)
+    return float(end.x[-1]), float(end.y[-1]), sum(p.length for p in pieces)
+
+
+def line_move(
+    pose: Pose, direction: int, mid_heading: float, target_y: float, limits: TurnLimits
+) -> tuple[float, list[CurvaturePiece]] | None:
+    """The S-curve from ``pose`` to the line y = ``target_y`` at heading 0, driven in
+    ``direction``: CC turn to ``mid_heading``, straight, CC turn to 0. Returns its length and
+    pieces, or None where the straight would be negative."""
+    _, y0, h0 = pose
+    if abs(math.sin(mid_heading)) < 1e-6:
+        return None
+    _, dy1, len1 = _turn_offset(h0, mid_heading - h0, direction, limits)
+    _, dy2, len2 = _turn_offset(mid_heading, -mid_heading, direction, limits)
+    run = (target_y - y0 - dy1 - dy2) / (direction * math.sin(mid_heading))
+    if run < 0:
+        return None
+    pieces = cc_turn(mid_heading - h0, direction, limits)
+    if run > 0:
+        pieces.append(CurvaturePiece(0.0, 0.0, run))
+    pieces += cc_turn(-mid_heading, direction, limits)
+    return len1 + run + len2, pieces
+
+
+def best_line_move(
+    pose: Pose,
+    directions: Sequence[int],
+    mid_headings: Sequence[float],
+    target_y: float,
+    limits: TurnLimits,
+    checker: _Checker,
+    max_length: float,
+) -> Move | None:
+    """The shortest collision-free S-curve from ``pose`` to the driving line, or None."""
+    candidates = []
+    for d in directions:
+        for h in mid_headings:
+            found = line_move(pose, d, h, target_y, limits)
+            if found is not None and found[0] <= max_length:
+                turn = len(cc_turn(h - pose[2], d, limits))
+                candidates.append((found[0], d, found[1], turn))
+    candidates.sort(key=lambda c: c[0])
+    for _, d, pieces, turn in candidates:
+        # Most candidates hit the car ahead in their first turn: check that part alone first.
+        if not checker.free(sample_profile(pose, pieces[:turn], d)):
+            continue
+        move = make_move(pose, pieces, d)
+        if checker.free(move.path):
+            return move
+    return None
+
+
+def longest_free(
+    pose: Pose,
+    direction: int,
+    build: Callable[[float], list[CurvaturePiece]],
+    checker: _Checker,
+    cap: float,
+) -> Move | None:
+    """The longest collision-free move ``build(length)`` (length ≤ ``cap`` m) from ``pose``,
+    by bisection on the length; None when it would be shorter than a sample step."""
+
+    def attempt(length: float) -> Move | None:
+        move = make_move(pose, build(length), direction)
+        return move if checker.free(move.path) else None
+
+    best = attempt(cap)
+    lo, hi = 0.0, cap
+    if best is None:
+        for _ in range(BISECTION_STEPS):
+            mid = 0.5 * (lo + hi)
+            move = attempt(mid)
+            if move is None:
+                hi = mid
+            else:
+                lo, best = mid, move
+    return best if best is not None and best.length > SAMPLE_SPACING else None
+
+
+def shuffle_builders(
+    direction: int, sense: int, limits: TurnLimits
+) -> list[Callable[[float], list[CurvaturePiece]]]:
+    """The shuffle families in ``direction``: CC turns towards SHUFFLE_PEAKS × κmax (signed so
+    that 1 raises ``sense`` · heading) and EARLY_TURNS (heading change first, then a straight)."""
+    k_max, sigma = limits.max_curvature, limits.sharpness
+    out: list[Callable[[float], list[CurvaturePiece]]] = []
+    for share in SHUFFLE_PEAKS:
+        peak = share * sense * direction * k_max
+        out.append(functools.partial(cc_by_length, peak=peak, sharpness=sigma))
+    for change in EARLY_TURNS:
+        turn = cc_turn(sense * change, direction, limits)
+        out.append(lambda length, turn=turn: [*turn, CurvaturePiece(0.0, 0.0, length)])
+    return out
+
+
+@dataclass(frozen=True)
+class _Node:
+    pose: Pose
+    moves: tuple[Move, ...]
+
+    @property
+    def direction(self) -> int:
+        return self.moves[-1].direction if self.moves else 0
+
+
+def select_beam(nodes: list[_Node], sense: int, width: float, size: int) -> list[_Node]:
+    """The beam of the next depth: the nodes not dominated in (sense · heading, y), spread over
+    heading, then the best others by sense · heading + EXIT_Y_WEIGHT · y / width, at most
+    ``size`` in all and no two within a millimetre and a milliradian of each other."""
+    def score(n: _Node) -> float:
+        return sense * n.pose[2] + EXIT_Y_WEIGHT * n.pose[1] / width
+
+    keyed = sorted(nodes, key=lambda n: (-sense * n.pose[2], -n.pose[1]))
+    front: list[_Node] = []
+    best_y = -math.inf
+    for n in keyed:
+        if n.pose[1] > best_y + 1e-6:
+            front.append(n)
+            best_y = n.pose[1]
+    if len(front) > size // 2:
+        picks = np.unique(np.linspace(0, len(front) - 1, size // 2).round().astype(int))
+        front = [front[i] for i in picks]
+    chosen: list[_Node] = []
+    for n in [*front, *sorted(nodes, key=score, reverse=True)]:
+        if len(chosen) == size:
+            break
+        if all(
+            abs(n.pose[0] - c.pose[0]) + abs(n.pose[1] - c.pose[1]) > 1e-3
+            or abs(n.pose[2] - c.pose[2]) > 1e-3
+            for c in chosen
+        ):
+            chosen.append(n)
+    return chosen
+
+
+def leave(
+    pose: Pose,
+    sense: int,
+    line: tuple[Sequence[int], Sequence[float]],
+    target_y: float,
+    limits: TurnLimits,
+    checker: _Checker,
+    max_length: float,
+) -> list[Move] | None:
+    """The fewest moves from ``pose`` to the driving line at heading 0: a beam search over
+    alternating forward and reverse moves (each the longest free CC turn towards one of
+    SHUFFLE_PEAKS × κmax, signed so that 1 raises ``sense`` · heading), keeping the nodes with
+    the best (heading, y), until an S-curve of ``line`` = (directions, mid headings) is free."""
+    exit_directions, headings = line
+    cap = SHUFFLE_LENGTHS * checker.scene.vehicle.length
+    builders = {d: shuffle_builders(d, sense, limits) for d in (1, -1)}
+    beam = [_Node(pose, ())]
+    for _ in range(MAX_LEAVE_MOVES):
+        for node in beam:
+            dirs = [d for d in exit_directions if d != node.direction or not node.moves]
+            exit_move = best_line_move(node.pose, dirs, headings, target_y, limits, checker, max_length)
+            if exit_move is not None:
+                return [*node.moves, exit_move]
+        children = []
+        for node in beam:
+            for d in (1, -1) if not node.moves else (-node.direction,):
+                for build in builders[d]:
+                    move = longest_free(node.pose, d, build, checker, cap)
+                    if move is not None and abs(move.end[2]) <= HEADING_CAP:
+                        children.append(_Node(move.end, (*node.moves, move)))
+        if not children:
+            return None
+        beam = select_beam(children, sense, checker.scene.vehicle.width, BEAM_WIDTH)
+    return None
+
+
+# -- checks ---------------------------------------------------------------------------------------
+def rate_ratios(path: PathSamples, vehicle: VehicleParams, speed: float) -> np.ndarray:
+    """v · l · |dκ/ds| / ((1 + (lκ)²) φ̇max) on each moving interval between samples (dκ/ds by
+    finite differences, exact on clothoids; κ the smaller of the two ends in magnitude)."""
+    ds = np.diff(path.s)
+    dk = np.diff(path.curvature)
+    moving = ds > 0
+    slope = np.abs(dk[moving]) / ds[moving]
+    k = np.minimum(np.abs(path.curvature[:-1]), np.abs(path.curvature[1:]))[moving]
+    lk = vehicle.wheelbase * k
+    return np.asarray(speed * vehicle.wheelbase * slope / ((1 + lk**2) * vehicle.max_steer_rate))
+
+
+def path_problem(scene: Scene, path: PathSamples, speed: float) -> str | None:
+    """Why a multi-move path fails the contract's checks, or None: exact footprint check on
+    every sample, spacing, |κ| ≤ 1/Rmin, rate bound, zero curvature at each direction change,
+    exact start and goal poses."""
+    hits = scene.collides(path.poses)
+    if np.any(hits):
+        i = int(np.argmax(hits))
+        return f"collides at s={path.s[i]:.3f} m (x={path.x[i]:.3f}, y={path.y[i]:.3f})"
+    spacing = float(np.max(np.diff(path.s))) if len(path) > 1 else 0.0
+    if spacing > MAX_SAMPLE_SPACING:
+        return f"sample spacing {spacing:.4f} m exceeds {MAX_SAMPLE_SPACING} m"
+    v = scene.vehicle
+    k_max = float(np.max(np.abs(path.curvature)))
+    if k_max > v.max_curvature + CURVATURE_TOLERANCE:
+        return f"|curvature| reaches {k_max:.4f} > 1/Rmin = {v.max_curvature:.4f} m^-1"
+    ratio = rate_ratios(path, v, speed)
+    if ratio.size and float(ratio.max()) > 1 + RATE_TOLERANCE:
+        return f"steering rate reaches {float(ratio.max()):.3f} x the limit at {speed:.3f} m/s"
+    turns = path.direction_changes()
+    if turns.size and float(np.max(np.abs(path.curvature[turns]))) > CURVATURE_TOLERANCE:
+        return "non-zero curvature at a direction change"
+    for name, pose, i in (("start", scene.start_pose, 0), ("goal", scene.goal_pose, -1)):
+        got = (path.x[i], path.y[i], path.heading[i])
+        if not np.allclose(got, pose, atol=1e-6, rtol=0):
+            return f"the path's {name} {got} is not the {name} pose {pose}"
+    return None
+
+
+# -- the planner ----------------------------------------------------------------------------------
+def _goal_side(
+    scene: Scene, limits: TurnLimits, checker: _Checker, max_length: float
+) -> list[Move] | None:
+    """The leaving sequence from the goal pose (heading raised towards the street), exit last."""
+    line = ((1,), LINE_HEADINGS)
+    return leave(scene.goal_pose, 1, line, scene.lateral_offset, limits, checker, max_length)
+
+
+def _start_side(
+    scene: Scene, limits: TurnLimits, checker: _Checker, max_length: float
+) -> list[Move] | None:
+    """Moves from the start pose to the driving line at heading 0 (none for a start on it)."""
+    if scene.starts_on_driving_line:
+        return []
+    start = scene.start_pose
+    headings = (start[2], *LINE_HEADINGS, *(-h for h in LINE_HEADINGS))
+    line = ((1, -1), headings)
+    for sense in (1, -1):
+        moves = leave(start, sense, line, scene.lateral_offset, limits, checker, max_length)
+        if moves is not None:
+            return moves
+    return None
+
+
+def _join(
+    scene: Scene,
+    start_moves: list[Move],
+    goal_moves: list[Move],
+    checker: _Checker,
+) -> PathSamples | str:
+    """The whole path: start moves, the straight along the driving line, the goal-side moves
+    driven backwards. A reason string where the straight is blocked or too long."""
+    a = start_moves[-1].end if start_moves else scene.start_pose
+    b = goal_moves[-1].end
+    run = b[0] - a[0]
+    parts = [m.path for m in start_moves]
+    if abs(run) > 1e-9:
+        n = abs(run) / SAMPLE_SPACING + sum(len(m.path) for m in start_moves + goal_moves)
+        if n > MAX_PATH_SAMPLES:
+            return (
+                f"the path would need {n:.3g} samples (a {abs(run):.4g} m run along the driving "
+                f"line), more than MAX_PATH_SAMPLES={MAX_PATH_SAMPLES}"
+            )
+        line = straight(a[0], a[1], 0.0, abs(run), 1 if run > 0 else -1)
+        if not checker.free(line):
+            return "the straight along the driving line to the exit is blocked"
+        parts.append(line)
+    parts += [m.backwards() for m in reversed(goal_moves)]
+    return concatenate(*parts)
+
+
+def _moves(path: PathSamples) -> int:
+    return int(len(path.direction_changes()) + 1) if len(path) > 1 else 0
+
+
+def _candidate_speeds(vehicle: VehicleParams, speed: float | None) -> tuple[float, ...]:
+    if speed is None:
+        return (vehicle.min_speed,)
+    require_positive("speed", speed)
+    if speed < vehicle.min_speed:
+        raise ValueError(
+            f"speed={speed!r} is below {vehicle.name}'s min_speed ({vehicle.min_speed} m/s)"
+        )
+    return (float(speed),)
+
+
+def early_reason(scene: Scene) -> str | None:
+    """Why a scene cannot be parked in, found before any search."""
+    v = scene.vehicle
+    if scene.front_gap < 0:
+        return (
+            f"slot_length={scene.slot_length:.3f} m is shorter than the vehicle plus the rear gap "
+            f"({v.length + scene.goal_rear_gap:.3f} m)"
+        )
+    if np.any(scene.collides(np.array(scene.goal_pose))):
+        return "the goal pose overlaps an obstacle (kerb or parked car)"
+    return None
+
+
+def plan_multi_move(scene: Scene, speed: float | None = None) -> MultiMovePlan:
+    """Plan forward and reverse CC moves from ``scene.start_pose`` to the goal pose.
+
+    ``speed`` (m/s, ≥ the vehicle's ``min_speed``) is the planned speed that fixes the clothoid
+    sharpness σ = 0.9 φ̇max / (l v); ``None`` plans at ``min_speed`` (v_thr), where the clothoids
+    are shortest and the moves in a short slot turn the most. Raises ``ValueError`` only for a bad
+    ``speed``; a valid scene with no plan gives ``feasible = False`` and a reason.
+
+    The returned path runs from the start pose to the goal pose exactly (``PathSamples``, s
+    increasing, direction ±1 per sample, two samples at one place at each stop), sampled at
+    ≤ 2 cm, collision-free by ``Scene.collides`` on every sample, |κ| ≤ 1/Rmin, curvature
+    continuous within each move and zero at each stop, ``max_rate_ratio`` ≤ 0.9.
+    ``timings``: seconds spent in ``search``, ``verify`` and ``total``.
+    """
+    speeds = _candidate_speeds(scene.vehicle, speed)
+    t0 = time.perf_counter()
+    timings = {"search": 0.0, "verify": 0.0, "total": 0.0}
+
+    def result(feasible: bool, reason: str, **kw: object) -> MultiMovePlan:
+        timings["total"] = time.perf_counter() - t0
+        return MultiMovePlan(scene, feasible, reason, timings=timings, **kw)  # type: ignore[arg-type]
+
+    early = early_reason(scene)
+    if early is not None:
+        return result(False, early)
+    checker = _Checker(scene, search_margin(scene))
+    max_length = MAX_MOVE_LENGTHS * scene.vehicle.length
+    reasons = []
+    for v in speeds:
+        t = time.perf_counter()
+        limits = TurnLimits.at_speed(scene.vehicle, v)
+        goal_moves = _goal_side(scene, limits, checker, max_length)
+        goal_options = [goal_moves] if goal_moves is not None else []
+        start_moves = _start_side(scene, limits, checker, max_length) if goal_options else None
+        timings["search"] += time.perf_counter() - t
+        if not goal_options:
+            reasons.append(f"at {v:.3f} m/s no shuffle sequence leaves the slot")
+            continue
+        if start_moves is None:
+            reasons.append(f"at {v:.3f} m/s no moves take the start pose to the driving line")
+            continue
+        t = time.perf_counter()
+        joined = [_join(scene, start_moves, g, checker) for g in goal_options]
+        paths = [p for p in joined if isinstance(p, PathSamples)]
+        timings["search"] += time.perf_counter() - t
+        if not paths:
+            reasons.append(f"at {v:.3f} m/s {joined[0]}")
+            continue
+        paths.sort(key=lambda p: (_moves(p), p.length))
+        t = time.perf_counter()
+        problem = path_problem(scene, paths[0], v)
+        timings["verify"] += time.perf_counter() - t
+        if problem is not None:
+            reasons.append(f"at {v:.3f} m/s the path fails the exact check: {problem}")
+            continue
+        ratio = float(rate_ratios(paths[0], scene.vehicle, v).max(initial=0.0))
+        moves = _moves(paths[0])
+        return result(
+            True,
+            f"{moves} move(s) with continuous curvature at {v:.3f} m/s",
+            path=paths[0],
+            moves=moves,
+            speed=v,
+            max_rate_ratio=ratio,
+        )
+    return result(False, "; ".join(reasons))
