@@ -45,7 +45,7 @@ def _fill(
         if first:
             out[0, 3] = k0
             first = False
-        n = max(1, int(math.ceil(length / spacing)))
+        n = max(1, math.ceil(length / spacing))
         step = length / n
         for j in range(n):
             a = j * step

@@ -38,7 +38,13 @@ import numpy as np
 from park_env.core.cc_sampling import sample_profile
 from park_env.core.clothoid import CurvaturePiece, clothoid_to
 from park_env.core.geometry import footprint_collides
-from park_env.core.path import MAX_SAMPLE_SPACING, SAMPLE_SPACING, PathSamples, concatenate, straight
+from park_env.core.path import (
+    MAX_SAMPLE_SPACING,
+    SAMPLE_SPACING,
+    PathSamples,
+    concatenate,
+    straight,
+)
 from park_env.core.scene import Scene
 from park_env.core.vehicle import VehicleParams, require_positive
 
@@ -53,7 +59,6 @@ BISECTION_STEPS = 10  # for the longest collision-free shuffle
 MAX_LEAVE_MOVES = 16  # moves of one leaving sequence (shuffles and the exit)
 SHUFFLE_PEAKS = (1.0, 0.5, 0.0)  # × κmax, sign 1: raises the heading in the search's sense
 SHUFFLE_LENGTHS = 1.0  # × vehicle length: the longest shuffle
-EARLY_TURNS: tuple[float, ...] = ()  # rad, heading changes of the turn-then-straight shuffles
 BEAM_WIDTH = 4  # nodes kept per depth
 # Weight of y / W against heading in the beam's score: the one-move exit needs about
 # heading + 0.7 y / W above a threshold (measured for every preset at 1.15 L).
@@ -288,16 +293,13 @@ def longest_free(
 def shuffle_builders(
     direction: int, sense: int, limits: TurnLimits
 ) -> list[Callable[[float], list[CurvaturePiece]]]:
-    """The shuffle families in ``direction``: CC turns towards SHUFFLE_PEAKS × κmax (signed so
-    that 1 raises ``sense`` · heading) and EARLY_TURNS (heading change first, then a straight)."""
+    """The shuffle families in ``direction``: CC turns towards SHUFFLE_PEAKS × κmax, signed so
+    that 1 raises ``sense`` · heading (0: a straight)."""
     k_max, sigma = limits.max_curvature, limits.sharpness
     out: list[Callable[[float], list[CurvaturePiece]]] = []
     for share in SHUFFLE_PEAKS:
         peak = share * sense * direction * k_max
         out.append(functools.partial(cc_by_length, peak=peak, sharpness=sigma))
-    for change in EARLY_TURNS:
-        turn = cc_turn(sense * change, direction, limits)
-        out.append(lambda length, turn=turn: [*turn, CurvaturePiece(0.0, 0.0, length)])
     return out
 
 
@@ -315,6 +317,7 @@ def select_beam(nodes: list[_Node], sense: int, width: float, size: int) -> list
     """The beam of the next depth: the nodes not dominated in (sense · heading, y), spread over
     heading, then the best others by sense · heading + EXIT_Y_WEIGHT · y / width, at most
     ``size`` in all and no two within a millimetre and a milliradian of each other."""
+
     def score(n: _Node) -> float:
         return sense * n.pose[2] + EXIT_Y_WEIGHT * n.pose[1] / width
 
@@ -361,7 +364,9 @@ def leave(
     for _ in range(MAX_LEAVE_MOVES):
         for node in beam:
             dirs = [d for d in exit_directions if d != node.direction or not node.moves]
-            exit_move = best_line_move(node.pose, dirs, headings, target_y, limits, checker, max_length)
+            exit_move = best_line_move(
+                node.pose, dirs, headings, target_y, limits, checker, max_length
+            )
             if exit_move is not None:
                 return [*node.moves, exit_move]
         children = []

@@ -211,8 +211,8 @@ def build_scene(vehicle: VehicleParams, params: SceneParams | None = None) -> Sc
     if scene.collides(np.array(scene.start_pose)):
         raise ValueError(
             f"the start pose (start_x={scene.start_x!r}, start_y={scene.start_y!r}, "
-            f"start_heading={scene.start_heading!r}) overlaps an obstacle (street_width={scene.street_width!r}, "
-            f"parked_width={scene.parked_width!r})"
+            f"start_heading={scene.start_heading!r}) overlaps an obstacle "
+            f"(street_width={scene.street_width!r}, parked_width={scene.parked_width!r})"
         )
     return scene
 
