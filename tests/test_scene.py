@@ -58,3 +58,28 @@ def test_unknown_preset_and_parameter():
 def test_scene_round_trips_through_its_dict(name):
     s = build_scene(PRESETS[name])
     assert scene_from_dict(PRESETS[name], s.to_dict()) == s
+
+
+def test_start_pose_defaults_to_the_driving_line_and_is_echoed() -> None:
+    s = build_scene(CAR)
+    assert s.start_pose == (s.start_x, s.lateral_offset, 0.0) and s.starts_on_driving_line
+    off = build_scene(CAR, SceneParams(start_y=s.lateral_offset + 0.3, start_heading=-0.2))
+    assert off.start_pose == (s.start_x, s.lateral_offset + 0.3, -0.2)
+    assert not off.starts_on_driving_line
+    d = off.to_dict()
+    assert (d["start_y"], d["start_heading"]) == (off.start_y, -0.2)
+    assert scene_from_dict(CAR, d) == off
+    # A scene dict written before the start pose had these keys still rebuilds.
+    old = {k: x for k, x in s.to_dict().items() if k not in ("start_y", "start_heading")}
+    assert scene_from_dict(CAR, old) == s
+
+
+@pytest.mark.parametrize("name", ["start_y", "start_heading"])
+def test_start_pose_must_be_finite(name: str) -> None:
+    with pytest.raises(ValueError, match=name):
+        build_scene(CAR, SceneParams(**{name: math.inf}))
+
+
+def test_start_pose_inside_an_obstacle_is_named() -> None:
+    with pytest.raises(ValueError, match="start_heading"):
+        build_scene(CAR, SceneParams(start_y=0.0, start_x=-3.0, start_heading=0.3))

@@ -1,0 +1,168 @@
+"""Multi-move plans: every feasible plan meets the contract, re-checked from the path alone."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from park_env.core.cc_sampling import sample_profile
+from park_env.core.clothoid import CurvaturePiece, clothoid_to, sampled
+from park_env.core.multi_move import MAX_PATH_SAMPLES, MultiMovePlan, plan_multi_move
+from park_env.core.path import MAX_SAMPLE_SPACING
+from park_env.core.scene import Scene, SceneParams, build_scene, default_scene_params
+from park_env.core.vehicle import PRESETS, VehicleParams
+
+
+def scene_for(
+    vehicle: VehicleParams, slot_l: float, street_w: float = 1.7, **extra: float
+) -> Scene:
+    """Slot ``slot_l`` × L on a street Δy + ``street_w`` × W wide."""
+    dy = default_scene_params(vehicle)["lateral_offset"]
+    return build_scene(
+        vehicle,
+        SceneParams(
+            slot_length=slot_l * vehicle.length,
+            street_width=dy + street_w * vehicle.width,
+            **extra,
+        ),
+    )
+
+
+def assert_meets_contract(plan: MultiMovePlan) -> None:
+    """The checks of the plan-file contract, computed here from the samples alone."""
+    scene, path, v = plan.scene, plan.path, plan.scene.vehicle
+    assert path is not None and plan.speed is not None and plan.max_rate_ratio is not None
+    assert not np.any(scene.collides(path.poses))
+    ds = np.diff(path.s)
+    assert np.all(ds >= 0) and ds.max() <= MAX_SAMPLE_SPACING
+    assert np.all(np.isin(path.direction, (-1.0, 1.0)))
+    assert np.max(np.abs(path.curvature)) <= v.max_curvature + 1e-9
+    turns = np.flatnonzero(np.diff(path.direction) != 0)
+    assert np.all(ds[turns] == 0)  # two samples at one place at each stop
+    assert np.all(np.abs(path.curvature[turns]) <= 1e-9)
+    assert np.all(np.abs(path.curvature[turns + 1]) <= 1e-9)
+    # Within a move the curvature is continuous: its jumps are bounded by σ · spacing.
+    moving = ds > 0
+    slope = np.abs(np.diff(path.curvature))[moving] / ds[moving]
+    k = np.minimum(np.abs(path.curvature[:-1]), np.abs(path.curvature[1:]))[moving]
+    rate = plan.speed * v.wheelbase * slope / (1 + (v.wheelbase * k) ** 2)
+    assert rate.max() / v.max_steer_rate <= 1.0 + 1e-9
+    assert rate.max() / v.max_steer_rate == pytest.approx(plan.max_rate_ratio, rel=1e-9)
+    assert plan.moves == len(turns) + 1
+    start = (path.x[0], path.y[0], path.heading[0])
+    end = (path.x[-1], path.y[-1], path.heading[-1])
+    assert start == pytest.approx(scene.start_pose, abs=1e-9)
+    assert end == pytest.approx(scene.goal_pose, abs=1e-6)
+
+
+def test_compiled_sampling_matches_the_clothoid_module() -> None:
+    pieces = [
+        clothoid_to(0.0, 1.4, 4.0),
+        CurvaturePiece(1.4, 0.0, 0.6),
+        clothoid_to(1.4, -0.8, 4.0),
+        CurvaturePiece(0.0, 0.0, 0.0),
+        clothoid_to(-0.8, 0.0, 4.0),
+        CurvaturePiece(0.0, 0.0, 1.2),
+    ]
+    for direction in (1, -1):
+        a = sampled((0.5, -0.2, 0.4), pieces, direction)
+        b = sample_profile((0.5, -0.2, 0.4), pieces, direction)
+        assert len(a) == len(b)
+        for name in ("x", "y"):
+            assert np.max(np.abs(getattr(a, name) - getattr(b, name))) < 1e-7
+        for name in ("heading", "curvature", "s"):
+            assert np.max(np.abs(getattr(a, name) - getattr(b, name))) < 1e-12
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_parks_below_the_one_shot_limit_in_several_moves(name: str) -> None:
+    plan = plan_multi_move(scene_for(PRESETS[name], 1.35))
+    assert plan.feasible, plan.reason
+    assert plan.moves > 2  # a one-shot plan is two moves: approach and reverse
+    assert plan.speed == PRESETS[name].min_speed
+    assert_meets_contract(plan)
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_replans_from_a_pose_after_a_poor_first_move(name: str) -> None:
+    v = PRESETS[name]
+    dy = default_scene_params(v)["lateral_offset"]
+    # Rear already over the slot's line, nose towards the street, below the driving line.
+    scene = scene_for(v, 1.6, start_x=0.3 * v.length, start_y=0.6 * dy, start_heading=0.35)
+    plan = plan_multi_move(scene)
+    assert plan.feasible, plan.reason
+    assert_meets_contract(plan)
+
+
+@settings(
+    max_examples=20,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+@given(
+    name=st.sampled_from(sorted(PRESETS)),
+    slot_l=st.floats(1.15, 2.2),
+    street_w=st.floats(1.7, 3.0),
+    rear_share=st.floats(0.0, 1.0),
+    start=st.tuples(st.floats(-1.0, 1.5), st.floats(-0.6, 0.6), st.floats(-0.5, 0.5)),
+    speed_share=st.floats(0.0, 1.0),
+)
+def test_every_feasible_plan_meets_the_contract(
+    name: str,
+    slot_l: float,
+    street_w: float,
+    rear_share: float,
+    start: tuple[float, float, float],
+    speed_share: float,
+) -> None:
+    v = PRESETS[name]
+    dy = default_scene_params(v)["lateral_offset"]
+    free = (slot_l - 1) * v.length
+    try:
+        scene = scene_for(
+            v,
+            slot_l,
+            street_w,
+            goal_rear_gap=rear_share * free,
+            start_x=start[0] * v.length,
+            start_y=dy + start[1] * v.width,
+            start_heading=start[2],
+        )
+    except ValueError:
+        return  # the start pose overlaps an obstacle: not a valid scene
+    speed = v.min_speed + speed_share * (v.cruise_speed - v.min_speed)
+    plan = plan_multi_move(scene, speed)
+    if plan.feasible:
+        assert_meets_contract(plan)
+        assert plan.speed == speed
+    else:
+        assert plan.reason and plan.path is None
+
+
+def test_a_start_far_away_is_refused_without_a_huge_path() -> None:
+    v = PRESETS["romeo-4r"]
+    plan = plan_multi_move(build_scene(v, SceneParams(start_x=1e6)))
+    assert not plan.feasible and "MAX_PATH_SAMPLES" in plan.reason
+    assert MAX_PATH_SAMPLES * 0.019 < 1e6
+
+
+def test_extreme_but_valid_scenes_get_an_answer() -> None:
+    v = PRESETS["romeo-4r"]
+    flat = plan_multi_move(build_scene(v, SceneParams(parked_width=1e-4)))
+    assert flat.feasible
+    assert_meets_contract(flat)
+    wide = plan_multi_move(build_scene(v, SceneParams(street_width=1e6, start_y=5e5)))
+    assert not wide.feasible and wide.reason
+    short = plan_multi_move(build_scene(v, SceneParams(slot_length=2.0)))
+    assert not short.feasible and "slot_length" in short.reason
+
+
+def test_a_bad_speed_is_named() -> None:
+    scene = build_scene(PRESETS["car"])
+    for bad in (0.0, math.nan, 0.1):
+        with pytest.raises(ValueError, match="speed"):
+            plan_multi_move(scene, bad)
