@@ -6,11 +6,13 @@ Subcommands are registered in :func:`build_parser`, one ``add_<name>_parser`` an
 ``park-bench evaluate`` scores agents on a suite (:mod:`agents.evaluate`); ``park-bench train``
 trains an SB3 policy from a YAML config (:mod:`agents.train`).
 
-``park-bench plan`` plans a one-shot parallel-parking manoeuvre for one scene and writes the
-plan file of the benchmark contract (``--json PATH``, ``-`` for stdout) and, with ``--plot``, a
-figure. A one-line summary goes to stderr. Exit codes: 0 for a plan (also an infeasible one,
-which is written with ``feasible: false``), 1 when an output file cannot be written, 2 for bad
-input (the message names the bad value).
+``park-bench plan`` plans a parallel-parking manoeuvre for one scene and writes the plan file
+of the benchmark contract (``--json PATH``, ``-`` for stdout) and, with ``--plot``, a figure:
+the one-shot planner for a start on the driving line, the multi-move planner
+(:mod:`park_env.core.multi_move`) for a start off it or where no one-shot plan exists
+(:func:`plan_for_scene`). A one-line summary goes to stderr. Exit codes: 0 for a plan (also an
+infeasible one, which is written with ``feasible: false``), 1 when an output file cannot be
+written, 2 for bad input (the message names the bad value).
 """
 
 from __future__ import annotations
@@ -19,10 +21,15 @@ import argparse
 import json
 import sys
 from collections.abc import Callable, Sequence
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
 
-from park_env.core.plan_file import plan_to_dict, write_plan
+from park_env.core.multi_move import MultiMovePlan, plan_multi_move
+from park_env.core.multi_move_file import multi_move_to_dict
+from park_env.core.plan_file import plan_to_dict
 from park_env.core.planner import Plan, PlannerConfig, plan_parking
-from park_env.core.scene import SceneParams, build_scene
+from park_env.core.scene import Scene, SceneParams, build_scene
 from park_env.core.selector import SELECTORS
 from park_env.core.vehicle import PRESETS, VehicleParams, vehicle_preset
 
@@ -35,6 +42,7 @@ SCENE_OPTIONS = {
     "--street-width": "street_width",
     "--lateral-offset": "lateral_offset",
     "--start-x": "start_x",
+    "--start-y": "start_y",
     "--goal-rear-gap": "goal_rear_gap",
     "--kerb-gap": "kerb_gap",
     "--parked-width": "parked_width",
@@ -56,6 +64,14 @@ def add_plan_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--vehicle", required=True, choices=sorted(PRESETS), help="vehicle preset")
     for flag, field in SCENE_OPTIONS.items():
         p.add_argument(flag, dest=field, type=float, default=None, metavar="M", help=f"{field} (m)")
+    p.add_argument(
+        "--start-heading",
+        dest="start_heading",
+        type=float,
+        default=None,
+        metavar="RAD",
+        help="start_heading (rad, default 0)",
+    )
     p.add_argument(
         "--speed",
         type=float,
@@ -84,12 +100,38 @@ def _vehicle(args: argparse.Namespace) -> VehicleParams:
         ) from None
 
 
-def plan_summary_line(plan: Plan) -> str:
+def plan_for_scene(scene: Scene, config: PlannerConfig) -> Plan | MultiMovePlan:
+    """The one-shot plan from a start on the driving line; the multi-move plan from a start off
+    it, or where the one-shot planner finds none (then the one-shot reason is kept when the
+    multi-move planner finds none either)."""
+    if scene.starts_on_driving_line:
+        plan = plan_parking(scene, config)
+        if plan.feasible:
+            return plan
+        multi = plan_multi_move(scene)
+        if not multi.feasible:
+            return replace(multi, reason=f"one shot: {plan.reason}; multi-move: {multi.reason}")
+        return multi
+    return plan_multi_move(scene)
+
+
+def plan_dict(plan: Plan | MultiMovePlan) -> dict[str, Any]:
+    return multi_move_to_dict(plan) if isinstance(plan, MultiMovePlan) else plan_to_dict(plan)
+
+
+def plan_summary_line(plan: Plan | MultiMovePlan) -> str:
     """One human-readable line about a plan."""
     v = plan.scene.vehicle
     head = f"{v.name}, slot {plan.scene.slot_length:.3f} m"
     if not plan.feasible:
         return f"{head}: infeasible: {plan.reason}"
+    if isinstance(plan, MultiMovePlan):
+        assert plan.path is not None
+        return (
+            f"{head}: multi-move, {plan.moves} moves at {plan.speed:.3f} m/s "
+            f"(steering rate up to {plan.max_rate_ratio:.2f} x the limit); path "
+            f"{plan.path.length:.2f} m, {len(plan.path)} samples"
+        )
     assert plan.manoeuvre is not None and plan.path is not None and plan.outcome is not None
     m = plan.manoeuvre
     delta = f" delta={plan.delta:.3f} m" if plan.delta is not None else ""
@@ -103,21 +145,27 @@ def plan_summary_line(plan: Plan) -> str:
 def cmd_plan(args: argparse.Namespace) -> int:
     try:
         vehicle = _vehicle(args)
-        params = SceneParams(**{field: getattr(args, field) for field in SCENE_OPTIONS.values()})
+        fields = [*SCENE_OPTIONS.values(), "start_heading"]
+        params = SceneParams(**{field: getattr(args, field) for field in fields})
         scene = build_scene(vehicle, params)
-        plan = plan_parking(scene, PlannerConfig(selector=args.selector))
+        plan = plan_for_scene(scene, PlannerConfig(selector=args.selector))
     except ValueError as e:
         _error(str(e))
         return EXIT_BAD_INPUT
     try:
+        text = json.dumps(plan_dict(plan), indent=1) + "\n"
         if args.json == "-":
-            sys.stdout.write(json.dumps(plan_to_dict(plan), indent=1) + "\n")
+            sys.stdout.write(text)
         elif args.json:
-            write_plan(plan, args.json)
+            Path(args.json).write_text(text)
         if args.plot:
-            from park_env.plotting import save_plan_figure  # matplotlib only when asked for
+            # matplotlib only when asked for
+            from park_env.plotting import save_multi_move_figure, save_plan_figure
 
-            save_plan_figure(plan, args.plot)
+            if isinstance(plan, MultiMovePlan):
+                save_multi_move_figure(plan, args.plot)
+            else:
+                save_plan_figure(plan, args.plot)
     except OSError as e:
         _error(f"cannot write output: {e}")
         return EXIT_OUTPUT_ERROR

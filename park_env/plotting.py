@@ -8,6 +8,7 @@ backend and no global pyplot state is involved.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -20,6 +21,7 @@ from matplotlib.patches import Polygon, Rectangle
 
 from park_env.core.delta import Outcome
 from park_env.core.geometry import footprint_corners
+from park_env.core.multi_move import MultiMovePlan, rate_ratios
 from park_env.core.path import PathSamples
 from park_env.core.planner import Plan
 from park_env.core.scene import Scene
@@ -170,6 +172,110 @@ def plan_figure(plan: Plan, title: str | None = None) -> Figure:
 
 def save_plan_figure(plan: Plan, path: str | Path, title: str | None = None) -> None:
     plan_figure(plan, title).savefig(path, dpi=120)
+
+
+DIRECTION_STYLE = {1.0: ("tab:blue", "forward"), -1.0: ("tab:red", "reverse")}
+
+
+def _moves_of(path: PathSamples) -> list[slice]:
+    """Index ranges of the constant-direction pieces of ``path``."""
+    cuts = [0, *(path.direction_changes() + 1), len(path)]
+    return [slice(a, b) for a, b in itertools.pairwise(cuts)]
+
+
+def draw_multi_move_layout(ax: Axes, plan: MultiMovePlan) -> None:
+    """Panel (a) of a multi-move plan: the scene, each move coloured by direction, the vehicle
+    at the start, at every stop and at the goal."""
+    scene, v = plan.scene, plan.scene.vehicle
+    xs = [scene.boxes[0, 0], scene.boxes[1, 1], scene.start_x + v.length]
+    if plan.path is not None:
+        xs += [float(plan.path.x.min()) - v.length, float(plan.path.x.max()) + v.length]
+    x_range = (min(xs) - 0.1 * v.length, max(xs) + 0.1 * v.length)
+    draw_scene(ax, scene, x_range)
+    ax.add_patch(
+        _footprint_patch(scene, scene.start_pose, fill=False, ec="black", lw=1.2, label="start")
+    )
+    ax.add_patch(
+        _footprint_patch(scene, scene.goal_pose, fill=False, ec="tab:green", ls="--", label="goal")
+    )
+    if plan.path is not None:
+        path = plan.path
+        labelled: set[float] = set()
+        for piece in _moves_of(path):
+            d = float(path.direction[piece.start])
+            colour, name = DIRECTION_STYLE[d]
+            ax.plot(
+                path.x[piece],
+                path.y[piece],
+                color=colour,
+                lw=1.5,
+                label=None if d in labelled else f"{name} move",
+            )
+            labelled.add(d)
+        for k, i in enumerate(path.direction_changes()):
+            pose = (path.x[i], path.y[i], path.heading[i])
+            ax.add_patch(_footprint_patch(scene, pose, fill=False, ec="grey", lw=0.6, alpha=0.7))
+            ax.plot([path.x[i]], [path.y[i]], "kX", ms=6, label="stop" if k == 0 else None)
+    ax.set_xlim(*x_range)
+    pad = 0.25 * v.width
+    ax.set_ylim(scene.kerb_y - pad, scene.far_y + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=7, ncols=5)
+
+
+def draw_multi_move_profiles(ax: Axes, plan: MultiMovePlan) -> None:
+    """Panel (b): curvature against arc length, ±1/Rmin, the stops; the needed steering rate
+    as a share of φ̇max on a second axis."""
+    if plan.path is None or plan.speed is None:
+        ax.text(0.5, 0.5, "no plan", ha="center", va="center", transform=ax.transAxes)
+        return
+    path, v = plan.path, plan.scene.vehicle
+    for piece in _moves_of(path):
+        colour, _ = DIRECTION_STYLE[float(path.direction[piece.start])]
+        ax.plot(path.s[piece], path.curvature[piece], color=colour, lw=1.4)
+    for sign in (1, -1):
+        ax.axhline(sign / v.min_radius, color="grey", ls=":", lw=1.0)
+    for i in path.direction_changes():
+        ax.axvline(path.s[i], color="black", lw=0.5, ls="-.")
+    ax.set_xlabel("arc length s from the start (m)")
+    ax.set_ylabel("curvature ρ (1/m); dotted: ±1/Rmin")
+    ax.grid(alpha=0.3)
+    rate = ax.twinx()
+    moving = np.diff(path.s) > 0
+    mid = 0.5 * (path.s[:-1] + path.s[1:])[moving]
+    rate.plot(mid, rate_ratios(path, v, plan.speed), color="tab:purple", lw=0.6, alpha=0.7)
+    rate.set_ylim(0, 1.5)
+    rate.set_ylabel("needed steering rate / φ̇max", color="tab:purple", fontsize=8)
+
+
+def multi_move_title(plan: MultiMovePlan) -> str:
+    s, v = plan.scene, plan.scene.vehicle
+    head = f"{v.name}, slot {s.slot_length:.3f} m ({s.slot_length / v.length:.2f} L)"
+    start = f"start ({s.start_x:.2f}, {s.start_y:.2f}, {s.start_heading:.2f} rad)"
+    if not plan.feasible:
+        return f"{head}, {start}: infeasible\n{plan.reason[:110]}"
+    return (
+        f"{head}, {start}: {plan.moves} moves at {plan.speed:.3f} m/s, "
+        f"max steering rate {plan.max_rate_ratio:.2f} φ̇max"
+    )
+
+
+def multi_move_figure(plan: MultiMovePlan, title: str | None = None) -> Figure:
+    """The two-panel figure of a multi-move plan, in the style of :func:`plan_figure`."""
+    fig = _new_figure(9.0, 7.0)
+    ax_a, ax_b = fig.subplots(2, 1, height_ratios=[1.3, 1.0])
+    draw_multi_move_layout(ax_a, plan)
+    ax_a.set_title("(a) moves (blue forward, red reverse) and the vehicle at each stop", fontsize=9)
+    draw_multi_move_profiles(ax_b, plan)
+    ax_b.set_title("(b) curvature and needed steering rate against arc length", fontsize=9)
+    fig.suptitle(title or multi_move_title(plan), fontsize=10)
+    return fig
+
+
+def save_multi_move_figure(plan: MultiMovePlan, path: str | Path, title: str | None = None) -> None:
+    multi_move_figure(plan, title).savefig(path, dpi=120)
 
 
 def save_sweep_figure(

@@ -179,3 +179,23 @@ def test_unwritable_output_exits_1(tmp_path: Path, capsys: pytest.CaptureFixture
     missing = tmp_path / "no-such-dir" / "plan.json"
     assert main(["plan", "--vehicle", "romeo-3r", "--json", str(missing)]) == 1
     assert "cannot write" in capsys.readouterr().err
+
+
+def test_start_off_the_driving_line_gets_a_multi_move_plan(tmp_path: Path) -> None:
+    options = ["--vehicle", "romeo-4r", "--start-x", "1", "--start-y", "1.0"]
+    code, data = run_plan(tmp_path, *options, "--start-heading", "0.3")
+    assert code == 0 and data["feasible"] is True
+    assert (data["scene"]["start_y"], data["scene"]["start_heading"]) == (1.0, 0.3)
+    assert data["outcome"] == "multi_move" and data["moves"] >= 2
+    assert 0 < data["max_rate_ratio"] <= 1
+    scene = scene_of_plan_file(data)
+    path = PathSamples.from_records(data["path"])
+    assert (path.x[0], path.y[0], path.heading[0]) == pytest.approx(scene.start_pose, abs=1e-9)
+    assert not scene.path_collides(path.poses)
+
+
+def test_below_the_one_shot_limit_the_multi_move_plan_is_written(tmp_path: Path) -> None:
+    png = tmp_path / "mm.png"
+    code, data = run_plan(tmp_path, "--vehicle", "car", "--slot-length", "6.1", "--plot", str(png))
+    assert code == 0 and data["feasible"] is True and data["moves"] > 2
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
