@@ -69,6 +69,35 @@ def draw_scene(ax: Axes, scene: Scene, x_range: tuple[float, float]) -> None:
     ax.annotate("C", (cx, cy), textcoords="offset points", xytext=(3, 3), fontsize=8)
 
 
+def _draw_frame(
+    ax: Axes, scene: Scene, path_xs: list[float], start_colour: str
+) -> tuple[float, float]:
+    """The scene and the start and goal footprints, over an x range that holds the parked
+    cars, the start and ``path_xs`` (with a vehicle length beside each); returns the range."""
+    v = scene.vehicle
+    xs = [scene.boxes[0, 0], scene.boxes[1, 1], scene.start_x + v.length]
+    xs += [x + v.length for x in path_xs] + [x - v.length for x in path_xs if x < xs[0]]
+    x_range = (min(xs) - 0.1 * v.length, max(xs) + 0.1 * v.length)
+    draw_scene(ax, scene, x_range)
+    start = _footprint_patch(scene, scene.start_pose, fill=False, ec=start_colour, lw=1.2)
+    start.set_label("start")
+    ax.add_patch(start)
+    ax.add_patch(
+        _footprint_patch(scene, scene.goal_pose, fill=False, ec="tab:green", ls="--", label="goal")
+    )
+    return x_range
+
+
+def _finish_layout(ax: Axes, scene: Scene, x_range: tuple[float, float], ncols: int) -> None:
+    ax.set_xlim(*x_range)
+    pad = 0.25 * scene.vehicle.width
+    ax.set_ylim(scene.kerb_y - pad, scene.far_y + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=7, ncols=ncols)
+
+
 def _manoeuvre_start(plan: Plan) -> float:
     """Arc length along ``plan.path`` of the reversing point P2 (end of the approach)."""
     assert plan.manoeuvre is not None
@@ -79,18 +108,8 @@ def draw_plan_layout(ax: Axes, plan: Plan) -> None:
     """Panel (a): the scene, the two-arc path, the β-spline and its control polygon, and vehicle
     outlines along the path."""
     scene = plan.scene
-    v = scene.vehicle
-    xs = [scene.boxes[0, 0], scene.boxes[1, 1], scene.start_x + v.length]
-    if plan.path is not None:
-        xs += [float(plan.path.x.max()) + v.length]
-    x_range = (min(xs) - 0.1 * v.length, max(xs) + 0.1 * v.length)
-    draw_scene(ax, scene, x_range)
-    ax.add_patch(
-        _footprint_patch(scene, scene.start_pose, fill=False, ec="tab:blue", lw=1.2, label="start")
-    )
-    ax.add_patch(
-        _footprint_patch(scene, scene.goal_pose, fill=False, ec="tab:green", ls="--", label="goal")
-    )
+    path_xs = [float(plan.path.x.max())] if plan.path is not None else []
+    x_range = _draw_frame(ax, scene, path_xs, "tab:blue")
     if plan.path is not None and plan.two_arc_path is not None:
         two_arc = plan.two_arc_path
         ax.plot(two_arc.x, two_arc.y, "k--", lw=1.0, label="two-arc path")
@@ -109,13 +128,7 @@ def draw_plan_layout(ax: Axes, plan: Plan) -> None:
             ax.add_patch(_footprint_patch(scene, pose, fill=False, ec="tab:red", lw=0.6, alpha=0.6))
         for k, (sx, sy) in enumerate(plan.stop_points):
             ax.plot([sx], [sy], "kX", ms=7, label="stop" if k == 0 else None)
-    ax.set_xlim(*x_range)
-    pad = 0.25 * v.width
-    ax.set_ylim(scene.kerb_y - pad, scene.far_y + pad)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=7, ncols=4)
+    _finish_layout(ax, scene, x_range, 4)
 
 
 def draw_curvature(ax: Axes, plan: Plan) -> None:
@@ -186,18 +199,9 @@ def _moves_of(path: PathSamples) -> list[slice]:
 def draw_multi_move_layout(ax: Axes, plan: MultiMovePlan) -> None:
     """Panel (a) of a multi-move plan: the scene, each move coloured by direction, the vehicle
     at the start, at every stop and at the goal."""
-    scene, v = plan.scene, plan.scene.vehicle
-    xs = [scene.boxes[0, 0], scene.boxes[1, 1], scene.start_x + v.length]
-    if plan.path is not None:
-        xs += [float(plan.path.x.min()) - v.length, float(plan.path.x.max()) + v.length]
-    x_range = (min(xs) - 0.1 * v.length, max(xs) + 0.1 * v.length)
-    draw_scene(ax, scene, x_range)
-    ax.add_patch(
-        _footprint_patch(scene, scene.start_pose, fill=False, ec="black", lw=1.2, label="start")
-    )
-    ax.add_patch(
-        _footprint_patch(scene, scene.goal_pose, fill=False, ec="tab:green", ls="--", label="goal")
-    )
+    scene = plan.scene
+    path_xs = [] if plan.path is None else [float(plan.path.x.min()), float(plan.path.x.max())]
+    x_range = _draw_frame(ax, scene, path_xs, "black")
     if plan.path is not None:
         path = plan.path
         labelled: set[float] = set()
@@ -216,13 +220,7 @@ def draw_multi_move_layout(ax: Axes, plan: MultiMovePlan) -> None:
             pose = (path.x[i], path.y[i], path.heading[i])
             ax.add_patch(_footprint_patch(scene, pose, fill=False, ec="grey", lw=0.6, alpha=0.7))
             ax.plot([path.x[i]], [path.y[i]], "kX", ms=6, label="stop" if k == 0 else None)
-    ax.set_xlim(*x_range)
-    pad = 0.25 * v.width
-    ax.set_ylim(scene.kerb_y - pad, scene.far_y + pad)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=7, ncols=5)
+    _finish_layout(ax, scene, x_range, 5)
 
 
 def draw_multi_move_profiles(ax: Axes, plan: MultiMovePlan) -> None:

@@ -8,11 +8,12 @@ v · l · |dκ/ds| / (1 + (lκ)²), stays within 0.9 φ̇max.
 
 The design, in three parts (see docs/planner.md, "Multi-move plans and any start pose"):
 
-1. **Leaving the slot** from the goal pose: try a one-move exit, a forward S-curve (CC turn to a
-   mid heading, straight, CC turn back to heading 0) that ends on the driving line; while none is
-   collision-free, shuffle: alternate forward and reverse CC turns that raise the heading, each
-   the largest collision-free one (bisection on its heading change). Both first directions are
-   tried; parking drives the sequence backwards.
+1. **Leaving the slot** from the goal pose: a beam search over alternating forward and reverse
+   moves, each the longest collision-free CC turn towards +κmax, +κmax/2 or 0 that raises the
+   heading (bisection on its length), keeping per depth the nodes best in (heading, y); after
+   every reverse move a one-move exit is tried, a forward S-curve (CC turn to a mid heading,
+   straight, CC turn back to heading 0) that ends on the driving line. Parking drives the
+   sequence backwards.
 2. **Reaching the driving line** from the start pose the same way (S-curves forward or reverse,
    shuffles of either turning sense when none is free); a start on the line, heading 0, is
    already there.
