@@ -6,11 +6,13 @@ Subcommands are registered in :func:`build_parser`, one ``add_<name>_parser`` an
 ``park-bench evaluate`` scores agents on a suite (:mod:`agents.evaluate`); ``park-bench train``
 trains an SB3 policy from a YAML config (:mod:`agents.train`).
 
-``park-bench plan`` plans a one-shot parallel-parking manoeuvre for one scene and writes the
-plan file of the benchmark contract (``--json PATH``, ``-`` for stdout) and, with ``--plot``, a
-figure. A one-line summary goes to stderr. Exit codes: 0 for a plan (also an infeasible one,
-which is written with ``feasible: false``), 1 when an output file cannot be written, 2 for bad
-input (the message names the bad value).
+``park-bench plan`` plans a parallel-parking manoeuvre for one scene and writes the plan file
+of the benchmark contract (``--json PATH``, ``-`` for stdout) and, with ``--plot``, a figure:
+the one-shot planner for a start on the driving line, the multi-move planner
+(:mod:`park_env.core.multi_move`) for a start off it or where no one-shot plan exists (both
+:func:`park_env.core.planner.plan_parking`). A one-line summary goes to stderr. Exit codes:
+0 for a plan (also an infeasible one, which is written with ``feasible: false``), 1 when an
+output file cannot be written, 2 for bad input (the message names the bad value).
 """
 
 from __future__ import annotations
@@ -19,8 +21,10 @@ import argparse
 import json
 import sys
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
-from park_env.core.plan_file import plan_to_dict, write_plan
+from park_env.core.delta import Outcome
+from park_env.core.plan_file import plan_to_dict
 from park_env.core.planner import SPLINES, Plan, PlannerConfig, plan_parking
 from park_env.core.scene import SceneParams, build_scene
 from park_env.core.selector import SELECTORS
@@ -35,6 +39,7 @@ SCENE_OPTIONS = {
     "--street-width": "street_width",
     "--lateral-offset": "lateral_offset",
     "--start-x": "start_x",
+    "--start-y": "start_y",
     "--goal-rear-gap": "goal_rear_gap",
     "--kerb-gap": "kerb_gap",
     "--parked-width": "parked_width",
@@ -56,6 +61,14 @@ def add_plan_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--vehicle", required=True, choices=sorted(PRESETS), help="vehicle preset")
     for flag, field in SCENE_OPTIONS.items():
         p.add_argument(flag, dest=field, type=float, default=None, metavar="M", help=f"{field} (m)")
+    p.add_argument(
+        "--start-heading",
+        dest="start_heading",
+        type=float,
+        default=None,
+        metavar="RAD",
+        help="start_heading (rad, default 0)",
+    )
     p.add_argument(
         "--speed",
         type=float,
@@ -96,35 +109,46 @@ def plan_summary_line(plan: Plan) -> str:
     head = f"{v.name}, slot {plan.scene.slot_length:.3f} m"
     if not plan.feasible:
         return f"{head}: infeasible: {plan.reason}"
-    assert plan.design is not None and plan.path is not None and plan.outcome is not None
+    assert plan.path is not None and plan.outcome is not None and plan.speed is not None
+    tail = (
+        f"path {plan.path.length:.2f} m, {len(plan.path)} samples, {plan.moves} move(s), "
+        f"{len(plan.stop_points)} stop(s) before the goal, "
+        f"max steering-rate ratio {plan.max_rate_ratio:.3f}"
+    )
+    if plan.design is None:
+        return f"{head}: {plan.outcome.value} at {plan.speed:.3f} m/s; {tail}"
     r1, r2, lp = plan.design
     delta = f" delta={plan.delta:.3f} m" if plan.delta is not None else ""
     return (
         f"{head}: {plan.outcome.value} at {plan.speed:.3f} m/s; R1={r1:.3f} R2={r2:.3f} "
-        f"Lp={lp:.3f} m{delta}; path {plan.path.length:.2f} m, {len(plan.path)} samples, "
-        f"{plan.moves} move(s), {len(plan.stop_points)} stop(s) before the goal, "
-        f"max steering-rate ratio {plan.max_rate_ratio:.3f}"
+        f"Lp={lp:.3f} m{delta}; {tail}"
     )
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
     try:
         vehicle = _vehicle(args)
-        params = SceneParams(**{field: getattr(args, field) for field in SCENE_OPTIONS.values()})
+        fields = [*SCENE_OPTIONS.values(), "start_heading"]
+        params = SceneParams(**{field: getattr(args, field) for field in fields})
         scene = build_scene(vehicle, params)
         plan = plan_parking(scene, PlannerConfig(selector=args.selector, spline=args.spline))
     except ValueError as e:
         _error(str(e))
         return EXIT_BAD_INPUT
     try:
+        text = json.dumps(plan_to_dict(plan), indent=1) + "\n"
         if args.json == "-":
-            sys.stdout.write(json.dumps(plan_to_dict(plan), indent=1) + "\n")
+            sys.stdout.write(text)
         elif args.json:
-            write_plan(plan, args.json)
+            Path(args.json).write_text(text)
         if args.plot:
-            from park_env.plotting import save_plan_figure  # matplotlib only when asked for
+            # matplotlib only when asked for
+            from park_env.plotting import save_multi_move_figure, save_plan_figure
 
-            save_plan_figure(plan, args.plot)
+            if plan.outcome is Outcome.MULTI_MOVE:
+                save_multi_move_figure(plan, args.plot)
+            else:
+                save_plan_figure(plan, args.plot)
     except OSError as e:
         _error(f"cannot write output: {e}")
         return EXIT_OUTPUT_ERROR

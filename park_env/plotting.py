@@ -8,6 +8,7 @@ backend and no global pyplot state is involved.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -20,6 +21,7 @@ from matplotlib.patches import Polygon, Rectangle
 
 from park_env.core.delta import Outcome
 from park_env.core.geometry import footprint_corners
+from park_env.core.multi_move import MultiMovePlan, rate_ratios
 from park_env.core.path import PathSamples
 from park_env.core.planner import Plan
 from park_env.core.scene import Scene
@@ -67,6 +69,35 @@ def draw_scene(ax: Axes, scene: Scene, x_range: tuple[float, float]) -> None:
     ax.annotate("C", (cx, cy), textcoords="offset points", xytext=(3, 3), fontsize=8)
 
 
+def _draw_frame(
+    ax: Axes, scene: Scene, path_xs: list[float], start_colour: str
+) -> tuple[float, float]:
+    """The scene and the start and goal footprints, over an x range that holds the parked
+    cars, the start and ``path_xs`` (with a vehicle length beside each); returns the range."""
+    v = scene.vehicle
+    xs = [scene.boxes[0, 0], scene.boxes[1, 1], scene.start_x + v.length]
+    xs += [x + v.length for x in path_xs] + [x - v.length for x in path_xs if x < xs[0]]
+    x_range = (min(xs) - 0.1 * v.length, max(xs) + 0.1 * v.length)
+    draw_scene(ax, scene, x_range)
+    start = _footprint_patch(scene, scene.start_pose, fill=False, ec=start_colour, lw=1.2)
+    start.set_label("start")
+    ax.add_patch(start)
+    ax.add_patch(
+        _footprint_patch(scene, scene.goal_pose, fill=False, ec="tab:green", ls="--", label="goal")
+    )
+    return x_range
+
+
+def _finish_layout(ax: Axes, scene: Scene, x_range: tuple[float, float], ncols: int) -> None:
+    ax.set_xlim(*x_range)
+    pad = 0.25 * scene.vehicle.width
+    ax.set_ylim(scene.kerb_y - pad, scene.far_y + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=7, ncols=ncols)
+
+
 def _manoeuvre_start(plan: Plan) -> float:
     """Arc length along ``plan.path`` of the reversing point P2 (end of the approach)."""
     assert plan.manoeuvre is not None
@@ -77,18 +108,8 @@ def draw_plan_layout(ax: Axes, plan: Plan) -> None:
     """Panel (a): the scene, the two-arc path, the β-spline and its control polygon, and vehicle
     outlines along the path."""
     scene = plan.scene
-    v = scene.vehicle
-    xs = [scene.boxes[0, 0], scene.boxes[1, 1], scene.start_x + v.length]
-    if plan.path is not None:
-        xs += [float(plan.path.x.max()) + v.length]
-    x_range = (min(xs) - 0.1 * v.length, max(xs) + 0.1 * v.length)
-    draw_scene(ax, scene, x_range)
-    ax.add_patch(
-        _footprint_patch(scene, scene.start_pose, fill=False, ec="tab:blue", lw=1.2, label="start")
-    )
-    ax.add_patch(
-        _footprint_patch(scene, scene.goal_pose, fill=False, ec="tab:green", ls="--", label="goal")
-    )
+    path_xs = [float(plan.path.x.max())] if plan.path is not None else []
+    x_range = _draw_frame(ax, scene, path_xs, "tab:blue")
     if plan.path is not None and plan.two_arc_path is not None:
         two_arc = plan.two_arc_path
         ax.plot(two_arc.x, two_arc.y, "k--", lw=1.0, label="two-arc path")
@@ -107,13 +128,7 @@ def draw_plan_layout(ax: Axes, plan: Plan) -> None:
             ax.add_patch(_footprint_patch(scene, pose, fill=False, ec="tab:red", lw=0.6, alpha=0.6))
         for k, (sx, sy) in enumerate(plan.stop_points):
             ax.plot([sx], [sy], "kX", ms=7, label="stop" if k == 0 else None)
-    ax.set_xlim(*x_range)
-    pad = 0.25 * v.width
-    ax.set_ylim(scene.kerb_y - pad, scene.far_y + pad)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=7, ncols=4)
+    _finish_layout(ax, scene, x_range, 4)
 
 
 def draw_curvature(ax: Axes, plan: Plan) -> None:
@@ -170,6 +185,97 @@ def plan_figure(plan: Plan, title: str | None = None) -> Figure:
 
 def save_plan_figure(plan: Plan, path: str | Path, title: str | None = None) -> None:
     plan_figure(plan, title).savefig(path, dpi=120)
+
+
+DIRECTION_STYLE = {1.0: ("tab:blue", "forward"), -1.0: ("tab:red", "reverse")}
+
+
+def _moves_of(path: PathSamples) -> list[slice]:
+    """Index ranges of the constant-direction pieces of ``path``."""
+    cuts = [0, *(path.direction_changes() + 1), len(path)]
+    return [slice(a, b) for a, b in itertools.pairwise(cuts)]
+
+
+def draw_multi_move_layout(ax: Axes, plan: Plan | MultiMovePlan) -> None:
+    """Panel (a) of a multi-move plan: the scene, each move coloured by direction, the vehicle
+    at the start, at every stop and at the goal."""
+    scene = plan.scene
+    path_xs = [] if plan.path is None else [float(plan.path.x.min()), float(plan.path.x.max())]
+    x_range = _draw_frame(ax, scene, path_xs, "black")
+    if plan.path is not None:
+        path = plan.path
+        labelled: set[float] = set()
+        for piece in _moves_of(path):
+            d = float(path.direction[piece.start])
+            colour, name = DIRECTION_STYLE[d]
+            ax.plot(
+                path.x[piece],
+                path.y[piece],
+                color=colour,
+                lw=1.5,
+                label=None if d in labelled else f"{name} move",
+            )
+            labelled.add(d)
+        for k, i in enumerate(path.direction_changes()):
+            pose = (path.x[i], path.y[i], path.heading[i])
+            ax.add_patch(_footprint_patch(scene, pose, fill=False, ec="grey", lw=0.6, alpha=0.7))
+            ax.plot([path.x[i]], [path.y[i]], "kX", ms=6, label="stop" if k == 0 else None)
+    _finish_layout(ax, scene, x_range, 5)
+
+
+def draw_multi_move_profiles(ax: Axes, plan: Plan | MultiMovePlan) -> None:
+    """Panel (b): curvature against arc length, ±1/Rmin, the stops; the needed steering rate
+    as a share of φ̇max on a second axis."""
+    if plan.path is None or plan.speed is None:
+        ax.text(0.5, 0.5, "no plan", ha="center", va="center", transform=ax.transAxes)
+        return
+    path, v = plan.path, plan.scene.vehicle
+    for piece in _moves_of(path):
+        colour, _ = DIRECTION_STYLE[float(path.direction[piece.start])]
+        ax.plot(path.s[piece], path.curvature[piece], color=colour, lw=1.4)
+    for sign in (1, -1):
+        ax.axhline(sign / v.min_radius, color="grey", ls=":", lw=1.0)
+    for i in path.direction_changes():
+        ax.axvline(path.s[i], color="black", lw=0.5, ls="-.")
+    ax.set_xlabel("arc length s from the start (m)")
+    ax.set_ylabel("curvature ρ (1/m); dotted: ±1/Rmin")
+    ax.grid(alpha=0.3)
+    rate = ax.twinx()
+    moving = np.diff(path.s) > 0
+    mid = 0.5 * (path.s[:-1] + path.s[1:])[moving]
+    rate.plot(mid, rate_ratios(path, v, plan.speed), color="tab:purple", lw=0.6, alpha=0.7)
+    rate.set_ylim(0, 1.5)
+    rate.set_ylabel("needed steering rate / φ̇max", color="tab:purple", fontsize=8)
+
+
+def multi_move_title(plan: Plan | MultiMovePlan) -> str:
+    s, v = plan.scene, plan.scene.vehicle
+    head = f"{v.name}, slot {s.slot_length:.3f} m ({s.slot_length / v.length:.2f} L)"
+    start = f"start ({s.start_x:.2f}, {s.start_y:.2f}, {s.start_heading:.2f} rad)"
+    if not plan.feasible:
+        return f"{head}, {start}: infeasible\n{plan.reason[:110]}"
+    return (
+        f"{head}, {start}: {plan.moves} moves at {plan.speed:.3f} m/s, "
+        f"max steering rate {plan.max_rate_ratio:.2f} φ̇max"
+    )
+
+
+def multi_move_figure(plan: Plan | MultiMovePlan, title: str | None = None) -> Figure:
+    """The two-panel figure of a multi-move plan, in the style of :func:`plan_figure`."""
+    fig = _new_figure(9.0, 7.0)
+    ax_a, ax_b = fig.subplots(2, 1, height_ratios=[1.3, 1.0])
+    draw_multi_move_layout(ax_a, plan)
+    ax_a.set_title("(a) moves (blue forward, red reverse) and the vehicle at each stop", fontsize=9)
+    draw_multi_move_profiles(ax_b, plan)
+    ax_b.set_title("(b) curvature and needed steering rate against arc length", fontsize=9)
+    fig.suptitle(title or multi_move_title(plan), fontsize=10)
+    return fig
+
+
+def save_multi_move_figure(
+    plan: Plan | MultiMovePlan, path: str | Path, title: str | None = None
+) -> None:
+    multi_move_figure(plan, title).savefig(path, dpi=120)
 
 
 def save_sweep_figure(

@@ -354,9 +354,10 @@ ONE_SHOT_TOLERANCE = 1e-3  # m, bisection stops when the bracket is this narrow
 
 
 def _feasible(vehicle: VehicleParams, slot_length: float) -> bool:
-    from park_env.core.planner import plan_parking  # the planner is heavy; load it on demand
+    from park_env.core.planner import PlannerConfig, plan_parking  # heavy: load on demand
 
-    return bool(plan_parking(build_scene(vehicle, SceneParams(slot_length=slot_length))).feasible)
+    scene = build_scene(vehicle, SceneParams(slot_length=slot_length))
+    return bool(plan_parking(scene, PlannerConfig(multi_move=False)).feasible)
 
 
 @cache

@@ -56,8 +56,11 @@ def check_plan(plan):
         # slope (|dκ/ds| of a spline is of order κ over its vertex spacing, seed eq. 20).
         same_dir = p.direction[1:] == p.direction[:-1]
         jumps = np.abs(np.diff(p.curvature))[same_dir]
-        edges = np.hypot(*np.diff(plan.vertices, axis=0).T)
-        slope_bound = 10 * v.max_curvature / np.min(edges)
+        if plan.vertices is not None:
+            edges = np.hypot(*np.diff(plan.vertices, axis=0).T)
+            slope_bound = 10 * v.max_curvature / np.min(edges)
+        else:  # CC moves: the clothoids' sharpness, within the rate bound at v_thr
+            slope_bound = 1.01 * v.max_steer_rate / (v.wheelbase * v.min_speed)
         assert np.all(jumps <= 1e-9 + slope_bound * ds[same_dir])
         for i in stops:  # the only stop is the gear change, at zero curvature
             assert p.curvature[i] == pytest.approx(0, abs=1e-9)
@@ -83,6 +86,11 @@ def check_speed_and_labels(plan):
     scene, v, p = plan.scene, plan.scene.vehicle, plan.path
     assert plan.moves == 1 + len(plan.path.direction_changes())
     seed = choose_delta_and_speed(scene, plan.manoeuvre) if plan.manoeuvre else None
+    if plan.outcome is Outcome.MULTI_MOVE:
+        assert plan.max_rate_ratio <= 1.0 + 1e-9 and plan.delta is None
+        assert needed_rate_ratio(plan) <= 1.0 + 1e-6
+        assert v.min_speed <= plan.speed <= v.cruise_speed
+        return
     assert plan.seed_outcome is not None and plan.bounds is not None
     if plan.continuous:
         assert plan.max_rate_ratio <= 1.0 + 1e-9

@@ -11,7 +11,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from park_env.core.planner import plan_parking
+from park_env.core.delta import Outcome
+from park_env.core.planner import PlannerConfig, plan_parking
 from park_env.core.scene import SceneParams, build_scene
 from park_env.core.vehicle import PRESETS, vehicle_preset
 from park_env.suites import (
@@ -139,9 +140,11 @@ def test_one_shot_limit_brackets_feasibility(preset):
     vehicle = vehicle_preset(preset)
     limit = one_shot_limit(vehicle)
     assert vehicle.length < limit < 4 * vehicle.length
-    at = plan_parking(build_scene(vehicle, SceneParams(slot_length=limit)))
-    below = plan_parking(build_scene(vehicle, SceneParams(slot_length=limit - ONE_SHOT_TOLERANCE)))
-    assert at.feasible and not below.feasible
+    one_shot = PlannerConfig(multi_move=False)
+    at = plan_parking(build_scene(vehicle, SceneParams(slot_length=limit)), one_shot)
+    short = build_scene(vehicle, SceneParams(slot_length=limit - ONE_SHOT_TOLERANCE))
+    assert at.feasible and not plan_parking(short, one_shot).feasible
+    assert plan_parking(short).outcome is Outcome.MULTI_MOVE  # below it: forward and reverse
     assert one_shot_limit(vehicle) == limit  # cached
 
 

@@ -155,6 +155,7 @@ class Outcome(str, Enum):
     CONTINUOUS = "continuous"  # β-spline at v_ini
     REDUCED_SPEED = "reduced_speed"  # β-spline below v_ini, above v_thr
     DISCONTINUOUS = "discontinuous"  # two-arc manoeuvre with stop-and-steer
+    MULTI_MOVE = "multi_move"  # forward and reverse CC moves (park_env.core.multi_move)
 
 
 @dataclass(frozen=True)

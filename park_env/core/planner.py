@@ -33,7 +33,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -56,8 +56,9 @@ from park_env.core.delta import (
     rate_ratio,
 )
 from park_env.core.geometry import FloatArray, footprint_collides
+from park_env.core.multi_move import MultiMovePlan, plan_multi_move
 from park_env.core.path import PathSamples, concatenate, straight
-from park_env.core.scene import Scene
+from park_env.core.scene import Scene, infeasibility_reason
 from park_env.core.selector import SELECTORS
 from park_env.core.two_arc import ClosedForms, TwoArc, closed_forms, manoeuvre_for_lp
 
@@ -97,6 +98,9 @@ class PlannerConfig:
     selector: str = "fuzzy"  # "fuzzy" (seed-style rules) or "clearance" (optimising)
     r1_ladder: tuple[float, ...] = R1_LADDER
     spline: str = "clothoid"  # "clothoid" (CC target) or "arcs" (the seed's vertices on arcs)
+    # Plan forward and reverse moves (park_env.core.multi_move) where no one-shot manoeuvre
+    # exists or the start is off the driving line; False: one shot only.
+    multi_move: bool = True
     # m: a β-spline keeps at least this clearance. It is driven while the steering turns, so
     # the tracker's millimetre errors and the check's 2 cm sampling must not make a graze a
     # collision; the two-arc manoeuvre (driven arc by arc) is checked at 0, as in the seed.
@@ -169,7 +173,8 @@ class Plan:
 
     @property
     def continuous(self) -> bool:
-        return self.outcome in (Outcome.CONTINUOUS, Outcome.REDUCED_SPEED)
+        """Curvature continuous along every constant-direction piece, zero at every stop."""
+        return self.outcome in (Outcome.CONTINUOUS, Outcome.REDUCED_SPEED, Outcome.MULTI_MOVE)
 
     @property
     def moves(self) -> int:
@@ -312,19 +317,6 @@ def design_candidates(scene: Scene, config: PlannerConfig) -> list[Candidate]:
         out.append(Candidate(forms, manoeuvre, choose_delta_and_speed(scene, manoeuvre)))
     out.sort(key=lambda c: (_OUTCOME_RANK[c.choice.outcome], -c.choice.speed, c.forms.r1))
     return out
-
-
-def infeasibility_reason(scene: Scene) -> str | None:
-    """Reasons a scene cannot be parked in, found before any design."""
-    v = scene.vehicle
-    if scene.front_gap < 0:
-        return (
-            f"slot_length={scene.slot_length:.3f} m is shorter than the vehicle plus the rear gap "
-            f"({v.length + scene.goal_rear_gap:.3f} m)"
-        )
-    if np.any(scene.collides(np.array(scene.goal_pose))):
-        return "the goal pose overlaps an obstacle (kerb or parked car)"
-    return None
 
 
 def reduced_speed_targets(v_ini: float, v_thr: float) -> list[float]:
@@ -602,7 +594,50 @@ def _arcs_plan(
 
 
 def plan_parking(scene: Scene, config: PlannerConfig | None = None) -> Plan:
-    """Plan a one-shot parallel-parking manoeuvre for ``scene`` (see the module docstring)."""
+    """Plan parking for ``scene`` (see the module docstring): one shot from a start on the
+    driving line, else (``config.multi_move``) forward and reverse moves."""
+    config = config or PlannerConfig()
+    if not scene.starts_on_driving_line:
+        if not config.multi_move:
+            return _Planning(scene, config).infeasible(
+                "the start is off the driving line: one-shot plans start on it (multi_move off)"
+            )
+        return _multi_move_plan(scene, config, plan_multi_move(scene))
+    one_shot = plan_one_shot(scene, config)
+    if one_shot.feasible or not config.multi_move or infeasibility_reason(scene) is not None:
+        return one_shot
+    multi = plan_multi_move(scene)
+    if not multi.feasible:
+        return replace(one_shot, reason=f"one shot: {one_shot.reason}; multi-move: {multi.reason}")
+    return _multi_move_plan(scene, config, multi, one_shot.reason)
+
+
+def _multi_move_plan(
+    scene: Scene, config: PlannerConfig, multi: MultiMovePlan, one_shot_reason: str | None = None
+) -> Plan:
+    """A multi-move result as a :class:`Plan` (no two-arc design, spline or seed bounds)."""
+    planning = _Planning(scene, config)
+    if not multi.feasible:
+        return planning.infeasible(f"multi-move: {multi.reason}")
+    reason = f"multi-move, {multi.moves} moves at {multi.speed} m/s: {multi.reason}"
+    if one_shot_reason:
+        reason = f"{reason} (one shot: {one_shot_reason})"
+    return Plan(
+        scene,
+        True,
+        reason,
+        Outcome.MULTI_MOVE,
+        speed=multi.speed,
+        path=multi.path,
+        selector=config.selector,
+        timings=dict(multi.timings),
+        spline=config.spline,
+        max_rate_ratio=multi.max_rate_ratio,
+    )
+
+
+def plan_one_shot(scene: Scene, config: PlannerConfig | None = None) -> Plan:
+    """The one-shot plan from a start on the driving line (``feasible = False`` if none)."""
     config = config or PlannerConfig()
     planning = _Planning(scene, config)
     early = infeasibility_reason(scene)
