@@ -286,13 +286,13 @@ def save_sweep_figure(
     """Outcome strips over slot length for each preset, street gap and selector, and the planned
     speed as a fraction of v_ini.
 
-    ``rows``: one per (vehicle, street_gap_W, selector, slot_L) with ``outcome`` (or
+    ``rows``: one per (vehicle, street_gap_W, planner, slot_L) with ``outcome`` (or
     ``"infeasible"``) and ``speed_ratio``. ``limits``: one per (vehicle, street_gap_W) with
     ``geometric_min_L`` (the eq. 7 minimum, in vehicle lengths).
     """
     vehicles = list(dict.fromkeys(r["vehicle"] for r in rows))
     gaps = sorted({r["street_gap_W"] for r in rows})
-    selectors = list(dict.fromkeys(r["selector"] for r in rows))
+    selectors = list(dict.fromkeys(r["planner"] for r in rows))
     fig = _new_figure(4.2 * len(vehicles), 6.5)
     axes = fig.subplots(2, len(vehicles), squeeze=False, sharex=True)
     for col, name in enumerate(vehicles):
@@ -306,7 +306,7 @@ def save_sweep_figure(
                     for r in rows
                     if r["vehicle"] == name
                     and r["street_gap_W"] == gap
-                    and r["selector"] == selector
+                    and r["planner"] == selector
                 ]
                 sel.sort(key=lambda r: r["slot_L"])
                 xs = np.array([r["slot_L"] for r in sel])

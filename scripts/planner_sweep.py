@@ -2,10 +2,13 @@
 
 For every preset, slot lengths from 1.1 to 2.5 vehicle lengths (step ``--step`` L) and three
 street widths (the gap between the ego on its driving line and the far side of the street is
-0.75, 1.0 or 1.5 vehicle widths; every other parameter at the contract's default), the script
-plans with both selectors and records:
+0.2, 0.5 or 1.0 vehicle widths; every other parameter at the contract's default), the script
+plans one shot (fuzzy selector) with both β-spline constructions, ``clothoid`` (the planner's
+default) and ``arcs`` (the seed's vertices on the arcs), and records:
 
-* the outcome (infeasible, discontinuous, reduced speed, continuous) and the planned speed;
+* the outcome (infeasible, discontinuous, reduced speed, continuous; labelled by the exact
+  steering-rate bound), the planned speed, the largest needed steering-rate ratio, and the
+  seed's section 3.8 label (``seed_outcome``);
 * the designs the seed's closed forms accept (R1 on the planner's ladder, Lp from the selector)
   whose two-arc path the exact footprint check rejects;
 * the splines the planner rejected (``Plan.exact_rejections``), by cause;
@@ -36,6 +39,9 @@ from typing import Any
 
 import numpy as np
 
+from park_env.core.cc_design import cc_manoeuvre
+from park_env.core.clothoid import sampled
+from park_env.core.path import MAX_SAMPLE_SPACING
 from park_env.core.planner import (
     R1_LADDER,
     Plan,
@@ -52,7 +58,12 @@ PRESETS = ("romeo-3r", "romeo-4r", "car")
 # × W, between the ego's street side and the far side: 0.2 W makes the far-side bound R2min bind
 # for every preset; from about 0.75 W on it no longer binds and the outcomes equal those at 1 W.
 STREET_GAPS = (0.2, 0.5, 1.0)
-SELECTORS = ("fuzzy", "clearance")
+# Planner configurations compared (one shot: the multi-move planner has its own benchmark).
+CONFIGS = {
+    "clothoid": PlannerConfig(spline="clothoid", multi_move=False),
+    "arcs": PlannerConfig(spline="arcs", multi_move=False),
+}
+SELECTORS = tuple(CONFIGS)  # the sweep's configuration axis (column ``planner``)
 SLOT_RANGE = (1.1, 2.5)  # × L
 GRID_R1 = np.linspace(1.0, 2.5, 13)  # × Rmin
 GRID_R2_MAX = 10.0  # × Rmin: the Lp grid spans R2 ∈ [Rmin, GRID_R2_MAX · Rmin]
@@ -133,13 +144,12 @@ def sweep_point(
     grid = grid_verdicts(scene)
     reject_all = closed_forms_reject_all(scene)
     rows = []
-    for selector in SELECTORS:
-        config = PlannerConfig(selector=selector)
+    for selector, config in CONFIGS.items():
         plan = plan_parking(scene, config)
         designs = design_candidates(scene, config)
         design_fails = sum(scene.path_collides(c.manoeuvre.parking_path().poses) for c in designs)
         spline_rejections = [r for r in plan.exact_rejections if " spline " in r]
-        m = plan.manoeuvre
+        m = plan.manoeuvre  # the verified two-arc manoeuvre
         rows.append(
             {
                 "vehicle": vehicle.name,
@@ -147,10 +157,14 @@ def sweep_point(
                 "street_width": round(scene.street_width, 6),
                 "slot_L": round(slot_factor, 4),
                 "slot_length": round(scene.slot_length, 6),
-                "selector": selector,
+                "planner": selector,
                 "feasible": plan.feasible,
                 "outcome": outcome_name(plan),
                 "speed": round(plan.speed, 6) if plan.feasible and plan.speed else "",
+                "seed_outcome": plan.seed_outcome.value if plan.seed_outcome else "",
+                "max_rate_ratio": (
+                    round(plan.max_rate_ratio, 6) if plan.max_rate_ratio is not None else ""
+                ),
                 "speed_ratio": (
                     plan.speed / vehicle.cruise_speed
                     if plan.continuous and plan.speed is not None
@@ -226,13 +240,14 @@ def limits_for(
     L = vehicle.length
 
     def planned(selector: str, test: Callable[[Plan], bool]) -> Callable[[float], bool]:
-        config = PlannerConfig(selector=selector)
+        config = CONFIGS[selector]
         return lambda slot: test(plan_parking(sweep_scene(vehicle, street_gap, slot), config))
 
     out: dict[str, Any] = {"vehicle": vehicle.name, "street_gap_W": street_gap}
+    out.update(cc_path_limits(vehicle, street_gap))
     geo = geometric_minimum(vehicle, street_gap)
     out["geometric_min_m"], out["geometric_min_L"] = geo, geo / L
-    one = [r for r in rows if r["selector"] == SELECTORS[0]]
+    one = [r for r in rows if r["planner"] == SELECTORS[0]]
     grid_min, _ = first_slot(
         one,
         lambda r: r["grid_exact_ok"] > 0,
@@ -258,7 +273,7 @@ def limits_for(
         "v_ini": lambda r: r["outcome"] == "continuous",
     }
     for selector in SELECTORS:
-        mine = [r for r in rows if r["selector"] == selector]
+        mine = [r for r in rows if r["planner"] == selector]
         for kind, test in tests.items():
             slot, holes = first_slot(mine, row_tests[kind], planned(selector, test))
             out[f"{selector}_{kind}_L"] = slot / L if slot is not None else None
@@ -266,12 +281,79 @@ def limits_for(
     return out
 
 
+# -- clothoid (CC) paths: the limit of any continuous-curvature path of this shape -------------
+CC_GRID = np.linspace(0.05, 1.0, 20)  # κ1, κ2 as fractions of 1/Rmin
+
+
+def cc_path_exists(scene: Scene, speed: float) -> bool:
+    """Whether some CC target (clothoid, arc, clothoid, arc, clothoid; κ1, κ2 on CC_GRID, the
+    full steering rate: σ = φ̇max / (l v)) is collision-free by the exact check at ≤ 2 cm."""
+    v = scene.vehicle
+    sigma = v.max_steer_rate / (v.wheelbase * speed)
+    for f1 in CC_GRID:
+        for f2 in CC_GRID:
+            target = cc_manoeuvre(
+                scene.lateral_offset, f1 * v.max_curvature, f2 * v.max_curvature, sigma
+            )
+            if target is None:
+                continue
+            path = sampled((0.0, 0.0, 0.0), target.pieces, 1, spacing=MAX_SAMPLE_SPACING)
+            if not scene.path_collides(path.poses):
+                return True
+    return False
+
+
+def cc_path_limits(vehicle: VehicleParams, street_gap: float) -> dict[str, float | None]:
+    """Shortest slot (× L) with a collision-free CC path at v_ini and at v_thr, by bisection."""
+    out: dict[str, float | None] = {}
+    for name, speed in (("v_ini", vehicle.cruise_speed), ("v_thr", vehicle.min_speed)):
+
+        def ok(slot: float, speed: float = speed) -> bool:
+            scene = sweep_scene(vehicle, street_gap, slot)
+            return infeasibility_reason(scene) is None and cc_path_exists(scene, speed)
+
+        low, high = 1.0 * vehicle.length, 3.0 * vehicle.length
+        out[f"cc_path_{name}_L"] = bisect_slot(ok, low, high) / vehicle.length if ok(high) else None
+    return out
+
+
+def outcome_shares(rows: list[dict[str, Any]], planner: str) -> list[dict[str, Any]]:
+    """Per preset, over the one-shot-feasible sweep scenes of ``planner``: outcome shares and
+    the largest steering-rate ratio of a β-spline plan."""
+    out = []
+    for name in PRESETS:
+        mine = [r for r in rows if r["vehicle"] == name and r["planner"] == planner]
+        feasible = [r for r in mine if r["feasible"]]
+        spline = [r for r in feasible if r["outcome"] in ("continuous", "reduced_speed")]
+        count = Counter(r["outcome"] for r in feasible)
+        out.append(
+            {
+                "vehicle": name,
+                "feasible": len(feasible),
+                "continuous": count["continuous"] / max(1, len(feasible)),
+                "reduced_speed": count["reduced_speed"] / max(1, len(feasible)),
+                "discontinuous": count["discontinuous"] / max(1, len(feasible)),
+                "rate_feasible": sum(r["max_rate_ratio"] <= 1 + 1e-9 for r in spline)
+                / max(1, len(spline)),
+                "max_rate_ratio": max((r["max_rate_ratio"] for r in spline), default=None),
+            }
+        )
+    return out
+
+
+def seed_against_exact(rows: list[dict[str, Any]], planner: str) -> Counter[tuple[str, str]]:
+    """(section 3.8's label, the exact bound's label) over the feasible scenes of ``planner``."""
+    return Counter(
+        (r["seed_outcome"], r["outcome"]) for r in rows if r["planner"] == planner and r["feasible"]
+    )
+
+
 # -- kerb and rear gaps ------------------------------------------------------------------------
 def gap_study(vehicle: VehicleParams) -> list[dict[str, Any]]:
     """Closed-form designs that collide, and the planner's outcomes (fuzzy selector), for small
     kerb and rear gaps, over slots of 1.5–2.5 L at the default street."""
     rows = []
-    config = PlannerConfig(selector="fuzzy")
+    config = CONFIGS["clothoid"]
     for kerb in GAP_STUDY_KERB:
         for rear in GAP_STUDY_REAR:
             designs = rejected = feasible = continuous = 0
@@ -371,7 +453,7 @@ def disagreement_counts(rows: list[dict[str, Any]]) -> dict[str, Any]:
     """Sweep-wide counts of the closed forms against the exact check."""
     by_selector: dict[str, dict[str, int]] = {}
     for selector in SELECTORS:
-        mine = [r for r in rows if r["selector"] == selector]
+        mine = [r for r in rows if r["planner"] == selector]
         by_selector[selector] = {
             "scenes": len(mine),
             "designs": sum(r["closed_form_designs"] for r in mine),
@@ -387,7 +469,7 @@ def disagreement_counts(rows: list[dict[str, Any]]) -> dict[str, Any]:
             "spline_rejections_collision": sum(r["spline_rejections_collision"] for r in mine),
             "scenes_with_spline_rejection": sum(r["spline_rejections"] > 0 for r in mine),
         }
-    scenes = [r for r in rows if r["selector"] == SELECTORS[0]]
+    scenes = [r for r in rows if r["planner"] == SELECTORS[0]]
     grid = {
         "scenes": len(scenes),
         "closed_reject_all": sum(r["closed_forms_reject_all"] for r in scenes),
@@ -406,9 +488,10 @@ def disagreement_counts(rows: list[dict[str, Any]]) -> dict[str, Any]:
 def limits_table(limits: list[dict[str, Any]]) -> list[str]:
     lines = [
         "| preset | street gap | eq. 7 minimum | closed forms admit | exact two-arc (grid) | "
+        "CC path at v_thr / v_ini | "
         + " | ".join(f"{s}: any / β-spline / at v_ini" for s in SELECTORS)
         + " |",
-        "|---|---|---|---|---|" + "---|" * len(SELECTORS),
+        "|---|---|---|---|---|---|" + "---|" * len(SELECTORS),
     ]
     for lim in limits:
         cells = [
@@ -417,6 +500,7 @@ def limits_table(limits: list[dict[str, Any]]) -> list[str]:
             fmt(lim["geometric_min_L"]),
             fmt(lim["closed_form_min_L"]),
             fmt(lim["grid_two_arc_min_L"]),
+            f"{fmt(lim['cc_path_v_thr_L'])} / {fmt(lim['cc_path_v_ini_L'])}",
         ]
         for s in SELECTORS:
             parts = []
@@ -433,7 +517,7 @@ def limits_table(limits: list[dict[str, Any]]) -> list[str]:
 def disagreement_lines(counts: dict[str, Any]) -> list[str]:
     g = counts["grid"]
     lines = [
-        "| selector | scenes | closed-form designs | two-arc rejected by the exact check "
+        "| planner | scenes | closed-form designs | two-arc rejected by the exact check "
         "| scenes with one | scenes with all rejected | splines rejected (curvature / collision) "
         "| scenes with one |",
         "|---|---|---|---|---|---|---|---|",
@@ -489,7 +573,8 @@ def write_reports(
         f"Generated by `{command}`. Slot lengths {slots[0]:g}–{slots[-1]:g} L in steps of "
         f"{step:.3g} L, street gaps {', '.join(f'{g:g}' for g in street_gaps)} W between the ego "
         f"on its driving line and the far side (every other parameter at the contract's "
-        f"default), selectors {' and '.join(SELECTORS)}: {n_scenes} scenes, {len(rows)} plans. "
+        f"default), β-splines {' and '.join(SELECTORS)} (fuzzy selector, one shot): "
+        f"{n_scenes} scenes, {len(rows)} plans. "
         "Lengths in vehicle lengths L.",
         "",
     ]
@@ -509,7 +594,7 @@ def write_reports(
     disagreement = [
         "## Closed forms against the exact check",
         "",
-        "Per selector: designs the closed forms accept (R1 on the ladder, Lp from the selector) "
+        "Per planner: designs the closed forms accept (R1 on the ladder, Lp from the selector) "
         "whose two-arc path the exact footprint check rejects, and the β-splines the planner "
         "rejected (its curvature check, or a collision).",
         "",
@@ -519,21 +604,68 @@ def write_reports(
         "",
     ]
     runs = ["## Outcomes along the slot axis (× L)", ""]
-    runs += ["| preset | street gap | selector | outcomes |", "|---|---|---|---|"]
+    runs += ["| preset | street gap | planner | outcomes |", "|---|---|---|---|"]
     for name in PRESETS:
         for gap in street_gaps:
             for s in SELECTORS:
                 mine = [
                     r
                     for r in rows
-                    if r["vehicle"] == name and r["street_gap_W"] == gap and r["selector"] == s
+                    if r["vehicle"] == name and r["street_gap_W"] == gap and r["planner"] == s
                 ]
                 runs.append(f"| {name} | {gap:g} W | {s} | {outcome_runs(mine)} |")
     runs.append("")
     figure = ["![sweep](sweep.png)", ""]
-    (out / "sweep.md").write_text("\n".join(header + limit_lines + disagreement + runs + figure))
     findings = ["# Planner findings (slot-length sweep)", "", *header[2:], *limit_lines]
-    (out / "findings.md").write_text("\n".join(findings + disagreement))
+    exact = exact_bound_lines(rows)
+    (out / "sweep.md").write_text(
+        "\n".join(header + exact + limit_lines + disagreement + runs + figure)
+    )
+    (out / "findings.md").write_text("\n".join(findings + exact + disagreement))
+
+
+def exact_bound_lines(rows: list[dict[str, Any]]) -> list[str]:
+    """Outcome shares of the one-shot-feasible scenes by the exact bound, and the seed's
+    section 3.8 labels against it."""
+    lines = [
+        "## Outcomes by the exact steering-rate bound",
+        "",
+        "Shares of the one-shot-feasible sweep scenes (all street gaps). *Continuous*: a β-spline "
+        "driven at v_ini within φ̇ = v·l·|dκ/ds| / (1 + (lκ)²) ≤ φ̇max everywhere; *reduced*: "
+        "within it only below v_ini (above v_thr); *stop-and-steer*: the two-arc manoeuvre. "
+        "*Rate-feasible*: β-spline plans whose largest needed ratio φ̇ / φ̇max at the planned speed "
+        "is ≤ 1.",
+        "",
+        "| planner | preset | one-shot feasible | continuous | reduced | stop-and-steer "
+        "| rate-feasible | largest ratio |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for planner in SELECTORS:
+        for s in outcome_shares(rows, planner):
+            lines.append(
+                f"| {planner} | {s['vehicle']} | {s['feasible']} | {s['continuous']:.0%} "
+                f"| {s['reduced_speed']:.0%} | {s['discontinuous']:.0%} "
+                f"| {s['rate_feasible']:.0%} | {fmt(s['max_rate_ratio'])} |"
+            )
+    lines += [
+        "",
+        "**The seed's δ bounds against the exact bound.** Section 3.8's label of the seed's "
+        "preferred design (δ5–δ7 with k1 = 6.6, k2 = 3.2, k3 = 6.6; rows) against the outcome "
+        "the planner reaches with the exact bound (columns), feasible scenes:",
+        "",
+    ]
+    outcomes = ("continuous", "reduced_speed", "discontinuous")
+    for planner in SELECTORS:
+        table = seed_against_exact(rows, planner)
+        lines += [
+            f"| {planner}: seed says ↓ / exact → | " + " | ".join(outcomes) + " |",
+            "|---|" + "---|" * len(outcomes),
+        ]
+        for seed in outcomes:
+            cells = " | ".join(str(table[(seed, o)]) for o in outcomes)
+            lines.append(f"| {seed} | {cells} |")
+        lines.append("")
+    return lines
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -571,7 +703,7 @@ def main(argv: list[str] | None = None) -> int:
             mine = [r for f in factors for r in sweep_point(vehicle, gap, f)]
             rows += mine
             limits.append(limits_for(vehicle, gap, mine))
-            tally = Counter(r["outcome"] for r in mine if r["selector"] == SELECTORS[0])
+            tally = Counter(r["outcome"] for r in mine if r["planner"] == SELECTORS[0])
             print(f"{name} street gap {gap:g} W: {dict(tally)} ({time.perf_counter() - t0:.0f} s)")
         gap_rows += gap_study(vehicle)
     write_reports(args.out, rows, limits, gap_rows, command)

@@ -40,7 +40,7 @@ def test_without_margin_and_mismatch_it_drives_the_experts_episode():
     assert adaptive["success"] and adaptive["steps"] == expert["steps"]
 
 
-@pytest.mark.parametrize("episode", [31])  # a disturbed scene the expert misses
+@pytest.mark.parametrize("episode", [50, 73, 75])  # disturbed scenes the expert misses
 def test_it_parks_disturbed_scenes_the_expert_misses(episode):
     assert not outcome(ExpertAgent(), "disturbed", episode)["success"]
     agent = AdaptiveExpertAgent()

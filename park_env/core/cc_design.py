@@ -30,18 +30,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from park_env.core.bspline import end_vertices
-from park_env.core.clothoid import (
-    CurvaturePiece,
-    arc_end,
-    clothoid_to,
-    compose,
-    integrate,
-    piece_ends,
-)
+from park_env.core.clothoid import CurvaturePiece, clothoid_to
 from park_env.core.geometry import FloatArray
+from park_env.core.jit import kernel
 
 VERTEX_SPACING_RADII = 0.1  # d ≈ 0.1 Rmin: close enough that the spline follows the target
 RATE_MARGIN = 0.9  # σ = RATE_MARGIN · φ̇max / (l v): the clothoids' steering rate at speed v
@@ -82,6 +75,126 @@ class CCManoeuvre:
         return sum(p.length for p in self.pieces)
 
 
+# 4-point Gauss–Legendre nodes and weights on [0, 1].
+_GL_NODES = np.array(
+    [0.0694318442029737, 0.3300094782075719, 0.6699905217924281, 0.9305681557970263]
+)
+_GL_WEIGHTS = np.array(
+    [0.1739274225851528, 0.3260725774148472, 0.3260725774148472, 0.1739274225851528]
+)
+QUADRATURE_STEP = 0.05  # m: Gauss–Legendre panels at most this long (θ is a quadratic)
+ROOT_ITERATIONS = 60  # bisection steps for a1 (the bracket shrinks by 2⁻⁶⁰)
+
+
+@kernel
+def _advance(pose: FloatArray, theta0: float, k0: float, sig: float, u0: float, u1: float) -> None:
+    """Move ``pose`` (x, y) along a piece from local arc length u0 to u1 (heading
+    θ(u) = θ0 + κ0 u + σu²/2), by Gauss–Legendre quadrature; sets pose[2] = θ(u1)."""
+    if u1 > u0:
+        panels = max(1, math.ceil((u1 - u0) / QUADRATURE_STEP))
+        h = (u1 - u0) / panels
+        for p in range(panels):
+            for q in range(4):
+                u = u0 + (p + _GL_NODES[q]) * h
+                theta = theta0 + k0 * u + 0.5 * sig * u * u
+                pose[0] += _GL_WEIGHTS[q] * h * math.cos(theta)
+                pose[1] += _GL_WEIGHTS[q] * h * math.sin(theta)
+    pose[2] = theta0 + k0 * u1 + 0.5 * sig * u1 * u1
+
+
+@kernel
+def _profile(k1: float, k2: float, sig: float, a1: float, a2: float, out: FloatArray) -> None:
+    """The five pieces as rows (κ0, σ, length) of ``out`` (5, 3)."""
+    out[0, 0], out[0, 1], out[0, 2] = 0.0, sig, k1 / sig
+    out[1, 0], out[1, 1], out[1, 2] = k1, 0.0, a1
+    out[2, 0], out[2, 1], out[2, 2] = k1, -sig, (k1 + k2) / sig
+    out[3, 0], out[3, 1], out[3, 2] = -k2, 0.0, a2
+    out[4, 0], out[4, 1], out[4, 2] = -k2, sig, k2 / sig
+
+
+@kernel
+def _then(pose: FloatArray, x: float, y: float, h: float) -> None:
+    """Compose in place: ``pose`` followed by the move (x, y, h) given in its frame."""
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    pose[0], pose[1], pose[2] = pose[0] + c * x - s * y, pose[1] + s * x + c * y, pose[2] + h
+
+
+@kernel
+def _then_arc(pose: FloatArray, kappa: float, length: float) -> None:
+    """Compose in place: ``pose`` followed by an arc, in closed form."""
+    t = kappa * length
+    if abs(t) < 1e-9:
+        _then(pose, length * (1 - t * t / 6), length * t / 2 * (1 - t * t / 12), t)
+    else:
+        _then(pose, math.sin(t) / kappa, (1.0 - math.cos(t)) / kappa, t)
+
+
+@kernel
+def _solve(
+    delta_y: float, k1: float, k2: float, sig: float, max_turn: float, out: FloatArray
+) -> None:
+    """a1, a2, Lp of the CC target ending on the driving line into ``out[:3]``; out[3] = 1 if
+    one exists, else 0 (the bracket of a1 holds no sign change). The clothoids' end poses are
+    integrated once; the arcs are composed in closed form while a1 is bisected."""
+    closure = (k1 * k1 - k2 * k2) / sig
+    a1_lo = max(0.0, -closure / k1)
+    a1_hi = (max_turn - k1 * k1 / (2 * sig)) / k1
+    out[3] = 0.0
+    if a1_hi <= a1_lo or k1 * k1 / (2 * sig) + k1 * a1_lo >= max_turn:
+        return
+    ends = np.zeros((3, 3))
+    _advance(ends[0], 0.0, 0.0, sig, 0.0, k1 / sig)
+    _advance(ends[1], 0.0, k1, -sig, 0.0, (k1 + k2) / sig)
+    _advance(ends[2], 0.0, -k2, sig, 0.0, k2 / sig)
+    pose = np.empty(3)
+
+    def y_end(a1: float) -> float:
+        pose[0], pose[1], pose[2] = ends[0, 0], ends[0, 1], ends[0, 2]
+        _then_arc(pose, k1, a1)
+        _then(pose, ends[1, 0], ends[1, 1], ends[1, 2])
+        _then_arc(pose, -k2, max(0.0, (k1 * a1 + closure) / k2))
+        _then(pose, ends[2, 0], ends[2, 1], ends[2, 2])
+        return pose[1] - delta_y
+
+    f_lo = y_end(a1_lo)
+    f_hi = y_end(a1_hi)
+    if f_lo > 0.0 or f_hi < 0.0:
+        return
+    lo, hi = a1_lo, a1_hi
+    for _ in range(ROOT_ITERATIONS):
+        mid = 0.5 * (lo + hi)
+        if y_end(mid) < 0.0:
+            lo = mid
+        else:
+            hi = mid
+    a1 = hi if f_lo < 0.0 else a1_lo
+    y_end(a1)
+    out[0], out[1], out[2], out[3] = a1, max(0.0, (k1 * a1 + closure) / k2), pose[0], 1.0
+
+
+@kernel
+def _sample(pieces: FloatArray, s: FloatArray, out: FloatArray) -> None:
+    """Rows (x, y, heading, κ) of the profile at the sorted arc lengths ``s``, from the origin."""
+    pose = np.zeros(3)
+    j = 0  # current piece
+    start = 0.0  # arc length where piece j starts
+    u = 0.0  # local arc length reached in piece j
+    theta0 = 0.0  # heading at the start of piece j
+    last = pieces.shape[0] - 1
+    for i in range(s.shape[0]):
+        while j < last and s[i] >= start + pieces[j, 2]:
+            _advance(pose, theta0, pieces[j, 0], pieces[j, 1], u, pieces[j, 2])
+            start += pieces[j, 2]
+            theta0 = pose[2]
+            j += 1
+            u = 0.0
+        target = min(s[i] - start, pieces[j, 2]) if j == last else s[i] - start
+        _advance(pose, theta0, pieces[j, 0], pieces[j, 1], u, target)
+        u = target
+        out[i, 0], out[i, 1], out[i, 2] = pose[0], pose[1], pose[2]
+        out[i, 3] = pieces[j, 0] + pieces[j, 1] * target
+
+
 def cc_manoeuvre(
     delta_y: float, kappa1: float, kappa2: float, sharpness: float
 ) -> CCManoeuvre | None:
@@ -92,42 +205,23 @@ def cc_manoeuvre(
             f"kappa1, kappa2, sharpness and delta_y must be > 0, got {kappa1!r}, {kappa2!r}, "
             f"{sharpness!r}, {delta_y!r}"
         )
-    moves = piece_ends(
-        [
-            clothoid_to(0.0, kappa1, sharpness),
-            clothoid_to(kappa1, -kappa2, sharpness),
-            clothoid_to(-kappa2, 0.0, sharpness),
-        ]
+    out = np.empty(4)
+    _solve(float(delta_y), float(kappa1), float(kappa2), float(sharpness), MAX_TURN, out)
+    if out[3] == 0.0:
+        return None
+    return CCManoeuvre(
+        kappa1, kappa2, sharpness, float(out[0]), float(out[1]), delta_y, float(out[2])
     )
-    closure = (kappa1**2 - kappa2**2) / sharpness  # κ1 a1 − κ2 a2 + closure = 0
 
-    def arc2_for(a1: float) -> float:
-        return max(0.0, (kappa1 * a1 + closure) / kappa2)  # ≥ 0 up to round-off at a1_lo
 
-    def end_of(a1: float) -> tuple[float, float, float]:
-        pose = moves[0]
-        for step in (
-            arc_end(kappa1, a1),
-            moves[1],
-            arc_end(-kappa2, arc2_for(a1)),
-            moves[2],
-        ):
-            pose = compose(pose, step)
-        return pose
-
-    a1_lo = max(0.0, -closure / kappa1)  # a2 ≥ 0
-    # The heading at the end of arc 1 must stay below MAX_TURN.
-    peak_at_lo = kappa1**2 / (2 * sharpness) + kappa1 * a1_lo
-    a1_hi = (MAX_TURN - kappa1**2 / (2 * sharpness)) / kappa1
-    if a1_hi <= a1_lo or peak_at_lo >= MAX_TURN:
-        return None
-    f_lo = end_of(a1_lo)[1] - delta_y
-    f_hi = end_of(a1_hi)[1] - delta_y
-    if f_lo > 0 or f_hi < 0:
-        return None
-    a1 = a1_lo if f_lo == 0 else float(brentq(lambda a: end_of(a)[1] - delta_y, a1_lo, a1_hi))
-    lp = end_of(a1)[0]
-    return CCManoeuvre(kappa1, kappa2, sharpness, a1, arc2_for(a1), delta_y, lp)
+def target_poses(target: CCManoeuvre, s: FloatArray) -> FloatArray:
+    """Rows (x, y, heading, κ) of the leaving target at the sorted arc lengths ``s`` (from P0)."""
+    pieces = np.empty((5, 3))
+    _profile(target.kappa1, target.kappa2, target.sharpness, target.arc1, target.arc2, pieces)
+    s = np.ascontiguousarray(s, dtype=float)
+    out = np.empty((len(s), 4))
+    _sample(pieces, s, out)
+    return out
 
 
 def cc_vertices(target: CCManoeuvre, spacing: float) -> FloatArray:
@@ -142,9 +236,9 @@ def cc_vertices(target: CCManoeuvre, spacing: float) -> FloatArray:
     n = max(4, math.ceil(total / spacing))
     d = total / n
     s = np.linspace(0.0, total, n + 1)
-    t = integrate((0.0, 0.0, 0.0), target.pieces, 1, s)
-    normal = np.stack([-np.sin(t.heading), np.cos(t.heading)], axis=-1)
-    inner = np.stack([t.x, t.y], axis=-1) - (d**2 / 6.0) * t.curvature[:, None] * normal
+    t = target_poses(target, s)
+    normal = np.stack([-np.sin(t[:, 2]), np.cos(t[:, 2])], axis=-1)
+    inner = t[:, :2] - (d**2 / 6.0) * t[:, 3, None] * normal
     travel = np.array([1.0, 0.0])  # leaving order: both ends point along +x
     goal = end_vertices(np.zeros(2), travel, d)
     start = end_vertices(np.array([target.lp, target.delta_y]), travel, d)

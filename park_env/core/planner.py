@@ -45,8 +45,8 @@ from park_env.core.cc_design import (
     cc_manoeuvre,
     cc_vertices,
     sharpness_for_speed,
+    target_poses,
 )
-from park_env.core.clothoid import integrate
 from park_env.core.delta import (
     DeltaBounds,
     Outcome,
@@ -81,8 +81,8 @@ SCAN_LEVELS = (3, 7)  # targets tried with every curvature pair; the rest refine
 CLOTHOID_CURVATURE_CAP = 0.975
 # Curvatures tried after the closed-form designs' (fractions of 1/Rmin): κ1 tight for the corner
 # of the car ahead, κ2 from tight (wide streets) to gentle (narrow streets).
-CLOTHOID_GRID_K1 = (0.975, 0.9, 0.8, 0.7, 0.6, 0.5)
-CLOTHOID_GRID_K2 = (0.9, 0.6, 0.4, 0.2)
+CLOTHOID_GRID_K1 = (0.975, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4)
+CLOTHOID_GRID_K2 = (0.9, 0.6, 0.4, 0.3, 0.2, 0.15, 0.1)
 # A design whose spline overshoots 1/Rmin is retried once with its curvatures scaled by
 # CURVATURE_RETRY · (1/Rmin) / peak.
 CURVATURE_RETRY = 0.995
@@ -477,7 +477,7 @@ def _target_clear(planning: _Planning, target: CCManoeuvre, spacing: float) -> b
     """Screen: the CC target's own footprint at its vertex samples is collision-free (the spline
     follows the target to a few millimetres; the exact check of the spline decides)."""
     s = np.linspace(0.0, target.length, max(8, math.ceil(target.length / spacing)) + 1)
-    poses = integrate((0.0, 0.0, 0.0), target.pieces, 1, s).poses
+    poses = target_poses(target, s)[:, :3]
     return not planning.timed("exact_check", planning.scene.path_collides, poses)
 
 
