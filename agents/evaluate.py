@@ -349,11 +349,10 @@ def summary_markdown(
         "",
         "Where the planner falls back to the two-arc manoeuvre (`discontinuous`), the expert "
         "drives the same path as the discontinuous baseline. "
-        f"{len(fallbacks)} of {episodes} expert plans fall back; in {rejected} of them a "
-        "design that section 3.8 accepted (continuous or at a reduced speed) was dropped "
-        "because its β-spline failed the planner's curvature or collision check "
-        "(`plan_spline_rejections` in the CSV), in the others every design's speed cut "
-        "reached v_thr.",
+        f"{len(fallbacks)} of {episodes} expert plans fall back; in {rejected} of them every "
+        "β-spline the planner tried failed its exact checks (collision within its clearance, "
+        "|curvature| above 1/Rmin, or no rate-feasible speed above v_thr; "
+        "`plan_spline_rejections` in the CSV counts them).",
         "",
         by_outcome_table(rows, agents),
         "",

@@ -140,6 +140,9 @@ def draw_curvature(ax: Axes, plan: Plan) -> None:
     start = _manoeuvre_start(plan)
     two_arc: PathSamples = plan.two_arc_path
     ax.plot(two_arc.s + start, two_arc.curvature, "k--", lw=1.0, label="two-arc")
+    if plan.design is not None:  # the planned path reverses at its own P2
+        assert plan.manoeuvre is not None
+        start = abs(plan.design[2] - plan.scene.start_x)
     label = "β-spline" if plan.continuous else "planned (stop and steer)"
     ax.plot(plan.path.s, plan.path.curvature, color="tab:red", lw=1.4, label=label)
     for sign in (1, -1):
@@ -157,12 +160,13 @@ def plan_title(plan: Plan) -> str:
     v = plan.scene.vehicle
     if not plan.feasible:
         return f"{v.name}, slot {plan.scene.slot_length:.3f} m: infeasible\n{plan.reason[:110]}"
-    assert plan.manoeuvre is not None and plan.outcome is not None and plan.speed is not None
-    m = plan.manoeuvre
+    assert plan.design is not None and plan.outcome is not None and plan.speed is not None
+    r1, r2, lp = plan.design
     delta = f", δf={plan.delta:.3f} m" if plan.delta is not None else ""
     return (
         f"{v.name}, slot {plan.scene.slot_length:.3f} m: {plan.outcome.value}, "
-        f"v={plan.speed:.3f} m/s{delta}\nR1={m.r1:.3f} m, R2={m.r2:.3f} m, Lp={m.lp:.3f} m"
+        f"v={plan.speed:.3f} m/s{delta}, max φ̇/φ̇max {plan.max_rate_ratio:.2f}\n"
+        f"R1={r1:.3f} m, R2={r2:.3f} m, Lp={lp:.3f} m"
     )
 
 
