@@ -25,6 +25,28 @@ def scenes(draw):
         lateral_offset=lateral_offset,
         street_width=lateral_offset + v.width / 2 + street_gap,
         start_x=draw(st.floats(-0.5, 2.5)) * v.length,
+        kerb_gap=draw(st.floats(0.02, 0.3)) * v.width,
+        goal_rear_gap=draw(st.one_of(st.none(), st.floats(0.0, 0.15))),
+        parked_width=draw(st.floats(0.5, 1.2)) * v.width,
+        parked_length=draw(st.floats(0.6, 1.3)) * v.length,
+    )
+    try:
+        return build_scene(v, params)
+    except ValueError:
+        assume(False)
+
+
+@st.composite
+def off_line_scenes(draw):
+    """Scenes whose start is off the driving line: displaced and turned, collision-free."""
+    scene = draw(scenes())
+    v = scene.vehicle
+    params = SceneParams(
+        **{
+            **scene.to_dict(),
+            "start_y": scene.lateral_offset + draw(st.floats(-0.3, 0.3)) * v.width,
+            "start_heading": draw(st.floats(-0.4, 0.4)),
+        }
     )
     try:
         return build_scene(v, params)
@@ -116,6 +138,15 @@ def check_speed_and_labels(plan):
 @given(scenes(), st.sampled_from(["fuzzy", "clearance"]), st.sampled_from(["clothoid", "arcs"]))
 def test_every_plan_is_verified_and_admissible(scene, selector, spline):
     check_plan(plan_parking(scene, PlannerConfig(selector=selector, spline=spline)))
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@given(off_line_scenes())
+def test_plans_from_any_start_pose(scene):
+    plan = plan_parking(scene)
+    check_plan(plan)
+    if plan.feasible:
+        assert plan.outcome is Outcome.MULTI_MOVE
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
