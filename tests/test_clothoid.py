@@ -53,3 +53,17 @@ def test_bad_pieces_are_named() -> None:
         CurvaturePiece(0.0, 0.0, -1.0)
     with pytest.raises(ValueError, match="sharpness"):
         clothoid_to(0.0, 1.0, 0.0)
+
+
+def test_zero_length_pieces_change_nothing() -> None:
+    with_empty = [
+        clothoid_to(0.0, 1.4, 4.0),
+        CurvaturePiece(0.0, 0.0, 0.0),
+        CurvaturePiece(1.4, 0, 1),
+    ]
+    without = [with_empty[0], with_empty[2]]
+    for direction in (1, -1):
+        a = sampled((0.5, -0.2, 0.4), with_empty, direction)
+        b = sampled((0.5, -0.2, 0.4), without, direction)
+        for name in ("x", "y", "heading", "curvature", "s"):
+            np.testing.assert_allclose(getattr(a, name), getattr(b, name), atol=1e-12)

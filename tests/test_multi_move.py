@@ -9,8 +9,6 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from park_env.core.cc_sampling import sample_profile
-from park_env.core.clothoid import CurvaturePiece, clothoid_to, sampled
 from park_env.core.multi_move import MAX_PATH_SAMPLES, MultiMovePlan, plan_multi_move
 from park_env.core.path import MAX_SAMPLE_SPACING
 from park_env.core.scene import Scene, SceneParams, build_scene, default_scene_params
@@ -57,25 +55,6 @@ def assert_meets_contract(plan: MultiMovePlan) -> None:
     end = (path.x[-1], path.y[-1], path.heading[-1])
     assert start == pytest.approx(scene.start_pose, abs=1e-9)
     assert end == pytest.approx(scene.goal_pose, abs=1e-6)
-
-
-def test_compiled_sampling_matches_the_clothoid_module() -> None:
-    pieces = [
-        clothoid_to(0.0, 1.4, 4.0),
-        CurvaturePiece(1.4, 0.0, 0.6),
-        clothoid_to(1.4, -0.8, 4.0),
-        CurvaturePiece(0.0, 0.0, 0.0),
-        clothoid_to(-0.8, 0.0, 4.0),
-        CurvaturePiece(0.0, 0.0, 1.2),
-    ]
-    for direction in (1, -1):
-        a = sampled((0.5, -0.2, 0.4), pieces, direction)
-        b = sample_profile((0.5, -0.2, 0.4), pieces, direction)
-        assert len(a) == len(b)
-        for name in ("x", "y"):
-            assert np.max(np.abs(getattr(a, name) - getattr(b, name))) < 1e-7
-        for name in ("heading", "curvature", "s"):
-            assert np.max(np.abs(getattr(a, name) - getattr(b, name))) < 1e-12
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))

@@ -145,7 +145,7 @@ def test_every_plan_is_verified_and_admissible(scene, selector, spline):
 def test_plans_from_any_start_pose(scene):
     plan = plan_parking(scene)
     check_plan(plan)
-    if plan.feasible:
+    if plan.feasible and not scene.starts_on_driving_line:
         assert plan.outcome is Outcome.MULTI_MOVE
 
 

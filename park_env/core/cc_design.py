@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from park_env.core.bspline import end_vertices
-from park_env.core.clothoid import CurvaturePiece, clothoid_to
+from park_env.core.clothoid import CurvaturePiece, advance, clothoid_to, sample_rows
 from park_env.core.geometry import FloatArray
 from park_env.core.jit import kernel
 
@@ -75,31 +75,7 @@ class CCManoeuvre:
         return sum(p.length for p in self.pieces)
 
 
-# 4-point Gauss–Legendre nodes and weights on [0, 1].
-_GL_NODES = np.array(
-    [0.0694318442029737, 0.3300094782075719, 0.6699905217924281, 0.9305681557970263]
-)
-_GL_WEIGHTS = np.array(
-    [0.1739274225851528, 0.3260725774148472, 0.3260725774148472, 0.1739274225851528]
-)
-QUADRATURE_STEP = 0.05  # m: Gauss–Legendre panels at most this long (θ is a quadratic)
 ROOT_ITERATIONS = 60  # bisection steps for a1 (the bracket shrinks by 2⁻⁶⁰)
-
-
-@kernel
-def _advance(pose: FloatArray, theta0: float, k0: float, sig: float, u0: float, u1: float) -> None:
-    """Move ``pose`` (x, y) along a piece from local arc length u0 to u1 (heading
-    θ(u) = θ0 + κ0 u + σu²/2), by Gauss–Legendre quadrature; sets pose[2] = θ(u1)."""
-    if u1 > u0:
-        panels = max(1, math.ceil((u1 - u0) / QUADRATURE_STEP))
-        h = (u1 - u0) / panels
-        for p in range(panels):
-            for q in range(4):
-                u = u0 + (p + _GL_NODES[q]) * h
-                theta = theta0 + k0 * u + 0.5 * sig * u * u
-                pose[0] += _GL_WEIGHTS[q] * h * math.cos(theta)
-                pose[1] += _GL_WEIGHTS[q] * h * math.sin(theta)
-    pose[2] = theta0 + k0 * u1 + 0.5 * sig * u1 * u1
 
 
 @kernel
@@ -143,9 +119,9 @@ def _solve(
     if a1_hi <= a1_lo or k1 * k1 / (2 * sig) + k1 * a1_lo >= max_turn:
         return
     ends = np.zeros((3, 3))
-    _advance(ends[0], 0.0, 0.0, sig, 0.0, k1 / sig)
-    _advance(ends[1], 0.0, k1, -sig, 0.0, (k1 + k2) / sig)
-    _advance(ends[2], 0.0, -k2, sig, 0.0, k2 / sig)
+    advance(ends[0], 0.0, 0.0, sig, 0.0, k1 / sig)
+    advance(ends[1], 0.0, k1, -sig, 0.0, (k1 + k2) / sig)
+    advance(ends[2], 0.0, -k2, sig, 0.0, k2 / sig)
     pose = np.empty(3)
 
     def y_end(a1: float) -> float:
@@ -170,29 +146,6 @@ def _solve(
     a1 = hi if f_lo < 0.0 else a1_lo
     y_end(a1)
     out[0], out[1], out[2], out[3] = a1, max(0.0, (k1 * a1 + closure) / k2), pose[0], 1.0
-
-
-@kernel
-def _sample(pieces: FloatArray, s: FloatArray, out: FloatArray) -> None:
-    """Rows (x, y, heading, κ) of the profile at the sorted arc lengths ``s``, from the origin."""
-    pose = np.zeros(3)
-    j = 0  # current piece
-    start = 0.0  # arc length where piece j starts
-    u = 0.0  # local arc length reached in piece j
-    theta0 = 0.0  # heading at the start of piece j
-    last = pieces.shape[0] - 1
-    for i in range(s.shape[0]):
-        while j < last and s[i] >= start + pieces[j, 2]:
-            _advance(pose, theta0, pieces[j, 0], pieces[j, 1], u, pieces[j, 2])
-            start += pieces[j, 2]
-            theta0 = pose[2]
-            j += 1
-            u = 0.0
-        target = min(s[i] - start, pieces[j, 2]) if j == last else s[i] - start
-        _advance(pose, theta0, pieces[j, 0], pieces[j, 1], u, target)
-        u = target
-        out[i, 0], out[i, 1], out[i, 2] = pose[0], pose[1], pose[2]
-        out[i, 3] = pieces[j, 0] + pieces[j, 1] * target
 
 
 def cc_manoeuvre(
@@ -220,7 +173,7 @@ def target_poses(target: CCManoeuvre, s: FloatArray) -> FloatArray:
     _profile(target.kappa1, target.kappa2, target.sharpness, target.arc1, target.arc2, pieces)
     s = np.ascontiguousarray(s, dtype=float)
     out = np.empty((len(s), 4))
-    _sample(pieces, s, out)
+    sample_rows(pieces, s, out)
     return out
 
 

@@ -6,8 +6,9 @@ from ``kappa0`` to ``kappa0 + sharpness · length`` (sharpness 0: an arc, or a s
 continuous-curvature path wherever consecutive pieces meet at the same curvature.
 
 The heading along a piece is exact, θ(s) = θ0 + d (κ0 s + σ s²/2) for direction d; the position
-is its integral by Gauss–Legendre quadrature in a numba kernel, exact to round-off (tested
-against the arcs' closed form and the Fresnel integrals).
+is its integral by Gauss–Legendre quadrature in one numba kernel (:func:`sample_rows`), exact to
+round-off (tested against the arcs' closed form and the Fresnel integrals). Every path of this
+kind in the planner (the one-shot clothoid targets, the multi-move CC turns) is sampled by it.
 """
 
 from __future__ import annotations
@@ -79,50 +80,52 @@ _GL_NODES = np.array(
 _GL_WEIGHTS = np.array(
     [0.1739274225851528, 0.3260725774148472, 0.3260725774148472, 0.1739274225851528]
 )
-QUADRATURE_STEP = 0.05  # m: Gauss–Legendre panels at most this long (error far below 1e-12 m)
+QUADRATURE_STEP = 0.05  # m: Gauss–Legendre panels at most this long (θ is a quadratic)
 
 
 @kernel
-def _local_poses_rows(
-    kappa0: FloatArray,
-    sharpness: FloatArray,
-    s: FloatArray,
-    nodes: FloatArray,
-    weights: FloatArray,
-    step: float,
-    out: FloatArray,
-) -> None:
-    """Row kernel of :func:`local_poses`: ``out[i] = (x, y, heading)`` of row i."""
+def advance(pose: FloatArray, theta0: float, k0: float, sig: float, u0: float, u1: float) -> None:
+    """Move ``pose`` (x, y) along a piece from local arc length u0 to u1, where the heading is
+    θ(u) = θ0 + κ0 u + σu²/2, by Gauss–Legendre quadrature; sets pose[2] = θ(u1)."""
+    if u1 > u0:
+        panels = max(1, math.ceil((u1 - u0) / QUADRATURE_STEP))
+        h = (u1 - u0) / panels
+        for p in range(panels):
+            for q in range(4):
+                u = u0 + (p + _GL_NODES[q]) * h
+                theta = theta0 + k0 * u + 0.5 * sig * u * u
+                pose[0] += _GL_WEIGHTS[q] * h * math.cos(theta)
+                pose[1] += _GL_WEIGHTS[q] * h * math.sin(theta)
+    pose[2] = theta0 + k0 * u1 + 0.5 * sig * u1 * u1
+
+
+@kernel
+def sample_rows(pieces: FloatArray, s: FloatArray, out: FloatArray) -> None:
+    """Rows (x, y, heading, κ) of the profile ``pieces`` (rows κ0, σ, length) driven forward
+    from the origin, at the sorted arc lengths ``s``; a junction belongs to the later piece."""
+    pose = np.zeros(3)
+    j = 0  # current piece
+    start = 0.0  # arc length where piece j starts
+    u = 0.0  # local arc length reached in piece j
+    theta0 = 0.0  # heading at the start of piece j
+    last = pieces.shape[0] - 1
     for i in range(s.shape[0]):
-        k0, sig, length = kappa0[i], sharpness[i], s[i]
-        x = 0.0
-        y = 0.0
-        if length > 0.0:
-            panels = max(1, math.ceil(length / step))
-            h = length / panels
-            for p in range(panels):
-                for q in range(nodes.shape[0]):
-                    u = (p + nodes[q]) * h
-                    theta = k0 * u + 0.5 * sig * u * u
-                    x += weights[q] * h * math.cos(theta)
-                    y += weights[q] * h * math.sin(theta)
-        out[i, 0] = x
-        out[i, 1] = y
-        out[i, 2] = k0 * length + 0.5 * sig * length * length
+        while j < last and s[i] >= start + pieces[j, 2]:
+            advance(pose, theta0, pieces[j, 0], pieces[j, 1], u, pieces[j, 2])
+            start += pieces[j, 2]
+            theta0 = pose[2]
+            j += 1
+            u = 0.0
+        target = min(s[i] - start, pieces[j, 2]) if j == last else s[i] - start
+        advance(pose, theta0, pieces[j, 0], pieces[j, 1], u, target)
+        u = target
+        out[i, 0], out[i, 1], out[i, 2] = pose[0], pose[1], pose[2]
+        out[i, 3] = pieces[j, 0] + pieces[j, 1] * target
 
 
-def local_poses(
-    kappa0: FloatArray, sharpness: FloatArray, s: FloatArray
-) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Poses ``(x, y, heading)`` after ``s`` metres of pieces with these ``kappa0`` and
-    ``sharpness`` (1-D arrays of one length), each driven forward from the origin: the heading
-    θ(s) = κ0 s + σ s²/2 exactly, the position ∫(cos θ, sin θ) by Gauss–Legendre quadrature on
-    panels of at most :data:`QUADRATURE_STEP` (θ is a quadratic, so the error is below 1e-12 m
-    per metre)."""
-    k0, sig, s = (np.ascontiguousarray(a, dtype=float) for a in (kappa0, sharpness, s))
-    out = np.empty((len(s), 3))
-    _local_poses_rows(k0, sig, s, _GL_NODES, _GL_WEIGHTS, QUADRATURE_STEP, out)
-    return out[:, 0], out[:, 1], out[:, 2]
+def profile_rows(pieces: Sequence[CurvaturePiece]) -> FloatArray:
+    """The profile as rows (κ0, σ, length) for the kernels."""
+    return np.array([(p.kappa0, p.sharpness, p.length) for p in pieces], dtype=float).reshape(-1, 3)
 
 
 def arc_end(kappa: float, length: float) -> tuple[float, float, float]:
@@ -134,12 +137,13 @@ def arc_end(kappa: float, length: float) -> tuple[float, float, float]:
 
 
 def piece_ends(pieces: Sequence[CurvaturePiece]) -> list[tuple[float, float, float]]:
-    """End pose of each piece driven forward from the origin (one vectorised evaluation)."""
-    k0 = np.array([p.kappa0 for p in pieces], dtype=float)
-    sig = np.array([p.sharpness for p in pieces], dtype=float)
-    length = np.array([p.length for p in pieces], dtype=float)
-    x, y, h = local_poses(k0, sig, length)
-    return [(float(a), float(b), float(c)) for a, b, c in zip(x, y, h, strict=True)]
+    """End pose of each piece driven forward from the origin."""
+    out = []
+    for p in pieces:
+        pose = np.zeros(3)
+        advance(pose, 0.0, p.kappa0, p.sharpness, 0.0, p.length)
+        out.append((float(pose[0]), float(pose[1]), float(pose[2])))
+    return out
 
 
 def piece_end(piece: CurvaturePiece) -> tuple[float, float, float]:
@@ -163,34 +167,19 @@ def integrate(
     direction: int,
     s: FloatArray,
 ) -> PathSamples:
-    """The path of ``pieces`` driven in ``direction`` (+1 / −1) from ``pose``, at arc lengths
-    ``s`` (within the profile's length; at a junction, the later piece). Reversing mirrors the
-    forward path in the start frame's x axis."""
+    """The path of ``pieces`` driven in ``direction`` (+1 / −1) from ``pose``, at the sorted arc
+    lengths ``s`` (within the profile's length; at a junction, the later piece). Reversing
+    mirrors the forward path in the start frame's x axis."""
     if direction not in (1, -1):
         raise ValueError(f"direction must be +1 or -1, got {direction!r}")
-    if not pieces:
-        raise ValueError("a path needs at least one piece")
-    s = np.asarray(s, dtype=float)
-    lengths = np.array([p.length for p in pieces], dtype=float)
-    starts_s = np.concatenate([[0.0], np.cumsum(lengths)[:-1]])
-    # Each sample's piece: the last one that starts at or before it (zero-length pieces never
-    # hold a sample but the final one).
-    j = np.clip(np.searchsorted(starts_s, s, side="right") - 1, 0, len(pieces) - 1)
-    while True:
-        empty = (lengths[j] == 0) & (j > 0)
-        if not np.any(empty):
-            break
-        j = np.where(empty, j - 1, j)
-    starts = [(0.0, 0.0, 0.0)]
-    for end in piece_ends(pieces)[:-1]:
-        starts.append(compose(starts[-1], end))
-    sx, sy, sh = (np.array(c)[j] for c in zip(*starts, strict=True))
-    k0 = np.array([p.kappa0 for p in pieces])[j]
-    sig = np.array([p.sharpness for p in pieces])[j]
-    local = s - starts_s[j]
-    lx, ly, lh = local_poses(k0, sig, local)
-    c, sn = np.cos(sh), np.sin(sh)
-    x, y, h = sx + c * lx - sn * ly, sy + sn * lx + c * ly, sh + lh
+    if not pieces:  # the start pose alone
+        pieces = [CurvaturePiece(0.0, 0.0, 0.0)]
+    s = np.ascontiguousarray(s, dtype=float)
+    if np.any(np.diff(s) < 0):
+        raise ValueError("arc lengths s must be sorted")
+    rows = np.empty((len(s), 4))
+    sample_rows(profile_rows(pieces), s, rows)
+    x, y, h, k = rows.T
     # In the start frame: a reverse drive with steering κ is the forward one mirrored in x.
     x0, y0, h0 = pose
     fx, fh = direction * x, direction * h
@@ -199,7 +188,7 @@ def integrate(
         x0 + c0 * fx - s0 * y,
         y0 + s0 * fx + c0 * y,
         h0 + fh,
-        k0 + sig * local,
+        k.copy(),
         s.copy(),
         np.full_like(s, float(direction)),
     )

@@ -36,8 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from park_env.core.cc_sampling import sample_profile
-from park_env.core.clothoid import CurvaturePiece, clothoid_to
+from park_env.core.clothoid import CurvaturePiece, clothoid_to, sampled
 from park_env.core.geometry import footprint_collides
 from park_env.core.path import (
     MAX_SAMPLE_SPACING,
@@ -204,14 +203,14 @@ def length_for_turn(change: float, peak: float, sharpness: float) -> float:
 
 
 def make_move(pose: Pose, pieces: Sequence[CurvaturePiece], direction: int) -> Move:
-    return Move(direction, sample_profile(pose, pieces, direction))
+    return Move(direction, sampled(pose, pieces, direction))
 
 
 @functools.lru_cache(maxsize=4096)
 def _turn_offset(heading: float, change: float, direction: int, limits: TurnLimits) -> Pose:
     """Displacement (dx, dy) and length of the CC turn ``change`` from ``heading``."""
     pieces = cc_turn(change, direction, limits)
-    end = sample_profile((0.0, 0.0, heading), pieces, direction)
+    end = sampled((0.0, 0.0, heading), pieces, direction)
     return float(end.x[-1]), float(end.y[-1]), sum(p.length for p in pieces)
 
 
@@ -256,7 +255,7 @@ def best_line_move(
     candidates.sort(key=lambda c: c[0])
     for _, d, pieces, turn in candidates:
         # Most candidates hit the car ahead in their first turn: check that part alone first.
-        if not checker.free(sample_profile(pose, pieces[:turn], d)):
+        if not checker.free(sampled(pose, pieces[:turn], d)):
             continue
         move = make_move(pose, pieces, d)
         if checker.free(move.path):
