@@ -64,6 +64,17 @@ def _sampled_weights(samples_per_segment: int) -> tuple[FloatArray, ...]:
     return weights
 
 
+def _segment_windows(vertices: FloatArray, samples_per_segment: int) -> FloatArray:
+    """The four vertices of each segment, ``(M − 3, 4, 2)``, after validating the arguments."""
+    v = np.asarray(vertices, dtype=float)
+    if v.ndim != 2 or v.shape[1] != 2 or len(v) < 4:
+        raise ValueError(f"vertices must have shape (M >= 4, 2), got {v.shape}")
+    if samples_per_segment < 1:
+        raise ValueError(f"samples_per_segment must be >= 1, got {samples_per_segment!r}")
+    n_seg = len(v) - 3
+    return np.stack([v[i : i + n_seg] for i in range(4)], axis=1)
+
+
 def evaluate(
     vertices: FloatArray, samples_per_segment: int
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -73,14 +84,7 @@ def evaluate(
     ``samples_per_segment`` values of u each, plus the curve's end point (u = 1 of the last
     segment). Returns three ``(S, 2)`` arrays.
     """
-    v = np.asarray(vertices, dtype=float)
-    if v.ndim != 2 or v.shape[1] != 2 or len(v) < 4:
-        raise ValueError(f"vertices must have shape (M >= 4, 2), got {v.shape}")
-    if samples_per_segment < 1:
-        raise ValueError(f"samples_per_segment must be >= 1, got {samples_per_segment!r}")
-    n_seg = len(v) - 3
-    # (n_seg, 4, 2): the four vertices of each segment.
-    windows = np.stack([v[i : i + n_seg] for i in range(4)], axis=1)
+    windows = _segment_windows(vertices, samples_per_segment)
     weights = _sampled_weights(int(samples_per_segment))
     out = []
     for d in range(3):
@@ -115,13 +119,7 @@ def curvature_slope(
     inclusive, so both one-sided values at every knot are included (dκ/ds of a cubic B-spline
     jumps there, with its third derivative). Returns two ``(n_seg · (k + 1),)`` arrays.
     """
-    v = np.asarray(vertices, dtype=float)
-    if v.ndim != 2 or v.shape[1] != 2 or len(v) < 4:
-        raise ValueError(f"vertices must have shape (M >= 4, 2), got {v.shape}")
-    if samples_per_segment < 1:
-        raise ValueError(f"samples_per_segment must be >= 1, got {samples_per_segment!r}")
-    n_seg = len(v) - 3
-    windows = np.stack([v[i : i + n_seg] for i in range(4)], axis=1)
+    windows = _segment_windows(vertices, samples_per_segment)
     u = np.linspace(0.0, 1.0, int(samples_per_segment) + 1)
     d1, d2, d3 = (
         np.einsum("sk,nkc->nsc", basis_weights(u, d), windows).reshape(-1, 2) for d in (1, 2, 3)
