@@ -53,6 +53,9 @@ from park_env.named_scenes import NAMED_SCENES
 from park_env.suites import Disturbance, EpisodeSpec
 
 MATCH_TOLERANCE = 0.01  # relative error of every reported number
+# The seed's construction: its section 3.8 decision (Plan.seed_choice) is matched to the
+# reported numbers; the plan's own outcome and speed are the exact steering-rate bound's.
+SEED_CONFIG = PlannerConfig(spline="arcs", multi_move=False)
 SUITE = "nominal"  # only the time limit and the tolerance come from the suite (the defaults)
 # Coarse grid (× L, × W, × W) then a finer one around the best match.
 SLOTS = np.round(np.arange(1.30, 2.301, 0.02), 4)
@@ -139,7 +142,7 @@ def fastest_design_vmax(scene: Scene) -> float | None:
     v = scene.vehicle
     speeds = [
         max_speed_for_delta(c.manoeuvre, c.choice.bounds.delta_col, v.wheelbase, v.max_steer_rate)
-        for c in design_candidates(scene, PlannerConfig())
+        for c in design_candidates(scene, SEED_CONFIG)
     ]
     return max(speeds) if speeds else None
 
@@ -150,20 +153,20 @@ def mismatch(case: Case, plan: Plan) -> float:
     The stop-and-steer case asks for a speed cut that is real: some design has
     0 < vmax(δ_col) ≤ v_thr (not only designs with R1 = Rmin, where δ3 = 0 and vmax = 0).
     """
-    if not plan.feasible or plan.outcome is not case.outcome:
+    seed = plan.seed_choice
+    if not plan.feasible or seed is None or seed.outcome is not case.outcome:
         return math.inf
     if case.outcome is Outcome.DISCONTINUOUS:
         fastest = fastest_design_vmax(plan.scene)
         if fastest is None or fastest > plan.scene.vehicle.min_speed:
-            return math.inf  # a β-spline failed the exact check: not the seed's reason
+            return math.inf  # some design had a speed above v_thr: not the seed's reason
         return 0.0 if fastest > 0 else 1.0
     errors = [0.0]
     if case.delta is not None:
-        assert plan.delta is not None
-        errors.append(abs(plan.delta - case.delta) / case.delta)
+        assert seed.delta is not None
+        errors.append(abs(seed.delta - case.delta) / case.delta)
     if case.speed is not None:
-        assert plan.speed is not None
-        errors.append(abs(plan.speed - case.speed) / case.speed)
+        errors.append(abs(seed.speed - case.speed) / case.speed)
     return max(errors)
 
 
@@ -193,7 +196,7 @@ def _plans(
             scene = build_scene(v, scene_params(v, *point))
         except ValueError:  # e.g. a start pose against the far side: not a scene
             continue
-        out.append((point, plan_parking(scene)))
+        out.append((point, plan_parking(scene, SEED_CONFIG)))
     return out
 
 
@@ -247,6 +250,14 @@ def runs_for(case: Case, plan: Plan) -> list[Run]:
     agents: list[tuple[str, Agent]] = [
         (f"expert at the plan's {plan.speed:.3f} m/s", ExpertAgent(case.vehicle))
     ]
+    seed = plan.seed_choice
+    if seed is not None and plan.continuous and seed.speed != plan.speed:
+        agents.append(
+            (
+                f"expert at the seed's {seed.speed:.3f} m/s",
+                ExpertAgent(case.vehicle, speed=seed.speed),
+            )
+        )
     if case.held_speed is not None:
         agents.append(
             (
@@ -287,6 +298,7 @@ def plan_row(label: str, plan: Plan, point: tuple[float, float, float] | None) -
     v = s.vehicle
     b = plan.bounds
     m = plan.manoeuvre
+    seed = plan.seed_choice
     where = (
         f"slot {s.slot_length:.3f} m ({s.slot_length / v.length:.3f} L), "
         f"Δy {s.lateral_offset:.3f} m, H {s.street_width:.3f} m"
@@ -294,11 +306,13 @@ def plan_row(label: str, plan: Plan, point: tuple[float, float, float] | None) -
     if point is not None:
         where += f" (lane gap {point[1]:.3f} W, street gap {point[2]:.3f} W)"
     return (
-        f"| {label} | {where} | {plan.outcome.value if plan.outcome else 'infeasible'} | "
+        f"| {label} | {where} | {seed.outcome.value if seed else '—'} | "
+        f"{plan.outcome.value if plan.outcome else 'infeasible'} ({plan.spline}) | "
         f"{fmt(m.r1 if m else None)} / {fmt(m.r2 if m else None)} / {fmt(m.lp if m else None)} | "
         f"{fmt(b.delta_col if b else None)} | {fmt(b.delta_vel if b else None)} | "
-        f"{fmt(plan.delta)} | {fmt(vmax_at_delta_col(plan))} | "
-        f"{fmt(fastest_design_vmax(s))} | {fmt(plan.speed)} |"
+        f"{fmt(seed.delta if seed else None)} | {fmt(fastest_design_vmax(s))} | "
+        f"{fmt(seed.speed if seed else None)} | {fmt(plan.speed)} | "
+        f"{fmt(plan.max_rate_ratio, 2)} |"
     )
 
 
@@ -335,25 +349,35 @@ def run_rows(runs: list[Run]) -> list[str]:
 def findings(case: Case, found: Search, runs: list[Run]) -> list[str]:
     """Sentences derived from the numbers of this case."""
     plan = found.plan
+    seed = plan.seed_choice
+    assert seed is not None
     out = []
     got = []
     if case.delta is not None:
-        got.append(f"δf = {fmt(plan.delta)} m (seed {case.delta})")
+        got.append(f"δf = {fmt(seed.delta)} m (seed {case.delta})")
     if case.speed is not None:
-        got.append(f"v = {fmt(plan.speed)} m/s (seed {case.speed})")
+        got.append(f"v = {fmt(seed.speed)} m/s (seed {case.speed})")
     if got:
         out.append(
-            f"Our planner reaches `{case.outcome.value}` with {', '.join(got)}: largest "
+            f"Section 3.8 reaches `{case.outcome.value}` with {', '.join(got)}: largest "
             f"relative difference {100 * found.error:.2f} %; {found.within_tolerance} of the "
             f"{found.with_outcome} searched scenes with this outcome are within "
-            f"{100 * MATCH_TOLERANCE:.0f} %."
+            f"{100 * MATCH_TOLERANCE:.0f} %. By the exact steering-rate bound the seed's spline "
+            f"there is `{plan.outcome.value if plan.outcome else 'infeasible'}`"
+            + (
+                f", rate-feasible up to {fmt(plan.speed)} m/s "
+                f"({fmt(seed.speed / plan.speed, 2)}× below the seed's speed)"
+                if plan.continuous and plan.speed
+                else ""
+            )
+            + "."
         )
     else:
         fastest = fastest_design_vmax(plan.scene)
         v_thr = plan.scene.vehicle.min_speed
         tight = plan.manoeuvre.r1 if plan.manoeuvre else None
         out.append(
-            f"Our planner falls back to the two-arc manoeuvre for the seed's reason: the "
+            f"Section 3.8 falls back to the two-arc manoeuvre for the seed's reason: the "
             f"fastest design reaches vmax(δ_col) = {fmt(fastest)} m/s ≤ v_thr = {v_thr} m/s. "
             f"The fallback drives the tightest design (R1 = {fmt(tight)} m), whose δ_col = "
             f"{fmt(plan.bounds.delta_col if plan.bounds else None)} m gives vmax = "
@@ -394,22 +418,6 @@ def findings(case: Case, found: Search, runs: list[Run]) -> list[str]:
             + ("still parks" if held.metrics["success"] else "does not park")
             + (", with a collision" if held.metrics["collision"] else "")
             + f", {held.metrics['time']:.1f} s against {expert.metrics['time']:.1f} s."
-        )
-    named = plan_parking(NAMED_SCENES[case.named].scene())
-    fastest_named = fastest_design_vmax(named.scene)
-    v_thr = named.scene.vehicle.min_speed
-    if (
-        named.outcome is Outcome.DISCONTINUOUS
-        and fastest_named is not None
-        and fastest_named > v_thr
-    ):
-        out.append(
-            f"The named scene `{case.named}` is not this case: a design there reaches "
-            f"vmax(δ_col) = {fastest_named:.3f} m/s > v_thr, but its β-spline failed the "
-            f"planner's curvature check ({len(named.exact_rejections)} rejected: "
-            f"{'; '.join(named.exact_rejections)}), so the fallback follows from the spline's "
-            "curvature overshoot, while `plan.reason` reports the tightest design's section 3.8 "
-            f"decision (“{named.reason}”)."
         )
     baseline = runs[-1]
     out.append(
@@ -469,13 +477,17 @@ def report(results: list[tuple[Case, Search, list[Run]]]) -> str:
         "parameter at the contract's default) — were searched on a grid "
         f"(slot {SLOTS[0]}–{SLOTS[-1]} L, lane gap {LANE_GAPS[0]}–{LANE_GAPS[-1]} W, street gap "
         f"{STREET_GAPS[0]}–{STREET_GAPS[-1]} W, refined around the best) for scenes where our "
-        "planner (fuzzy selector) reaches the reported outcome with the reported numbers; among "
-        f"those within {100 * MATCH_TOLERANCE:.0f} % the scene nearest the default was taken. "
-        "Lengths in m, speeds in m/s; δ bounds at v_ini; vmax is eq. 26 at δf = δ_col for the "
-        "plan's design, *fastest design's vmax* the largest over every design the closed forms "
-        "admit (R1 on the planner's ladder). `track err` is the lateral error to the expert "
-        "plan's path, so for the discontinuous baseline it measures how far the two-arc path "
-        "lies from the β-spline.",
+        "seed's section 3.8 algorithm (as implemented here: fuzzy selector, the seed's "
+        "vertices-on-arcs β-spline, `--spline arcs`) reaches the reported outcome with the "
+        "reported numbers; among those within "
+        f"{100 * MATCH_TOLERANCE:.0f} % the scene nearest the default was taken. The same "
+        "spline is then labelled by the exact steering-rate bound (*exact*: the outcome and "
+        "the fastest rate-feasible speed; *ratio*: its largest φ̇ / φ̇max at that speed) and "
+        "driven. Lengths in m, speeds in m/s; δ bounds at v_ini; *fastest design's vmax* is "
+        "eq. 26 at δ_col, the largest over every design the closed forms admit. The named "
+        "scene's row is the default planner (clothoid β-spline). `track err` is the lateral "
+        "error to the plan's path, so for the discontinuous baseline it measures how far the "
+        "two-arc path lies from the β-spline.",
         "",
     ]
     for case, found, runs in results:
@@ -485,9 +497,9 @@ def report(results: list[tuple[Case, Search, list[Run]]]) -> str:
             "",
             f"Seed: {case.reported}.",
             "",
-            "| scene | parameters | outcome | R1 / R2 / Lp | δ_col | δ_vel | δf | vmax "
-            "| fastest design's vmax | speed |",
-            "|---|---|---|---|---|---|---|---|---|---|",
+            "| scene | parameters | section 3.8 | exact | R1 / R2 / Lp (two-arc) | δ_col | δ_vel "
+            "| δf | fastest design's vmax | section 3.8 speed | exact speed | ratio |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|",
             plan_row("searched match", found.plan, found.point),
             plan_row(f"named scene `{named.name}`", plan_parking(named.scene()), None),
             "",
@@ -515,7 +527,9 @@ def report(results: list[tuple[Case, Search, list[Run]]]) -> str:
         "- **The seed's speed model is approximate.** Eq. 20–26 model the curvature rate of a "
         "spline with vertex spacing δ as k·ρ/(3δ) with fitted k; on our splines the largest "
         "curvature rate is in the end transitions (a collinear end triple spaced 0.6 δ), and "
-        "the demand ratio above shows whether the rate limit can follow at the chosen speed.",
+        "the exact bound φ̇ = v·l·|dκ/ds| / (1 + (lκ)²) cuts the speed further (the *exact* "
+        "columns). The planner's default β-spline follows a clothoid target instead and is "
+        "rate-feasible at v_ini on the default scenes (docs/planner.md).",
         "- **Tracking.** The seed's vehicles ran pure-pursuit, predictive or fuzzy trackers on "
         "real actuators; ours is a curvature feed-forward plus lateral/heading feedback "
         "tracker on the ideal kinematic plant with the rate limit, braking to a creep speed "

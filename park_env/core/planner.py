@@ -151,7 +151,6 @@ class Plan:
     forms: ClosedForms | None = None
     delta: float | None = None
     speed: float | None = None
-    bounds: DeltaBounds | None = None
     path: PathSamples | None = None
     two_arc_path: PathSamples | None = None
     vertices: FloatArray | None = None
@@ -161,15 +160,25 @@ class Plan:
     timings: dict[str, float] = field(default_factory=dict)
     spline: str = "clothoid"
     cc: CCManoeuvre | None = None  # the clothoid target of a "clothoid" spline
-    # Section 3.8's label of the seed's preferred design (``bounds`` are its δ bounds at v_ini):
-    # what the seed's algorithm decides for the scene before any exact check.
-    seed_outcome: Outcome | None = None
+    # Section 3.8's decision for the seed's preferred design (its δ bounds at v_ini, outcome,
+    # δf and speed): what the seed's algorithm decides for the scene before any exact check.
+    seed_choice: SpeedChoice | None = None
     # Largest needed φ̇ / φ̇max at the planned speed over the moving samples (stop-and-steer
     # points, where the vehicle is at rest, excluded).
     max_rate_ratio: float | None = None
     # (R1, R2, Lp) of the manoeuvre driven: the clothoid target's 1/κ1, 1/κ2 and its P2, the
     # seed spline's design, or the two-arc manoeuvre.
     design: tuple[float, float, float] | None = None
+
+    @property
+    def bounds(self) -> DeltaBounds | None:
+        """The seed's δ bounds (at v_ini) of its preferred design."""
+        return self.seed_choice.bounds if self.seed_choice else None
+
+    @property
+    def seed_outcome(self) -> Outcome | None:
+        """Section 3.8's label of the seed's preferred design."""
+        return self.seed_choice.outcome if self.seed_choice else None
 
     @property
     def continuous(self) -> bool:
@@ -416,22 +425,21 @@ class _Planning:
             True,
             reason,
             outcome,
-            baseline.manoeuvre if baseline else None,
-            baseline.forms if baseline else None,
-            spline.spacing if spline else None,
-            speed,
-            self.seed.choice.bounds if self.seed else None,
-            path,
-            baseline.manoeuvre.parking_path() if baseline else None,
-            spline.vertices if spline else None,
-            config.selector,
-            tuple(self.rejections),
-            self.timings,
-            config.spline,
-            spline.cc if spline else None,
-            self.seed.choice.outcome if self.seed else None,
-            ratio,
-            design,
+            manoeuvre=baseline.manoeuvre if baseline else None,
+            forms=baseline.forms if baseline else None,
+            delta=spline.spacing if spline else None,
+            speed=speed,
+            path=path,
+            two_arc_path=baseline.manoeuvre.parking_path() if baseline else None,
+            vertices=spline.vertices if spline else None,
+            selector=config.selector,
+            exact_rejections=tuple(self.rejections),
+            timings=self.timings,
+            spline=config.spline,
+            cc=spline.cc if spline else None,
+            seed_choice=self.seed.choice if self.seed else None,
+            max_rate_ratio=ratio,
+            design=design,
         )
 
     def infeasible(self, reason: str) -> Plan:
