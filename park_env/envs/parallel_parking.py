@@ -72,6 +72,7 @@ from gymnasium import spaces
 
 from park_env.envs.batch import FREE, BatchState, ParkingBatch, TaskParams, Variant
 from park_env.envs.config import EnvConfig
+from park_env.plan_bank import PlanBank
 from park_env.render import RENDER_MODES, ParkingRenderer
 from park_env.sim.kinematics import HEADING, STEER, X, Y
 from park_env.suites import EpisodeSpec, sample_episode, started_along_plan
@@ -92,17 +93,23 @@ def check_action(action: Any, shape: tuple[int, ...] = (2,)) -> np.ndarray:
 
 
 def draw_episode(
-    rng: np.random.Generator, config: EnvConfig, options: dict[str, Any] | None
+    rng: np.random.Generator,
+    config: EnvConfig,
+    options: dict[str, Any] | None,
+    bank: PlanBank | None = None,
 ) -> EpisodeSpec:
     """The next episode: ``options["episode"]`` if given (as it is), else one sampled from the
-    suite and, with a curriculum's ``config.start_share``, started along its plan."""
+    suite (read from ``bank`` where it holds the generator's state: the same episode) and, with
+    a curriculum's ``config.start_share``, started along its plan."""
     options = options or {}
     unknown = sorted(set(options) - set(RESET_OPTIONS))
     if unknown:
         raise ValueError(f"unknown reset option(s) {unknown}; known: {list(RESET_OPTIONS)}")
     episode = options.get("episode")
     if episode is None:
-        episode = sample_episode(rng, config.vehicle, config.suite)
+        episode = bank.draw(rng) if bank is not None else None
+        if episode is None:
+            episode = sample_episode(rng, config.vehicle, config.suite)
         low, high = config.start_share
         if high > 0:  # no draw otherwise: the benchmark's episodes stay as they were
             episode = started_along_plan(episode, float(rng.uniform(low, high)))

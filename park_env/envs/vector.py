@@ -29,6 +29,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
 from park_env.envs.batch import FREE, RESIDUAL, TRACK, BatchStep, ParkingBatch, Variant
 from park_env.envs.parallel_parking import check_action, draw_episode
+from park_env.plan_bank import PlanBank
 from park_env.render import ParkingRenderer
 from park_env.sim.kinematics import HEADING, STEER, X, Y
 from park_env.suites import EpisodeSpec
@@ -59,6 +60,7 @@ class BatchedScenes:
         config: dict[str, Any] | None,
         render_mode: str | None = None,
         render_index: int = 0,
+        plan_bank: PlanBank | None = None,
     ) -> None:
         if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
@@ -75,6 +77,8 @@ class BatchedScenes:
         self.rngs: list[np.random.Generator | None] = [None] * num_envs
         self.episodes: list[EpisodeSpec | None] = [None] * num_envs
         self._started = False  # every scene has an episode (after the first reset)
+        self.plan_bank: PlanBank | None = None
+        self.use_plan_bank(plan_bank)
         self.observation_space = gym.spaces.Box(
             -np.inf, np.inf, (self.batch.observation_size,), dtype=np.float32
         )
@@ -83,6 +87,15 @@ class BatchedScenes:
     @property
     def n(self) -> int:
         return self.batch.n
+
+    def use_plan_bank(self, bank: PlanBank | None) -> None:
+        """Draw episodes from ``bank`` where it holds them (the same episodes: resets read their
+        plans instead of planning, :mod:`park_env.plan_bank`); ``None``: plan every reset."""
+        if bank is not None:
+            if not isinstance(bank, PlanBank):
+                raise ValueError(f"plan_bank must be a PlanBank or None, got {bank!r}")
+            bank.check_matches(self.config.vehicle, self.config.suite)
+        self.plan_bank = bank
 
     def set_start_share(self, low: float, high: float) -> None:
         """Episodes started from now on begin with a share in [low, high] of the expert's path
@@ -106,7 +119,8 @@ class BatchedScenes:
             rng = self.rngs[i]
             if rng is None:
                 raise RuntimeError("reset the vector env before stepping it")
-            episodes.append(draw_episode(rng, self.config, options[i] if options else None))
+            option = options[i] if options else None
+            episodes.append(draw_episode(rng, self.config, option, self.plan_bank))
         for i, ep in zip(index.tolist(), episodes, strict=True):
             self.episodes[i] = ep
         self.batch.reset(index, episodes)
@@ -177,8 +191,11 @@ class ParkingVecEnv(VecEnv):
         config: dict[str, Any] | None = None,
         render_mode: str | None = None,
         render_index: int = 0,
+        plan_bank: PlanBank | None = None,
     ) -> None:
-        self.scenes = BatchedScenes(env_id, num_envs, config, render_mode, render_index)
+        self.scenes = BatchedScenes(
+            env_id, num_envs, config, render_mode, render_index, plan_bank
+        )
         self.render_mode = render_mode
         self._actions: np.ndarray | None = None
         super().__init__(num_envs, self.scenes.observation_space, self.scenes.action_space)
@@ -220,6 +237,10 @@ class ParkingVecEnv(VecEnv):
         """See :meth:`BatchedScenes.set_start_share` (all scenes share one config)."""
         self.scenes.set_start_share(low, high)
 
+    def use_plan_bank(self, bank: PlanBank | None) -> None:
+        """See :meth:`BatchedScenes.use_plan_bank`."""
+        self.scenes.use_plan_bank(bank)
+
     def get_images(self) -> list[np.ndarray | None]:
         """The frame of the chosen scene only (``render_index``): drawing every scene of a large
         batch would cost more than stepping it."""
@@ -257,8 +278,11 @@ class ParkingVectorEnv(VectorEnv):
         config: dict[str, Any] | None = None,
         render_mode: str | None = None,
         render_index: int = 0,
+        plan_bank: PlanBank | None = None,
     ) -> None:
-        self.scenes = BatchedScenes(env_id, num_envs, config, render_mode, render_index)
+        self.scenes = BatchedScenes(
+            env_id, num_envs, config, render_mode, render_index, plan_bank
+        )
         self.num_envs = num_envs
         self.single_observation_space = self.scenes.observation_space
         self.single_action_space = self.scenes.action_space

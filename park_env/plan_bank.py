@@ -1,0 +1,297 @@
+"""A bank of pre-planned episodes: a reset that reads its scene and plan instead of planning.
+
+An env's episodes come from its generator alone: :func:`park_env.suites.sample_episode` is a
+pure function of the generator's state (and of the vehicle, the suite and the planner's code),
+and the state it leaves behind is too. So each seed's stream of episodes is fixed in advance,
+whatever the policy does, and a bank can hold it: for every generator state reached along the
+streams of some seeds, the episode drawn from it and the state after the draw. A lookup by
+state (:meth:`PlanBank.draw`) either returns exactly what :func:`sample_episode` would have
+returned and moves the generator on exactly as it would have, or misses (a state the bank never
+reached), and the caller plans as before. A bank therefore changes no episode, observation or
+reward; it only makes resets cheaper. It cannot leak held-out scenes either: a generator meets
+only the states of its own seed's stream, so an env seeded with training seeds gets the
+training scenes, banked or not.
+
+Streams (:class:`BankSpec`): per seed (``seed`` as given to ``reset(seed=...)``), the first
+``episodes`` draws. ``curriculum`` follows the stream of an env with a start curriculum
+(``start_share`` above 0), which draws one more number after every episode.
+
+Storage: one file per spec under ``<cache dir>/plan_bank/<key>/`` where the key is a hash of
+everything a plan depends on (:func:`bank_key`: the vehicle, the suite, the planner's default
+config and the source code of :mod:`park_env.core`, :mod:`park_env.suites` and this module, and
+the numpy version), so a changed planner never reuses a stale bank. The cache dir is
+``$PARK_ENV_CACHE_DIR``, else ``$XDG_CACHE_HOME/park_env``, else ``~/.cache/park_env``. A file
+is written to a temporary name and renamed, so an interrupted build leaves nothing half-written.
+Files hold pickles: the cache dir must be the user's own.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import mmap
+import multiprocessing
+import os
+import pickle
+import struct
+import tempfile
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from tqdm import tqdm
+
+from park_env.core.vehicle import vehicle_preset
+from park_env.suites import EpisodeSpec, get_suite, sample_episode
+
+CACHE_DIR_VARIABLE = "PARK_ENV_CACHE_DIR"
+FORMAT_VERSION = 1
+_TRAILER = struct.Struct("<Q")  # the index's offset, at the end of a bank file
+StateKey = tuple[int, int, int, int]  # PCG64 state, increment, has_uint32, uinteger
+
+
+# -- generator states --------------------------------------------------------------------------
+def seeded_generator(seed: int) -> np.random.Generator:
+    """The generator of ``reset(seed=seed)`` (gymnasium's ``seeding.np_random``)."""
+    return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed)))
+
+
+def state_key(rng: np.random.Generator) -> StateKey | None:
+    """The generator's full state as a hashable key (``None`` for a bit generator other than
+    PCG64, which a bank never holds)."""
+    s = rng.bit_generator.state
+    if s["bit_generator"] != "PCG64":
+        return None
+    return (s["state"]["state"], s["state"]["inc"], s["has_uint32"], s["uinteger"])
+
+
+def set_state(rng: np.random.Generator, key: StateKey) -> None:
+    state, inc, has_uint32, uinteger = key
+    rng.bit_generator.state = {
+        "bit_generator": "PCG64",
+        "state": {"state": state, "inc": inc},
+        "has_uint32": has_uint32,
+        "uinteger": uinteger,
+    }
+
+
+# -- what a bank is keyed by -------------------------------------------------------------------
+def cache_dir() -> Path:
+    """Where banks live (see the module docstring); not created here."""
+    explicit = os.environ.get(CACHE_DIR_VARIABLE)
+    if explicit:
+        return Path(explicit)
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    return (Path(xdg) if xdg else Path.home() / ".cache") / "park_env"
+
+
+@cache
+def code_fingerprint() -> str:
+    """sha256 of the source of everything a sampled episode depends on."""
+    root = Path(__file__).parent
+    files = sorted((root / "core").rglob("*.py")) + [root / "suites.py", Path(__file__)]
+    h = hashlib.sha256()
+    for f in files:
+        h.update(f.relative_to(root).as_posix().encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def bank_key(vehicle: str, suite: str, code: str | None = None) -> str:
+    """The hash naming the banks of ``vehicle`` on ``suite`` (``code``: the code fingerprint,
+    default :func:`code_fingerprint`)."""
+    from park_env.core.planner import PlannerConfig  # the planner is heavy; load it on demand
+
+    description = {
+        "format": FORMAT_VERSION,
+        "vehicle": vehicle_preset(vehicle).to_dict(),
+        "suite": get_suite(suite).to_dict(),
+        "planner": repr(PlannerConfig()),  # sample_episode plans with the default config
+        "code": code_fingerprint() if code is None else code,
+        "numpy": np.__version__,
+    }
+    text = json.dumps(description, sort_keys=True, default=repr)
+    return hashlib.sha256(text.encode()).hexdigest()[:32]
+
+
+@dataclass(frozen=True)
+class BankSpec:
+    """The episode streams of a bank: the first ``episodes`` of each seed in ``seeds``."""
+
+    vehicle: str
+    suite: str
+    seeds: range
+    episodes: int
+    curriculum: bool = False  # an extra draw after every episode (a start curriculum's stream)
+
+    def __post_init__(self) -> None:
+        vehicle_preset(self.vehicle)  # raise naming an unknown preset or suite
+        get_suite(self.suite)
+        if not isinstance(self.seeds, range) or self.seeds.step != 1 or len(self.seeds) == 0:
+            raise ValueError(f"BankSpec.seeds must be a non-empty range of step 1, got {self.seeds!r}")
+        if self.seeds.start < 0:
+            raise ValueError(f"BankSpec.seeds must be >= 0, got {self.seeds!r}")
+        e = self.episodes
+        if isinstance(e, bool) or not isinstance(e, int) or e < 1:
+            raise ValueError(f"BankSpec.episodes must be an integer >= 1, got {e!r}")
+
+    @property
+    def file_name(self) -> str:
+        c = "-curriculum" if self.curriculum else ""
+        return f"seeds{self.seeds.start}-{self.seeds.stop}-episodes{self.episodes}{c}.bank"
+
+    def path(self, root: Path | None = None, code: str | None = None) -> Path:
+        base = cache_dir() if root is None else root
+        return base / "plan_bank" / bank_key(self.vehicle, self.suite, code) / self.file_name
+
+
+# -- building ----------------------------------------------------------------------------------
+def seed_stream(
+    seed: int, vehicle: str, suite: str, episodes: int, curriculum: bool
+) -> list[tuple[StateKey, bytes]]:
+    """The first ``episodes`` draws of ``seed``'s stream: (state before, pickled (episode,
+    state after))."""
+    rng = seeded_generator(seed)
+    out = []
+    for _ in range(episodes):
+        before = state_key(rng)
+        assert before is not None
+        episode = sample_episode(rng, vehicle, suite)
+        after = state_key(rng)
+        out.append((before, pickle.dumps((episode, after), protocol=pickle.HIGHEST_PROTOCOL)))
+        if curriculum:
+            rng.uniform()  # draw_episode's start share: one double, whatever its range
+    return out
+
+
+def _stream_job(args: tuple[int, str, str, int, bool]) -> list[tuple[StateKey, bytes]]:
+    return seed_stream(*args)
+
+
+def build(spec: BankSpec, path: Path, workers: int | None = None, progress: bool = True) -> None:
+    """Plan every episode of ``spec`` (seeds spread over ``workers`` processes, default one per
+    usable core) and write the bank file ``path`` atomically."""
+    jobs = [(s, spec.vehicle, spec.suite, spec.episodes, spec.curriculum) for s in spec.seeds]
+    n = workers if workers is not None else len(os.sched_getaffinity(0))
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    bar = tqdm(
+        total=len(jobs) * spec.episodes,
+        desc=f"planning a bank of {spec.vehicle}/{spec.suite} scenes",
+        unit="scene",
+        disable=not progress,
+    )
+    streams: Iterator[list[tuple[StateKey, bytes]]]
+    with _pool(n) as pool:
+        streams = pool.imap(_stream_job, jobs) if pool is not None else map(_stream_job, jobs)
+        entries: dict[StateKey, tuple[int, int]] = {}
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+        try:
+            with os.fdopen(fd, "wb") as f:
+                offset = 0
+                for stream in streams:
+                    for key, blob in stream:
+                        entries[key] = (offset, len(blob))
+                        f.write(blob)
+                        offset += len(blob)
+                    bar.update(spec.episodes)
+                index = pickle.dumps(
+                    {"spec": spec, "entries": entries}, protocol=pickle.HIGHEST_PROTOCOL
+                )
+                f.write(index)
+                f.write(_TRAILER.pack(offset))
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+        finally:
+            bar.close()
+
+
+class _pool:
+    """A process pool of ``n`` workers (none for one: plan in this process)."""
+
+    def __init__(self, n: int) -> None:
+        self.n = n
+        self.pool: Any = None
+
+    def __enter__(self) -> Any:
+        if self.n > 1:
+            self.pool = multiprocessing.get_context("fork").Pool(self.n)
+        return self.pool
+
+    def __exit__(self, *exc: object) -> None:
+        if self.pool is not None:
+            self.pool.terminate()
+            self.pool.join()
+
+
+# -- using a bank ------------------------------------------------------------------------------
+@dataclass
+class PlanBank:
+    """Episodes by generator state, read from a bank file (memory-mapped: an episode is
+    unpickled when drawn)."""
+
+    spec: BankSpec
+    path: Path
+    _entries: dict[StateKey, tuple[int, int]] = field(repr=False)
+    _data: mmap.mmap = field(repr=False)
+    hits: int = 0
+    misses: int = 0
+
+    @staticmethod
+    def open(path: Path) -> PlanBank:
+        with path.open("rb") as f:
+            data = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
+        (offset,) = _TRAILER.unpack(data[-_TRAILER.size :])
+        index = pickle.loads(data[offset : -_TRAILER.size])
+        return PlanBank(index["spec"], path, index["entries"], data)
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+    def states(self) -> set[StateKey]:
+        return set(self._entries)
+
+    def draw(self, rng: np.random.Generator) -> EpisodeSpec | None:
+        """The episode ``sample_episode(rng, vehicle, suite)`` draws, with ``rng`` moved on as
+        it would be; ``None`` (and ``rng`` untouched) if the bank never reached its state."""
+        key = state_key(rng)
+        where = self._entries.get(key) if key is not None else None
+        if where is None:
+            self.misses += 1
+            return None
+        offset, length = where
+        episode, after = pickle.loads(self._data[offset : offset + length])
+        set_state(rng, after)
+        self.hits += 1
+        return episode  # type: ignore[no-any-return]
+
+    def check_matches(self, vehicle: str, suite: str) -> None:
+        """``ValueError`` unless the bank holds episodes of ``vehicle`` on ``suite``."""
+        if (self.spec.vehicle, self.spec.suite) != (vehicle, suite):
+            raise ValueError(
+                f"the plan bank holds {self.spec.vehicle!r} on {self.spec.suite!r}, "
+                f"the env draws {vehicle!r} on {suite!r}"
+            )
+
+    def close(self) -> None:
+        self._data.close()
+
+
+def load_or_build(
+    spec: BankSpec,
+    root: Path | None = None,
+    workers: int | None = None,
+    progress: bool = True,
+) -> PlanBank:
+    """The bank of ``spec`` from the cache (``root``, default :func:`cache_dir`), built first if
+    it is not there (a cold start pays once, with a progress bar)."""
+    path = spec.path(root)
+    if not path.exists():
+        build(spec, path, workers, progress)
+    return PlanBank.open(path)
