@@ -363,10 +363,15 @@ class MetricsAccumulator:
 
     def episode_metrics(self, index: int) -> dict[str, float]:
         """The metrics of episode ``index`` as plain Python values (bool, int, float)."""
-        out: dict[str, float] = {}
-        for name, values in self.metrics().items():
-            out[name] = values[index].item()
-        return out
+        return self.episodes_metrics([index])[0]
+
+    def episodes_metrics(self, indices: list[int]) -> list[dict[str, float]]:
+        """:meth:`episode_metrics` of each episode in ``indices`` (the batch's metrics computed
+        once for all of them)."""
+        if not indices:
+            return []
+        values = self.metrics()
+        return [{name: v[index].item() for name, v in values.items()} for index in indices]
 
 
 _NO_VALUES = np.zeros(0)

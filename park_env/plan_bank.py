@@ -35,8 +35,9 @@ import os
 import pickle
 import struct
 import tempfile
+import zlib
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -44,8 +45,11 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
+from park_env.core.path import PathSamples
+from park_env.core.planner import Plan
 from park_env.core.vehicle import vehicle_preset
 from park_env.suites import EpisodeSpec, get_suite, sample_episode
+from park_env.tracking import PATH_FIELDS
 
 CACHE_DIR_VARIABLE = "PARK_ENV_CACHE_DIR"
 FORMAT_VERSION = 1
@@ -92,7 +96,7 @@ def cache_dir() -> Path:
 def code_fingerprint() -> str:
     """sha256 of the source of everything a sampled episode depends on."""
     root = Path(__file__).parent
-    files = sorted((root / "core").rglob("*.py")) + [root / "suites.py", Path(__file__)]
+    files = [*sorted((root / "core").rglob("*.py")), root / "suites.py", Path(__file__)]
     h = hashlib.sha256()
     for f in files:
         h.update(f.relative_to(root).as_posix().encode())
@@ -103,7 +107,7 @@ def code_fingerprint() -> str:
 def bank_key(vehicle: str, suite: str, code: str | None = None) -> str:
     """The hash naming the banks of ``vehicle`` on ``suite`` (``code``: the code fingerprint,
     default :func:`code_fingerprint`)."""
-    from park_env.core.planner import PlannerConfig  # the planner is heavy; load it on demand
+    from park_env.core.planner import PlannerConfig
 
     description = {
         "format": FORMAT_VERSION,
@@ -131,7 +135,9 @@ class BankSpec:
         vehicle_preset(self.vehicle)  # raise naming an unknown preset or suite
         get_suite(self.suite)
         if not isinstance(self.seeds, range) or self.seeds.step != 1 or len(self.seeds) == 0:
-            raise ValueError(f"BankSpec.seeds must be a non-empty range of step 1, got {self.seeds!r}")
+            raise ValueError(
+                f"BankSpec.seeds must be a non-empty range of step 1, got {self.seeds!r}"
+            )
         if self.seeds.start < 0:
             raise ValueError(f"BankSpec.seeds must be >= 0, got {self.seeds!r}")
         e = self.episodes
@@ -151,9 +157,9 @@ class BankSpec:
 # -- building ----------------------------------------------------------------------------------
 def seed_stream(
     seed: int, vehicle: str, suite: str, episodes: int, curriculum: bool
-) -> list[tuple[StateKey, bytes]]:
-    """The first ``episodes`` draws of ``seed``'s stream: (state before, pickled (episode,
-    state after))."""
+) -> list[tuple[StateKey, bytes, bytes]]:
+    """The first ``episodes`` draws of ``seed``'s stream: (state before, the record a reset
+    reads, the full plan compressed)."""
     rng = seeded_generator(seed)
     out = []
     for _ in range(episodes):
@@ -161,13 +167,23 @@ def seed_stream(
         assert before is not None
         episode = sample_episode(rng, vehicle, suite)
         after = state_key(rng)
-        out.append((before, pickle.dumps((episode, after), protocol=pickle.HIGHEST_PROTOCOL)))
+        assert after is not None
+        out.append((before, *_records(episode, after)))
         if curriculum:
             rng.uniform()  # draw_episode's start share: one double, whatever its range
     return out
 
 
-def _stream_job(args: tuple[int, str, str, int, bool]) -> list[tuple[StateKey, bytes]]:
+def _records(episode: EpisodeSpec, after: StateKey) -> tuple[bytes, bytes]:
+    plan, path = episode.plan, episode.plan.path
+    assert path is not None and plan.speed is not None  # sample_episode returns feasible plans
+    columns = np.stack([getattr(path, f) for f in PATH_FIELDS])  # all float64: exact
+    record = (episode.scene, episode.disturbance, episode.start_pose, columns, plan.speed)
+    full = zlib.compress(pickle.dumps(plan, protocol=pickle.HIGHEST_PROTOCOL), 1)
+    return pickle.dumps((record, plan.reason, after), protocol=pickle.HIGHEST_PROTOCOL), full
+
+
+def _stream_job(args: tuple[int, str, str, int, bool]) -> list[tuple[StateKey, bytes, bytes]]:
     return seed_stream(*args)
 
 
@@ -184,20 +200,21 @@ def build(spec: BankSpec, path: Path, workers: int | None = None, progress: bool
         unit="scene",
         disable=not progress,
     )
-    streams: Iterator[list[tuple[StateKey, bytes]]]
+    streams: Iterator[list[tuple[StateKey, bytes, bytes]]]
     with _pool(n) as pool:
         streams = pool.imap(_stream_job, jobs) if pool is not None else map(_stream_job, jobs)
-        entries: dict[StateKey, tuple[int, int]] = {}
+        entries: dict[StateKey, tuple[int, int, int]] = {}
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
         try:
             with os.fdopen(fd, "wb") as f:
                 offset = 0
                 for stream in streams:
-                    for key, blob in stream:
-                        entries[key] = (offset, len(blob))
-                        f.write(blob)
-                        offset += len(blob)
+                    for key, record, full in stream:
+                        entries[key] = (offset, len(record), len(full))
+                        f.write(record)
+                        f.write(full)
+                        offset += len(record) + len(full)
                     bar.update(spec.episodes)
                 index = pickle.dumps(
                     {"spec": spec, "entries": entries}, protocol=pickle.HIGHEST_PROTOCOL
@@ -231,6 +248,51 @@ class _pool:
 
 
 # -- using a bank ------------------------------------------------------------------------------
+LAZY_PLAN_FIELDS = tuple(
+    f.name for f in fields(Plan) if f.name not in ("scene", "feasible", "reason", "speed", "path")
+)
+
+
+class BankedPlan(Plan):
+    """A feasible :class:`Plan` read from a bank: what a reset needs (``scene``, ``feasible``,
+    ``reason``, ``speed``, ``path``) at once, every other field read on first use (equal to the
+    planner's). Pickled or copied, it becomes the planner's full :class:`Plan`."""
+
+    @staticmethod
+    def read(
+        scene: Any, reason: str, speed: float, path: PathSamples, full: tuple[mmap.mmap, int, int]
+    ) -> BankedPlan:
+        plan = object.__new__(BankedPlan)
+        plan.__dict__.update(
+            scene=scene, feasible=True, reason=reason, speed=speed, path=path, _source=full
+        )
+        return plan
+
+    def full_plan(self) -> Plan:
+        """The planner's plan, as it was banked."""
+        d = self.__dict__
+        if "_full" not in d:
+            data, offset, length = d["_source"]
+            d["_full"] = pickle.loads(zlib.decompress(data[offset : offset + length]))
+        full: Plan = d["_full"]
+        return full
+
+    def __reduce__(self) -> tuple[Any, tuple[Plan]]:
+        return _same, (self.full_plan(),)
+
+
+def _same(plan: Plan) -> Plan:
+    return plan
+
+
+def _lazy(name: str) -> property:
+    return property(lambda self: getattr(self.full_plan(), name), doc=f"The plan's {name}.")
+
+
+for _name in LAZY_PLAN_FIELDS:
+    setattr(BankedPlan, _name, _lazy(_name))
+
+
 @dataclass
 class PlanBank:
     """Episodes by generator state, read from a bank file (memory-mapped: an episode is
@@ -238,7 +300,7 @@ class PlanBank:
 
     spec: BankSpec
     path: Path
-    _entries: dict[StateKey, tuple[int, int]] = field(repr=False)
+    _entries: dict[StateKey, tuple[int, int, int]] = field(repr=False)
     _data: mmap.mmap = field(repr=False)
     hits: int = 0
     misses: int = 0
@@ -265,11 +327,15 @@ class PlanBank:
         if where is None:
             self.misses += 1
             return None
-        offset, length = where
-        episode, after = pickle.loads(self._data[offset : offset + length])
+        offset, length, full_length = where
+        record, reason, after = pickle.loads(self._data[offset : offset + length])
+        scene, disturbance, start_pose, columns, speed = record
+        path = PathSamples(*columns)
+        full = (self._data, offset + length, full_length)
+        plan = BankedPlan.read(scene, reason, speed, path, full)
         set_state(rng, after)
         self.hits += 1
-        return episode  # type: ignore[no-any-return]
+        return EpisodeSpec(scene, disturbance, start_pose, plan)
 
     def check_matches(self, vehicle: str, suite: str) -> None:
         """``ValueError`` unless the bank holds episodes of ``vehicle`` on ``suite``."""
@@ -278,9 +344,6 @@ class PlanBank:
                 f"the plan bank holds {self.spec.vehicle!r} on {self.spec.suite!r}, "
                 f"the env draws {vehicle!r} on {suite!r}"
             )
-
-    def close(self) -> None:
-        self._data.close()
 
 
 def load_or_build(

@@ -416,9 +416,9 @@ class EpisodeSpec:
 
     def to_dict(self) -> dict[str, Any]:
         return {
-            "scene": self.scene.to_dict(),
+            "scene": scalar_fields(self.scene, skip="vehicle"),  # = scene.to_dict(), faster
             "vehicle": self.scene.vehicle.name,
-            "disturbance": self.disturbance.to_dict(),
+            "disturbance": scalar_fields(self.disturbance),  # = disturbance.to_dict()
             "start_pose": list(self.start_pose),
             **(
                 {"start_progress": self.start_progress, "start_steer": self.start_steer}
@@ -426,6 +426,29 @@ class EpisodeSpec:
                 else {}
             ),
         }
+
+
+def scalar_fields(obj: Any, skip: str | None = None) -> dict[str, Any]:
+    """``dataclasses.asdict(obj)`` without the field ``skip``, for a dataclass of numbers,
+    strings and tuples of them, without asdict's deep copies (an env builds one per reset);
+    any other field type: asdict itself."""
+    out = {}
+    for f in fields(obj):
+        if f.name == skip:
+            continue
+        value = getattr(obj, f.name)
+        if not isinstance(value, _SCALARS) and not (
+            isinstance(value, tuple) and all(isinstance(v, _SCALARS) for v in value)
+        ):
+            d = asdict(obj)
+            if skip is not None:
+                d.pop(skip)
+            return d
+        out[f.name] = value
+    return out
+
+
+_SCALARS = (bool, int, float, str)
 
 
 def started_along_plan(episode: EpisodeSpec, share: float) -> EpisodeSpec:

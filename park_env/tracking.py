@@ -45,8 +45,10 @@ from park_env.core.path import PathSamples
 from park_env.tracking_kernels import SEARCH_WINDOW as SEARCH_WINDOW
 from park_env.tracking_kernels import (
     error_rows,
+    fill_row,
     follow_rows,
     nearest_rows,
+    piece_cuts,
     track_rows,
 )
 
@@ -82,6 +84,9 @@ class TrackerParams:
                 raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
 
 
+PATH_FIELDS = ("x", "y", "heading", "curvature", "s", "direction")
+
+
 @dataclass(frozen=True)
 class ReferenceBatch:
     """N reference paths padded to M samples (padding repeats the last sample)."""
@@ -109,10 +114,7 @@ class ReferenceBatch:
         def pad(values: FloatArray) -> FloatArray:
             return np.concatenate([values, np.full(m - len(values), values[-1])])
 
-        cols = {
-            f: np.stack([pad(getattr(p, f)) for p in paths])
-            for f in ("x", "y", "heading", "curvature", "s", "direction")
-        }
+        cols = {f: np.stack([pad(getattr(p, f)) for p in paths]) for f in PATH_FIELDS}
         start = np.array([[pc[min(i, len(pc) - 1)][0] for i in range(n_pieces)] for pc in pieces])
         end = np.array([[pc[min(i, len(pc) - 1)][1] for i in range(n_pieces)] for pc in pieces])
         return ReferenceBatch(
@@ -129,27 +131,29 @@ class ReferenceBatch:
         """This batch with rows ``index`` replaced: in place when the new paths fit the padded
         size, otherwise a new, larger batch (rows not in ``index`` are kept)."""
         speeds = np.broadcast_to(np.asarray(speeds, dtype=float), (len(paths),))
-        fresh = ReferenceBatch.from_paths(paths, speeds)
+        pieces = [path_pieces(p) for p in paths]
         m, p = self.x.shape[1], self.piece_start.shape[1]
-        if fresh.x.shape[1] > m or fresh.piece_start.shape[1] > p:
-            return _grown(
-                self, max(m, fresh.x.shape[1]), max(p, fresh.piece_start.shape[1])
-            ).with_rows(index, paths, speeds)
-        fresh = _grown(fresh, m, p)
-        for name in (
-            "x",
-            "y",
-            "heading",
-            "curvature",
-            "s",
-            "direction",
-            "piece_start",
-            "piece_end",
-        ):
-            getattr(self, name)[index] = getattr(fresh, name)
-        self.piece_count[index] = fresh.piece_count
-        self.speed[index] = fresh.speed
+        new_m, new_p = max(len(path) for path in paths), max(len(pc) for pc in pieces)
+        if new_m > m or new_p > p:
+            # Grown with room to spare, so that the next longer path is seldom a copy of the
+            # batch; the padding only repeats the last sample, which no kernel reads past.
+            grown = _grown(self, max(new_m, m + m // 4), max(p, new_p))
+            return grown.with_rows(index, paths, speeds)
+        # Row by row, padded as from_paths pads (repeating the last sample and piece).
+        for i, path, pc in zip(index.tolist(), paths, pieces, strict=True):
+            for name in PATH_FIELDS:
+                fill_row(getattr(self, name)[i], getattr(path, name))
+            for out, column in ((self.piece_start, 0), (self.piece_end, 1)):
+                ends = [piece[column] for piece in pc]
+                out[i, : len(pc)] = ends
+                out[i, len(pc) :] = ends[-1]
+            self.piece_count[i] = len(pc)
+        self.speed[index] = speeds
         return self
+
+    def rows(self, index: IntArray) -> ReferenceBatch:
+        """The rows ``index`` as a batch of their own (copies)."""
+        return ReferenceBatch(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
 
 
 def _grown(ref: ReferenceBatch, m: int, p: int) -> ReferenceBatch:
@@ -175,12 +179,10 @@ def _grown(ref: ReferenceBatch, m: int, p: int) -> ReferenceBatch:
 
 def path_pieces(path: PathSamples) -> list[tuple[int, int]]:
     """(first, last) sample index of each piece between stops of ``path``."""
-    ds = np.diff(path.s)
-    cut = np.flatnonzero(
-        (ds <= 0) & ((np.diff(path.direction) != 0) | (np.abs(np.diff(path.curvature)) > 1e-9))
-    )
-    starts = [0, *(cut + 1).tolist()]
-    ends = [*cut.tolist(), len(path) - 1]
+    out = np.empty(max(len(path) - 1, 0), dtype=np.int64)
+    cut = out[: piece_cuts(path.s, path.direction, path.curvature, out)].tolist()
+    starts = [0, *(c + 1 for c in cut)]
+    ends = [*cut, len(path) - 1]
     return list(zip(starts, ends, strict=True))
 
 

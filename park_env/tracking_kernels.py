@@ -260,3 +260,25 @@ def track_rows(
         new_done[j] = finished
         speed_command[j] = 0.0 if finished else command
         rate_command[j] = 0.0 if finished else rate
+
+
+@kernel
+def piece_cuts(s: FloatArray, direction: FloatArray, curvature: FloatArray, out: IntArray) -> int:
+    """Write into ``out`` the samples ``i`` where a piece ends before sample ``i + 1`` (the two
+    at one place, with a change of direction or a curvature jump); returns how many."""
+    n = 0
+    for i in range(s.shape[0] - 1):
+        if s[i + 1] - s[i] <= 0 and (
+            direction[i + 1] - direction[i] != 0 or abs(curvature[i + 1] - curvature[i]) > 1e-9
+        ):
+            out[n] = i
+            n += 1
+    return n
+
+
+@kernel
+def fill_row(row: FloatArray, values: FloatArray) -> None:
+    """``row[:k] = values`` and the rest of ``row`` padded with the last value (k = len)."""
+    k = values.shape[0]
+    row[:k] = values
+    row[k:] = values[k - 1]

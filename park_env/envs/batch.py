@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import Any
 
 import numpy as np
@@ -49,6 +49,7 @@ from park_env.envs.config import EnvConfig, RewardWeights, SuccessTolerance
 from park_env.metrics import MetricsAccumulator
 from park_env.sim import kinematics
 from park_env.sim.kinematics import (
+    ACTUATOR_FIELDS,
     HEADING,
     Actuator,
     ActuatorArrays,
@@ -207,11 +208,16 @@ def goal_measure(poses: FloatArray, length: float) -> FloatArray:
 def reset_scenes(
     state: BatchState, task: TaskParams, index: NDArray[np.int64], episodes: list[EpisodeSpec]
 ) -> None:
-    """Start new episodes in the scenes ``index`` (one :class:`EpisodeSpec` each)."""
-    for i, ep in zip(index.tolist(), episodes, strict=True):
+    """Start new episodes in the scenes ``index`` (one :class:`EpisodeSpec` each).
+
+    The work is that of the scenes in ``index`` only (a few array copies aside), so a reset
+    costs the same in a batch of any size."""
+    rows = index.tolist()
+    for i, ep in zip(rows, episodes, strict=True):
         scene = ep.scene
         state.episodes[i] = ep
-        state.kin[i] = kinematics.make_state(*ep.start_pose, steer=ep.start_steer)
+        x, y, heading = ep.start_pose
+        state.kin[i] = (x, y, heading, 0.0, ep.start_steer)  # kinematics.make_state's layout
         state.steer_command[i] = ep.start_steer
         state.steps[i] = 0
         state.boxes[i] = scene.boxes
@@ -219,27 +225,20 @@ def reset_scenes(
         state.far_y[i] = scene.far_y
         state.scene_features[i] = _scene_features(scene)
         d = ep.disturbance
-        state.actuators[i] = ActuatorParams.from_vehicle(
-            ep.plant_vehicle,
-            max_speed=task.max_speed,
-            steer_lag=d.steer_lag,
-            speed_lag=d.speed_lag,
-        )
+        state.actuators[i] = _actuator(ep.plant_vehicle, task.max_speed, d.steer_lag, d.speed_lag)
         state.collided[i] = False
-    state.actuator = _shared_actuator(state.actuators)
+    full = state.reference is None or len(index) == state.n
+    state.actuator = _shared_actuator(state.actuators) if full else _updated_actuator(state, rows)
     if state.curvature_gain is not None:
         state.curvature_gain.restart(index)
-    if state.reference is None or len(index) == state.n:
-        specs = state.episodes
-    else:
-        specs = [state.episodes[i] for i in index.tolist()]
+    specs = state.episodes if full else episodes
     paths, speeds = [], []
     for spec in specs:
         if spec is None or spec.plan.path is None or spec.plan.speed is None:
             raise ValueError("every scene needs an episode with a feasible expert plan")
         paths.append(spec.plan.path)
         speeds.append(spec.plan.speed)
-    if state.reference is None or len(index) == state.n:
+    if full or state.reference is None:
         state.reference = ReferenceBatch.from_paths(paths, speeds)
     else:
         state.reference = state.reference.with_rows(index, paths, speeds)
@@ -248,18 +247,37 @@ def reset_scenes(
     start_progress = np.array([ep.start_progress for ep in episodes])
     start_index = np.zeros(len(index), dtype=np.int64)
     start_piece = np.zeros(len(index), dtype=np.int64)
-    for j, (i, progress) in enumerate(zip(index.tolist(), start_progress, strict=True)):
+    for j, (i, progress) in enumerate(zip(rows, start_progress, strict=True)):
         start_index[j] = np.searchsorted(ref.s[i], progress)
         start_piece[j] = np.searchsorted(ref.piece_end[i], start_index[j])
     for t in (state.tracker, state.expert_tracker):
         t.index[index] = start_index
         t.piece[index] = start_piece
         t.done[index] = False
-    poses = state.poses
-    state.errors = errors_at(ref, state.tracker.index, poses[:, :2], poses[:, 2])
-    state.goal_measure[index] = goal_measure(poses[index], task.vehicle.length)
+    poses = state.poses if full else state.kin[index][:, [X, Y, HEADING]]
+    if full:
+        state.errors = errors_at(ref, state.tracker.index, poses[:, :2], poses[:, 2])
+        poses = poses[index]
+    else:
+        fresh = errors_at(ref.rows(index), start_index, poses[:, :2], poses[:, 2])
+        old = state.errors
+        errors = [a.copy() for a in (old.lateral, old.heading, old.along)]
+        for kept, new in zip(errors, (fresh.lateral, fresh.heading, fresh.along), strict=True):
+            kept[index] = new
+        state.errors = TrackingErrors(*errors)
+    state.goal_measure[index] = goal_measure(poses, task.vehicle.length)
     state.progress[index] = start_progress
-    state.metrics.reset(index, poses[index], 0.0, state.kin[index, kinematics.STEER], False)
+    state.metrics.reset(index, poses, 0.0, state.kin[index, kinematics.STEER], False)
+
+
+@lru_cache(maxsize=1024)
+def _actuator(
+    plant: VehicleParams, max_speed: float, steer_lag: float, speed_lag: float
+) -> ActuatorParams:
+    """The actuator of a plant (validated once per distinct plant: episodes share it)."""
+    return ActuatorParams.from_vehicle(
+        plant, max_speed=max_speed, steer_lag=steer_lag, speed_lag=speed_lag
+    )
 
 
 def _shared_actuator(actuators: list[ActuatorParams]) -> Actuator:
@@ -268,6 +286,22 @@ def _shared_actuator(actuators: list[ActuatorParams]) -> Actuator:
     if all(a is first or a == first for a in actuators):
         return first
     return ActuatorArrays.stack(actuators)
+
+
+def _updated_actuator(state: BatchState, rows: list[int]) -> Actuator:
+    """:func:`_shared_actuator` of the batch after the scenes ``rows`` got new actuators, from
+    the batch's actuator before (the work of those scenes only)."""
+    current, new = state.actuator, [state.actuators[i] for i in rows]
+    if isinstance(current, ActuatorParams):
+        if all(a is current or a == current for a in new):
+            return current
+        return _shared_actuator(state.actuators)
+    columns = {name: getattr(current, name).copy() for name in ACTUATOR_FIELDS}
+    for name, column in columns.items():
+        column[rows] = [getattr(a, name) for a in new]
+    if all(np.all(column == column[0]) for column in columns.values()):
+        return _shared_actuator(state.actuators)  # all scenes alike again
+    return ActuatorArrays(**columns)
 
 
 @dataclass(frozen=True)
@@ -408,25 +442,36 @@ def observe(state: BatchState, task: TaskParams, with_reference: bool) -> NDArra
 
 
 def observe_into(
-    state: BatchState, task: TaskParams, with_reference: bool, out: NDArray[np.float32]
+    state: BatchState,
+    task: TaskParams,
+    with_reference: bool,
+    out: NDArray[np.float32],
+    rows: NDArray[np.int64] | None = None,
 ) -> NDArray[np.float32]:
-    """:func:`observe` written into the first columns of ``out`` ``(N, D + extra)``."""
+    """:func:`observe` written into the first columns of ``out`` ``(N, D + extra)``; with
+    ``rows``, of those scenes only, into the first ``len(rows)`` rows of ``out``."""
+
+    def pick(a: NDArray[Any]) -> NDArray[Any]:
+        return a if rows is None else a[rows]
+
     sensors = task.sensors
     step_kernel.observe_rows(
-        state.kin,
+        pick(state.kin),
         task.observation_scale,
-        state.scene_features,
+        pick(state.scene_features),
         sensors.mount_array(),
         sensors.direction_array(),
-        state.boxes,
-        state.kerb_y,
-        state.far_y,
+        pick(state.boxes),
+        pick(state.kerb_y),
+        pick(state.far_y),
         sensors.max_range,
         out,
     )
     if with_reference:
         ref, err = state.reference, state.errors
         assert ref is not None
+        if rows is not None:
+            ref = ref.rows(rows)
         step_kernel.reference_rows(
             ref.s,
             ref.curvature,
@@ -435,11 +480,11 @@ def observe_into(
             ref.piece_end,
             ref.piece_count,
             ref.speed,
-            state.tracker.index,
-            state.tracker.piece,
-            err.lateral,
-            err.heading,
-            err.along,
+            pick(state.tracker.index),
+            pick(state.tracker.piece),
+            pick(err.lateral),
+            pick(err.heading),
+            pick(err.along),
             task.reference_scale,
             task.preview_spacing,
             task.preview_points,
@@ -531,15 +576,18 @@ class ParkingBatch:
             self._update_expert_action()  # the expert acts on the state it now observes
         return result
 
-    def observe(self) -> NDArray[np.float32]:
-        out = np.empty((self.n, self.observation_size), np.float32)
-        observe_into(self.state, self.task, self.variant.reference_observation, out)
+    def observe(self, rows: NDArray[np.int64] | None = None) -> NDArray[np.float32]:
+        """Observations of every scene, or of the scenes ``rows`` only (the same rows)."""
+        n = self.n if rows is None else len(rows)
+        out = np.empty((n, self.observation_size), np.float32)
+        observe_into(self.state, self.task, self.variant.reference_observation, out, rows)
         gain = self.state.curvature_gain
         if gain is not None:
             column = out.shape[1] - 1 - (2 if self.variant.expert_drives else 0)
-            out[:, column] = CURVATURE_GAIN_SCALE * (gain.gain - 1.0)
+            values = gain.gain if rows is None else gain.gain[rows]
+            out[:, column] = CURVATURE_GAIN_SCALE * (values - 1.0)
         if self.variant.expert_drives:
-            out[:, -2:] = self.expert_action
+            out[:, -2:] = self.expert_action if rows is None else self.expert_action[rows]
         return out
 
     def step_infos(self, out: BatchStep) -> list[dict[str, Any]]:
@@ -554,8 +602,9 @@ class ParkingBatch:
             ):
                 info["expert_action"] = a.copy()
                 info["residual_clipped"] = clipped
-        for i in np.flatnonzero(out.terminated | out.truncated).tolist():
-            infos[i].update(episode_info(self.state.metrics.episode_metrics(i)))
+        ended = np.flatnonzero(out.terminated | out.truncated).tolist()
+        for i, metrics in zip(ended, self.state.metrics.episodes_metrics(ended), strict=True):
+            infos[i].update(episode_info(metrics))
         return infos
 
 

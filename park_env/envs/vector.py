@@ -18,6 +18,7 @@ last one is in the info (SB3: ``infos[i]["terminal_observation"]``; gymnasium:
 
 from __future__ import annotations
 
+import time
 from dataclasses import replace
 from typing import Any
 
@@ -79,6 +80,8 @@ class BatchedScenes:
         self._started = False  # every scene has an episode (after the first reset)
         self.plan_bank: PlanBank | None = None
         self.use_plan_bank(plan_bank)
+        self.reset_seconds = 0.0  # wall time spent starting episodes (drawing and resetting)
+        self.resets = 0  # episodes started
         self.observation_space = gym.spaces.Box(
             -np.inf, np.inf, (self.batch.observation_size,), dtype=np.float32
         )
@@ -114,6 +117,7 @@ class BatchedScenes:
         return self.batch.observe()
 
     def _start(self, index: np.ndarray, options: list[dict[str, Any]] | None = None) -> None:
+        start = time.perf_counter()
         episodes = []
         for i in index.tolist():
             rng = self.rngs[i]
@@ -124,6 +128,8 @@ class BatchedScenes:
         for i, ep in zip(index.tolist(), episodes, strict=True):
             self.episodes[i] = ep
         self.batch.reset(index, episodes)
+        self.reset_seconds += time.perf_counter() - start
+        self.resets += len(index)
 
     def step(self, actions: Any) -> tuple[np.ndarray, BatchStep, list[dict[str, Any]], np.ndarray]:
         """Step every scene and autoreset those whose episode ended.
@@ -143,7 +149,7 @@ class BatchedScenes:
         if len(done):
             final[done] = obs[done]
             self._start(done)
-            obs = self.batch.observe()
+            obs[done] = self.batch.observe(done)  # the other scenes' observations stand
         return obs, out, infos, final
 
     def reset_info(self, i: int) -> dict[str, Any]:
@@ -193,9 +199,7 @@ class ParkingVecEnv(VecEnv):
         render_index: int = 0,
         plan_bank: PlanBank | None = None,
     ) -> None:
-        self.scenes = BatchedScenes(
-            env_id, num_envs, config, render_mode, render_index, plan_bank
-        )
+        self.scenes = BatchedScenes(env_id, num_envs, config, render_mode, render_index, plan_bank)
         self.render_mode = render_mode
         self._actions: np.ndarray | None = None
         super().__init__(num_envs, self.scenes.observation_space, self.scenes.action_space)
@@ -280,9 +284,7 @@ class ParkingVectorEnv(VectorEnv):
         render_index: int = 0,
         plan_bank: PlanBank | None = None,
     ) -> None:
-        self.scenes = BatchedScenes(
-            env_id, num_envs, config, render_mode, render_index, plan_bank
-        )
+        self.scenes = BatchedScenes(env_id, num_envs, config, render_mode, render_index, plan_bank)
         self.num_envs = num_envs
         self.single_observation_space = self.scenes.observation_space
         self.single_action_space = self.scenes.action_space
