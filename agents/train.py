@@ -62,6 +62,7 @@ from tqdm import tqdm
 import park_env  # noqa: F401  (registers the env ids)
 from agents.train_config import CurriculumConfig, TrainConfig, load_config
 from park_env.envs.vector import ParkingVecEnv
+from park_env.plan_bank import BankSpec, PlanBank, load_or_build
 from park_env.suites import train_seed, validation_seed
 
 ALGORITHM_CLASSES: dict[str, type[BaseAlgorithm]] = {"ppo": PPO, "sac": SAC, "td3": TD3}
@@ -103,6 +104,22 @@ def batched_env(env: VecEnv) -> ParkingVecEnv:
     if not isinstance(inner, ParkingVecEnv):
         raise ValueError(f"expected a batched ParkingVecEnv, got {type(inner).__name__}")
     return inner
+
+
+def use_plan_bank(
+    env: VecEnv, first_seed: int, episodes: int, progress: bool, curriculum: bool = False
+) -> PlanBank:
+    """Read ``env``'s first ``episodes`` episodes per scene (seeds ``first_seed`` + i) from
+    the plan bank, building it first if it is not cached (:mod:`park_env.plan_bank`);
+    ``curriculum``: a start curriculum will set the env's start shares."""
+    inner = batched_env(env)
+    c = inner.scenes.config
+    seeds = range(first_seed, first_seed + inner.num_envs)
+    started_along = curriculum or c.start_share[1] > 0  # a stream with a draw per start
+    spec = BankSpec(c.vehicle, c.suite, seeds, episodes, started_along)
+    bank = load_or_build(spec, progress=progress)
+    inner.use_plan_bank(bank)
+    return bank
 
 
 def make_eval_env(config: TrainConfig) -> VecEnv:
@@ -425,6 +442,12 @@ def train(
     env = make_env(config, config.n_envs, config.vectorised)
     model = build_model(config, env, tensorboard_dir)
     env.seed(train_base)  # the model's seeding reseeded the env with the bare run seed
+    banks: dict[str, PlanBank] = {}
+    if config.plan_bank_episodes:
+        curriculum = config.curriculum is not None
+        banks["train"] = use_plan_bank(
+            env, train_base, config.plan_bank_episodes, progress, curriculum
+        )
 
     bc_record = None
     bc_time = 0.0
@@ -460,6 +483,9 @@ def train(
             warn=False,
         )
         callbacks += [validation, WallClock(validation, start)]
+        if config.plan_bank_episodes:  # every evaluation replays the same validation episodes
+            per_scene = -(-config.eval_episodes // config.eval_envs) + 1  # + the one begun after
+            banks["validation"] = use_plan_bank(eval_env, validation_seed(0), per_scene, progress)
     curriculum = None
     if config.curriculum is not None:
         curriculum = StartCurriculum(config.curriculum, batched_env(env))
@@ -499,6 +525,10 @@ def train(
         "env_steps": int(model.num_timesteps),
         "bc": bc_record,
         "curriculum": None if curriculum is None else curriculum.history,
+        "plan_bank": {
+            name: {"file": str(b.path), "episodes": len(b), "read": b.hits, "planned": b.misses}
+            for name, b in banks.items()
+        },
         "evaluations": history,
         "best_evaluation": best_eval,
         "policy": policy.name,

@@ -20,6 +20,13 @@ A config file holds one mapping::
     bc: null                           # behaviour-cloning warm start, see BCConfig
     curriculum: null                   # episode starts along the expert's path, see
                                        # CurriculumConfig
+    plan_bank_episodes: 0              # batched: episodes per training scene planned ahead
+
+``plan_bank_episodes`` (batched only): before training, the first this many episodes of every
+training scene (and every validation episode) are planned into a plan bank
+(:mod:`park_env.plan_bank`), in parallel and with a progress bar, cached on disk and read by
+every later run with the same seeds, so resets read their plans instead of planning; the
+episodes are the same. Episodes beyond the bank are planned at their reset. 0: plan every reset.
 
 Every section is a frozen dataclass; :func:`load_config` reads a file with ``yaml.safe_load``
 and builds them. An unknown key, algorithm, env id or vectorisation, or a value of the wrong
@@ -396,6 +403,7 @@ class TrainConfig:
     eval_envs: int = 16
     bc: BCConfig | None = None
     curriculum: CurriculumConfig | None = None
+    plan_bank_episodes: int = 0
 
     def __post_init__(self) -> None:
         if self.algo not in ALGORITHMS:
@@ -415,7 +423,11 @@ class TrainConfig:
         _positive(self, "config", ("n_envs", "torch_threads"))
         _positive(self, "config", ("total_timesteps",), strict=self.bc is None)
         _positive(self, "config", ("eval_episodes", "eval_envs"))
-        _positive(self, "config", ("seed", "eval_freq"), strict=False)
+        _positive(self, "config", ("seed", "eval_freq", "plan_bank_episodes"), strict=False)
+        if self.plan_bank_episodes and self.vectorised != "batched":
+            raise ValueError(
+                f"plan_bank_episodes needs vectorised: batched, got {self.vectorised!r}"
+            )
         expected = HYPERPARAMS[self.algo]
         if not isinstance(self.hyperparams, expected):
             raise ValueError(

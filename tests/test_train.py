@@ -34,6 +34,7 @@ from agents.train_config import (
     read_yaml,
     with_changes,
 )
+from park_env import plan_bank
 from park_env.envs.vector import ParkingVecEnv
 from park_env.suites import validation_seed
 
@@ -124,6 +125,8 @@ def test_minimal_config_takes_the_defaults(tmp_path):
         (MINIMAL + "curriculum: {anneal_fraction: 0}\n", "anneal_fraction"),
         (MINIMAL + "vectorised: subproc\ncurriculum: {}\n", "batched"),
         (MINIMAL + "env_config: {start_share: [0.1, 0.2]}\ncurriculum: {}\n", "keep one"),
+        (MINIMAL + "plan_bank_episodes: -1\n", "plan_bank_episodes"),
+        (MINIMAL + "vectorised: subproc\nplan_bank_episodes: 2\n", "plan_bank_episodes needs"),
         ("name: t\nalgo: sac\nenv_id: park_env/ParallelParkingGoal-v0\n", "batched"),
         (
             "name: t\nalgo: sac\nenv_id: park_env/ParallelParkingGoal-v0\nvectorised: dummy\n"
@@ -354,6 +357,38 @@ def test_same_seed_same_policy(tmp_path):
     other = train(with_changes(config, seed=1), tmp_path / "c", progress=False)
     different = PPO.load(other.policy, device="cpu").predict(obs, deterministic=True)[0]
     assert not np.array_equal(actions[0], different)
+
+
+def test_a_plan_bank_trains_the_same_policy_built_once_then_read(tmp_path, monkeypatch):
+    monkeypatch.setenv("PARK_ENV_CACHE_DIR", str(tmp_path / "cache"))
+    overrides = ["n_envs=4", "hyperparams.n_steps=32", "hyperparams.batch_size=64"]
+    overrides += ["hyperparams.n_epochs=1", "total_timesteps=256", "eval_freq=128", "bc=null"]
+    overrides += ["eval_envs=2", "eval_episodes=2", "env_config.max_episode_steps=20"]
+    config = load_config(TRACKING, overrides)
+    probe = ParkingVecEnv(config.env_id, 8, dict(config.env_config))
+    probe.seed(validation_seed(0))
+    obs = probe.reset()
+    banked = with_changes(config, plan_bank_episodes=3)
+    runs = {"planned": train(config, tmp_path / "planned", progress=False)}
+    runs["cold"] = train(banked, tmp_path / "cold", progress=False)
+    files = sorted((tmp_path / "cache").rglob("*.bank"))
+    assert len(files) == 2  # the training scenes' and the validation scenes'
+
+    def no_build(*args: object, **kwargs: object) -> None:
+        raise AssertionError("a cached bank was planned again")
+
+    monkeypatch.setattr(plan_bank, "build", no_build)
+    runs["warm"] = train(banked, tmp_path / "warm", progress=False)
+    actions = {
+        name: PPO.load(r.policy, device="cpu").predict(obs, deterministic=True)[0]
+        for name, r in runs.items()
+    }
+    assert np.array_equal(actions["planned"], actions["cold"])
+    assert np.array_equal(actions["planned"], actions["warm"])
+    record = runs["warm"].run["plan_bank"]
+    assert record["train"]["read"] == 4 * 3 and record["train"]["episodes"] == 4 * 3
+    assert record["validation"]["read"] > 0
+    assert runs["planned"].run["plan_bank"] == {}
 
 
 # -- policies and their envs -------------------------------------------------------------------
