@@ -444,9 +444,9 @@ def train(
     env.seed(train_base)  # the model's seeding reseeded the env with the bare run seed
     banks: dict[str, PlanBank] = {}
     if config.plan_bank_episodes:
-        curriculum = config.curriculum is not None
+        starts_along = config.curriculum is not None
         banks["train"] = use_plan_bank(
-            env, train_base, config.plan_bank_episodes, progress, curriculum
+            env, train_base, config.plan_bank_episodes, progress, starts_along
         )
 
     bc_record = None

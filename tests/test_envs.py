@@ -367,10 +367,9 @@ def test_piece_features_count_down_each_piece_and_announce_the_next_gear():
         piece = int(u.state.tracker.piece[0])
         if piece == last:  # within a piece the remaining length only shrinks (it may overshoot)
             assert obs[start] <= previous + 1e-6
-        piece_length = (
-            path.s[u.state.reference.piece_end[0, piece]]
-            - path.s[u.state.reference.piece_start[0, piece]]
-        )
+        piece_length = path.s[u.state.reference.piece_end[0, piece]] - path.s[
+            u.state.reference.piece_start[0, piece]
+        ]
         assert (obs[start - 1] + obs[start]) * length == pytest.approx(piece_length, abs=1e-5)
         index = int(u.state.tracker.index[0])  # the first preview point is the progress itself
         kappa_now = path.curvature[index] * u.task.vehicle.min_radius

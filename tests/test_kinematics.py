@@ -319,13 +319,8 @@ def _reference(
         def phi_at(t: float, phi0: float = phi0, rate: float = rate) -> float:
             return max(-p.max_steer, min(p.max_steer, phi0 + rate * t))
 
-        def v_at(
-            t: float,
-            v0: float = v0,
-            target: float = target,
-            t_reach: float = t_reach,
-            sign: float = sign,
-        ) -> float:
+        def v_at(t: float, v0: float = v0, target: float = target, t_reach: float = t_reach,
+                 sign: float = sign) -> float:
             return target if t >= t_reach else v0 + sign * p.max_accel * t
 
         def deriv(t: float, th: float, phi_at=phi_at, v_at=v_at) -> tuple[float, float, float]:

@@ -118,13 +118,8 @@ def test_goal_pose_readings_in_the_default_scene() -> None:
     for vehicle in (CAR, ROMEO_4R):
         scene = build_scene(vehicle)
         layout = default_layout(vehicle, max_range=100.0)
-        r = dict(
-            zip(
-                layout.names,
-                ranges(scene.goal_pose, layout, scene.boxes, scene.kerb_y, scene.far_y),
-                strict=True,
-            )
-        )
+        r = dict(zip(layout.names, ranges(scene.goal_pose, layout, scene.boxes, scene.kerb_y,
+                                          scene.far_y), strict=True))
         assert r["front"] == pytest.approx(scene.front_gap)
         assert r["rear"] == pytest.approx(scene.goal_rear_gap)
         for side in ("front_kerb_side", "rear_kerb_side"):
@@ -208,12 +203,8 @@ def scene_and_layout(draw: st.DrawFn) -> tuple[np.ndarray, SensorLayout, np.ndar
         names=tuple(f"s{i}" for i in range(s)),
         mounts=tuple((draw(st.floats(-1, 3)), draw(st.floats(-1, 1))) for _ in range(s)),
         directions=tuple(
-            draw(
-                st.one_of(
-                    st.sampled_from([0.0, math.pi / 2, math.pi, -math.pi / 2]),
-                    st.floats(-math.pi, math.pi),
-                )
-            )
+            draw(st.one_of(st.sampled_from([0.0, math.pi / 2, math.pi, -math.pi / 2]),
+                           st.floats(-math.pi, math.pi)))
             for _ in range(s)
         ),
         max_range=draw(st.floats(0.5, 12)),
