@@ -3,8 +3,10 @@
 Uniform random actions seldom end an episode before its limit, so they hide what resets cost.
 :class:`FixedActionDriver` drives each scene with one action for its whole episode, drawn at
 the episode's start: it drives off with purpose and mostly ends in a collision, as an early
-policy does. :func:`run_steps` steps a vector env under a driver and reports the rate with the
-episodes that ended and the time spent resetting.
+policy does (in the free and tracking envs about 240 steps on average at the default limit,
+181 with a limit of 200). :func:`run_steps` steps a vector env under a driver and reports the
+rate with the episodes that ended and the time spent resetting; :func:`measure` runs one
+:class:`TurnoverCase`.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from park_env.envs.vector import ParkingVecEnv
+from park_env.plan_bank import PlanBank
 
 
 @dataclass
@@ -38,7 +41,7 @@ class FixedActionDriver:
 
     n: int
     rng: np.random.Generator
-    speed: tuple[float, float] = (0.2, 1.0)
+    speed: tuple[float, float] = (0.05, 0.5)
 
     def __post_init__(self) -> None:
         low, high = self.speed
@@ -119,3 +122,51 @@ def run_steps(
         scenes.resets - resets_before,
     )
     return run, actions
+
+
+@dataclass(frozen=True)
+class TurnoverCase:
+    """One measurement: an env id with N scenes, a driver, an episode limit (``None``: the
+    env's default) and whether resets read a plan bank or plan."""
+
+    env_id: str
+    n: int
+    driver: str  # "random" or "fixed"
+    episode_limit: int | None
+    banked: bool
+
+    def __post_init__(self) -> None:
+        if self.driver not in DRIVERS:
+            raise ValueError(f"driver must be one of {sorted(DRIVERS)}, got {self.driver!r}")
+        if self.episode_limit is not None and self.episode_limit < 1:
+            raise ValueError(f"episode_limit must be >= 1 or None, got {self.episode_limit!r}")
+
+    def make_driver(self, seed: int) -> Driver:
+        return DRIVERS[self.driver](self.n, np.random.default_rng(seed))
+
+
+DRIVERS: dict[str, type[RandomActionDriver] | type[FixedActionDriver]] = {
+    "random": RandomActionDriver,
+    "fixed": FixedActionDriver,
+}
+
+
+def measure(
+    case: TurnoverCase, bank: PlanBank, seed: int, warmup_steps: int, timed_steps: int
+) -> StepRun:
+    """Scenes seeded ``seed`` + i, reset and stepped ``warmup_steps`` (episodes out of step
+    with each other), then ``timed_steps`` timed. The reset at construction reads ``bank`` in
+    either case (it is not timed); a planned case then plans every reset."""
+    config = {} if case.episode_limit is None else {"max_episode_steps": case.episode_limit}
+    venv = ParkingVecEnv(case.env_id, case.n, config, plan_bank=bank)
+    venv.seed(seed)
+    venv.reset()
+    if not case.banked:
+        venv.use_plan_bank(None)
+    driver = case.make_driver(seed)
+    actions = driver.start()
+    if warmup_steps > 0:
+        _, actions = run_steps(venv, driver, warmup_steps, actions)
+    run, _ = run_steps(venv, driver, timed_steps, actions)
+    venv.close()
+    return run
