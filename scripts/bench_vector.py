@@ -30,13 +30,15 @@ from __future__ import annotations
 
 import argparse
 import csv
+import math
 import os
 import platform
 import statistics
 import subprocess
+import tempfile
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -51,7 +53,9 @@ from stable_baselines3.common.vec_env import SubprocVecEnv, VecEnv
 
 import park_env  # noqa: F401  (registers the env ids)
 from park_env.envs.parallel_parking import ParallelParkingEnv
+from park_env.envs.turnover import StepRun, TurnoverCase, measure
 from park_env.envs.vector import ParkingVecEnv
+from park_env.plan_bank import BankSpec, PlanBank, load_or_build
 
 FREE = "park_env/ParallelParking-v0"
 SEED = 2008
@@ -61,6 +65,14 @@ SINGLE = f"{FREE} (single env)"
 TARGET_ENV_RATIO = 1000.0  # ParkingVecEnv at N = TARGET_N against parking-v0
 TARGET_N = 1024
 TARGET_PPO_RATIO = 3.0  # PPO on ParkingVecEnv against PPO on SubprocVecEnv
+BATCHED_IDS = (FREE, "park_env/ParallelParkingTrack-v0", "park_env/ParallelParkingResidual-v0")
+# Turnover regimes: (driver, episode limit or None for the env's default)
+REGIMES = (("random", None), ("fixed", 50), ("fixed", 200), ("fixed", None))
+TARGET_TURNOVER_SHARE = 0.8  # banked, fixed actions, limit 200, against random actions
+TARGET_TURNOVER_LIMIT = 200
+TARGET_FREE_RATE = 200_000.0
+TURNOVER_SEEDS = {1: 3_000_000, 64: 3_100_000}  # else 2_000_000: every N its own scenes
+PPO_SHORT_SEED = 4_000_000
 
 
 # -- env steps per second ------------------------------------------------------------------------
@@ -171,6 +183,160 @@ def measure_envs(items: list[EnvBench], seconds: float, repeats: int) -> None:
         print(f"env round {r + 1}/{repeats}: " + ", ".join(f"{b.best:,.0f}" for b in items))
 
 
+# -- turnover: episodes that end early, resets read from a plan bank or planned -----------------
+def turnover_steps(n: int, limit: int | None) -> tuple[int, int]:
+    """(warm-up, timed) steps of a case: a warm-up of one episode limit (at most 200) puts the
+    scenes' episodes out of step; small batches step longer to time enough scene steps."""
+    warmup = min(limit or 200, 200)
+    return warmup, max(2 * warmup, 20_000 // n)
+
+
+def turnover_seed(n: int) -> int:
+    return TURNOVER_SEEDS.get(n, 2_000_000)
+
+
+def episodes_per_scene(n: int) -> int:
+    """Bank episodes per scene: enough for the shortest regime's steps, with a margin (fixed
+    actions mostly end near the limit; any further episode is planned and counted)."""
+    need = 0
+    for _, limit in REGIMES:
+        warmup, timed = turnover_steps(n, limit)
+        mean = 0.75 * min(limit or 240, 240)
+        need = max(need, math.ceil((warmup + timed) / mean))
+    return need + 1
+
+
+def turnover_banks(
+    sizes: list[int], root: Path, workers: int | None
+) -> dict[int, tuple[PlanBank, float, float]]:
+    """The bank of each size's scenes, built cold into ``root``, then opened again (warm):
+    (bank, build s, warm open s)."""
+    out = {}
+    for n in sizes:
+        spec = BankSpec(
+            "romeo-4r",
+            "standard",
+            range(turnover_seed(n), turnover_seed(n) + n),
+            episodes_per_scene(n),
+        )
+        start = time.perf_counter()
+        load_or_build(spec, root, workers)
+        cold = time.perf_counter() - start
+        start = time.perf_counter()
+        bank = load_or_build(spec, root, workers)
+        out[n] = (bank, cold, time.perf_counter() - start)
+        print(
+            f"bank N = {n}: {len(bank)} episodes, built in {cold:.1f} s, "
+            f"opened again in {out[n][2] * 1e3:.1f} ms",
+            flush=True,
+        )
+    return out
+
+
+@dataclass
+class TurnoverBench:
+    case: TurnoverCase
+    runs: list[StepRun] = field(default_factory=list)
+
+    @property
+    def best(self) -> StepRun:
+        return max(self.runs, key=lambda r: r.rate)
+
+
+def measure_turnover(
+    env_ids: list[str],
+    sizes: list[int],
+    banks: dict[int, tuple[PlanBank, float, float]],
+    repeats: int,
+) -> list[TurnoverBench]:
+    items = [
+        TurnoverBench(TurnoverCase(env_id, n, driver, limit, banked))
+        for env_id in env_ids
+        for n in sizes
+        for driver, limit in REGIMES
+        for banked in (True, False)
+    ]
+    for r in range(repeats):
+        for b in items:
+            c = b.case
+            warmup, timed = turnover_steps(c.n, c.episode_limit)
+            b.runs.append(measure(c, banks[c.n][0], turnover_seed(c.n), warmup, timed))
+            run = b.runs[-1]
+            print(
+                f"turnover round {r + 1}/{repeats} {c.env_id} N = {c.n} {c.driver} "
+                f"limit {c.episode_limit} {'banked' if c.banked else 'planned'}: "
+                f"{run.rate:,.0f} steps/s, episodes {run.mean_episode:.0f} steps, "
+                f"reset {run.reset_cost * 1e6:.0f} us/scene",
+                flush=True,
+            )
+    return items
+
+
+def turnover_pairs(items: list[TurnoverBench]) -> list[tuple[TurnoverBench, TurnoverBench]]:
+    """(banked, planned) of every case."""
+    planned = {replace(b.case, banked=True): b for b in items if not b.case.banked}
+    return [(b, planned[b.case]) for b in items if b.case.banked]
+
+
+def random_reference(items: list[TurnoverBench], case: TurnoverCase) -> TurnoverBench:
+    """The banked random-action, default-limit case of the same env and N."""
+    key = replace(case, driver="random", episode_limit=None, banked=True)
+    return next(b for b in items if b.case == key)
+
+
+def number(value: float, spec: str) -> str:
+    """``value`` formatted, or a dash where nothing was measured (no episode ended)."""
+    return "–" if math.isnan(value) else format(value, spec)
+
+
+def limit_name(limit: int | None) -> str:
+    return "default" if limit is None else str(limit)
+
+
+def turnover_table(items: list[TurnoverBench]) -> str:
+    lines = [
+        "| env | N | actions | episode limit | mean episode, steps | planned: steps/s "
+        "| planned: reset per scene, ms | banked: steps/s | banked: reset per scene, µs "
+        "| banked / planned | banked / random actions | resets planned in the banked run |",
+        "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for banked, planned in turnover_pairs(items):
+        c, b, p = banked.case, banked.best, planned.best
+        share = b.rate / random_reference(items, c).best.rate
+        lines.append(
+            f"| {c.env_id.removeprefix('park_env/')} | {c.n} | {c.driver} "
+            f"| {limit_name(c.episode_limit)} "
+            f"| {number(b.mean_episode, '.0f')} | {p.rate:,.0f} "
+            f"| {number(p.reset_cost * 1e3, '.2f')} | {b.rate:,.0f} "
+            f"| {number(b.reset_cost * 1e6, '.0f')} | {b.rate / p.rate:.2f}× | {share:.0%} "
+            f"| {b.planned} |"
+        )
+    return "\n".join(lines)
+
+
+def turnover_verdicts(items: list[TurnoverBench]) -> list[str]:
+    out = []
+    for banked, _ in turnover_pairs(items):
+        c = banked.case
+        if c.n != TARGET_N or c.driver != "fixed" or c.episode_limit != TARGET_TURNOVER_LIMIT:
+            continue
+        share = banked.best.rate / random_reference(items, c).best.rate
+        met = "meets" if share >= TARGET_TURNOVER_SHARE else "misses"
+        out.append(
+            f"* `{c.env_id}` at N = {TARGET_N}, episodes of {banked.best.mean_episode:.0f} steps "
+            f"(limit {TARGET_TURNOVER_LIMIT}): {banked.best.rate:,.0f} steps/s, {share:.0%} of "
+            f"its random-action rate in this run: it {met} the target of "
+            f"{TARGET_TURNOVER_SHARE:.0%}."
+        )
+        if c.env_id == FREE:
+            met = "meets" if banked.best.rate >= TARGET_FREE_RATE else "misses"
+            out.append(
+                f"* The free env there: {banked.best.rate:,.0f} steps/s, it {met} the target "
+                f"of {TARGET_FREE_RATE:,.0f} steps/s (on this machine and load)."
+            )
+    return out
+
+
 # -- PPO training steps per second --------------------------------------------------------------
 class PhaseTimer(BaseCallback):
     """Wall time spent collecting rollouts (env steps and policy inference)."""
@@ -201,15 +367,19 @@ class PPOBench:
     n_steps: int
     batch_size: int
     runs: list[tuple[float, float, int]] = field(default_factory=list)  # learn s, rollout s, steps
+    episode_limit: int | None = None  # None: the env's default
+    bank: PlanBank | None = None
+    scene_seed: int = 0  # scenes of run r: scene_seed + r + i
 
     def make_env(self) -> VecEnv:
         if self.setup == "SubprocVecEnv":
             return SubprocVecEnv([make_single_env] * self.n_envs, start_method="fork")
-        return ParkingVecEnv(FREE, self.n_envs)
+        config = {} if self.episode_limit is None else {"max_episode_steps": self.episode_limit}
+        return ParkingVecEnv(FREE, self.n_envs, config, plan_bank=self.bank)
 
     def run(self, timesteps: int, seed: int) -> None:
         env = self.make_env()
-        env.seed(seed)
+        env.seed(self.scene_seed + seed)
         model = PPO(
             "MlpPolicy",
             env,
@@ -227,7 +397,10 @@ class PPOBench:
 
     @property
     def name(self) -> str:
-        return f"{self.setup} × {self.n_envs}"
+        if self.episode_limit is None:
+            return f"{self.setup} × {self.n_envs}"
+        how = "banked" if self.bank is not None else "planned"
+        return f"{self.setup} × {self.n_envs}, episodes ≤ {self.episode_limit} steps, {how}"
 
     @property
     def best(self) -> tuple[float, float, int]:
@@ -257,6 +430,20 @@ def ppo_benches(
         if b.n_envs * b.n_steps != samples:
             raise ValueError(f"--samples {samples} is not a multiple of n_envs {b.n_envs}")
     return out
+
+
+def short_episode_ppo_benches(
+    n: int, samples: int, batch_size: int, limit: int, timesteps: int, repeats: int, root: Path
+) -> list[PPOBench]:
+    """PPO on ``n`` batched scenes whose episodes end at ``limit`` steps, resets planned and
+    read from a plan bank of the runs' scenes (built here, cold)."""
+    per_scene = math.ceil(timesteps / n / limit * 1.25) + 2
+    seeds = range(PPO_SHORT_SEED, PPO_SHORT_SEED + n + repeats)
+    bank = load_or_build(BankSpec("romeo-4r", "standard", seeds, per_scene), root)
+    return [
+        PPOBench("ParkingVecEnv", n, samples // n, batch_size, [], limit, b, PPO_SHORT_SEED)
+        for b in (None, bank)
+    ]
 
 
 def measure_ppo(items: list[PPOBench], timesteps: int, repeats: int) -> None:
@@ -332,7 +519,7 @@ def verdicts(envs: list[EnvBench], ppo: list[PPOBench]) -> list[str]:
     for batch in sorted({b.batch_size for b in ppo}):
         base_ppo = best_subproc(ppo, batch)
         for b in ppo:
-            if b.setup != "ParkingVecEnv" or b.batch_size != batch:
+            if b.setup != "ParkingVecEnv" or b.batch_size != batch or b.episode_limit:
                 continue
             ratio = b.rate / base_ppo.rate
             met = "meets" if ratio >= TARGET_PPO_RATIO else "does not meet"
@@ -354,9 +541,61 @@ def git_commit() -> str:
         return "unknown"
 
 
+def short_ppo_lines(ppo: list[PPOBench]) -> list[str]:
+    short = [b for b in ppo if b.episode_limit is not None]
+    planned = {(b.n_envs, b.batch_size): b for b in short if b.bank is None}
+    out = []
+    for b in short:
+        if b.bank is None:
+            continue
+        p = planned[(b.n_envs, b.batch_size)]
+        out.append(
+            f"* PPO with episodes of at most {b.episode_limit} steps, {b.name.split(',')[0]}, "
+            f"batch size {b.batch_size}: {b.rate:,.0f} training steps/s with the plan bank, "
+            f"{p.rate:,.0f} planning every reset ({b.rate / p.rate:.2f}×; rollouts "
+            f"{b.rollout_rate / p.rollout_rate:.1f}×)."
+        )
+    return out
+
+
+def turnover_section(
+    items: list[TurnoverBench], banks: dict[int, tuple[PlanBank, float, float]], repeats: int
+) -> list[str]:
+    built = ", ".join(
+        f"N = {n}: {len(b):,} episodes ({b.spec.episodes} per scene) built in {cold:.1f} s, "
+        f"opened again in {warm * 1e3:.1f} ms"
+        for n, (b, cold, warm) in banks.items()
+    )
+    return [
+        "## Episode turnover: resets read from a plan bank or planned",
+        "",
+        "Random actions seldom end an episode before its limit. Here episodes end as a policy",
+        "ends them: `fixed` holds one action per scene for its whole episode (drawn at its",
+        "start: speed 5-50 % of the top speed either way, any steering rate), which drives off",
+        "and mostly collides; with an episode limit of 50 or 200 steps (config",
+        "`max_episode_steps`) or the env's default. `random` is fresh uniform actions at the",
+        "default limit, the figure of the table above. Each case is run twice, from the same",
+        "scenes and actions: *planned* plans every reset (as without a bank), *banked* reads",
+        "the resets' scenes and plans from a plan bank (`park_env.plan_bank`), the same",
+        "episodes. Scenes are seeded per N; a warm-up of one episode limit (at most 200 steps)",
+        "puts their episodes out of step, then "
+        "max(2 × warm-up, 20 000 / N) steps are timed; the reset at construction is not timed.",
+        "Reset per scene: time spent drawing and starting episodes (inside `step`) per episode",
+        "started. Banked / random actions: against the banked `random` row of the same env and N.",
+        f"Best of {repeats} round-robin rounds (every round in `turnover.csv`).",
+        "",
+        f"Plan banks, built cold into an empty cache with one worker per core: {built}.",
+        "",
+        turnover_table(items),
+        "",
+    ]
+
+
 def report(
     envs: list[EnvBench],
     ppo: list[PPOBench],
+    turnover: list[TurnoverBench],
+    banks: dict[int, tuple[PlanBank, float, float]],
     args: argparse.Namespace,
     load: tuple[tuple[float, ...], tuple[float, ...]],
     command: str,
@@ -391,6 +630,8 @@ def report(
         env_table(envs),
         "",
     ]
+    if turnover:
+        lines += turnover_section(turnover, banks, args.turnover_repeats)
     if ppo:
         lines += [
             "## PPO training steps per second",
@@ -408,7 +649,8 @@ def report(
             ppo_table(ppo),
             "",
         ]
-    lines += ["## Targets", "", *verdicts(envs, ppo), ""]
+    lines += ["## Targets", "", *verdicts(envs, ppo), *turnover_verdicts(turnover)]
+    lines += [*short_ppo_lines(ppo), ""]
     lines += [
         "## Machine",
         "",
@@ -424,7 +666,9 @@ def report(
     return "\n".join(lines)
 
 
-def write_csvs(out: Path, envs: list[EnvBench], ppo: list[PPOBench]) -> None:
+def write_csvs(
+    out: Path, envs: list[EnvBench], ppo: list[PPOBench], turnover: list[TurnoverBench]
+) -> None:
     with (out / "env_steps.csv").open("w", newline="") as f:
         w = csv.writer(f)
         head = ["env", "scenes", "sim_dt_s", "episode_limit", "reset_s", "round"]
@@ -433,17 +677,31 @@ def write_csvs(out: Path, envs: list[EnvBench], ppo: list[PPOBench]) -> None:
             for i, (rate, steps, ends) in enumerate(e.rounds):
                 row: list[Any] = [e.name, e.n, e.dt, e.episode_steps, f"{e.reset_seconds:.4f}"]
                 w.writerow([*row, i + 1, f"{rate:.1f}", steps, ends])
+    if turnover:
+        with (out / "turnover.csv").open("w", newline="") as f:
+            w = csv.writer(f)
+            head = ["env", "scenes", "driver", "episode_limit", "banked", "round", "steps_per_s"]
+            more = ["scene_steps", "episode_ends", "mean_episode", "reset_s", "resets", "planned"]
+            w.writerow([*head, *more])
+            for t in turnover:
+                c = t.case
+                for i, r in enumerate(t.runs):
+                    row = [c.env_id, c.n, c.driver, limit_name(c.episode_limit), c.banked, i + 1]
+                    values = [f"{r.rate:.1f}", r.scene_steps, r.episode_ends]
+                    values += [f"{r.mean_episode:.1f}", f"{r.reset_seconds:.4f}", r.resets]
+                    w.writerow([*row, *values, r.planned])
     if not ppo:
         return
     with (out / "ppo.csv").open("w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(
-            ["setup", "n_envs", "n_steps", "batch_size", "run", "learn_s", "rollout_s", "steps"]
-        )
+        head = ["setup", "n_envs", "n_steps", "batch_size", "episode_limit", "banked", "run"]
+        w.writerow([*head, "learn_s", "rollout_s", "steps"])
         for b in ppo:
             for i, (seconds, rollout, steps) in enumerate(b.runs):
                 times = [f"{seconds:.3f}", f"{rollout:.3f}"]
-                w.writerow([b.setup, b.n_envs, b.n_steps, b.batch_size, i + 1, *times, steps])
+                kind = [b.setup, b.n_envs, b.n_steps, b.batch_size]
+                kind += [limit_name(b.episode_limit), b.bank is not None]
+                w.writerow([*kind, i + 1, *times, steps])
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -460,8 +718,15 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--batch-sizes", type=int, nargs="+", default=[64, 2048])
     parser.add_argument("--torch-threads", type=int, default=1)
     parser.add_argument("--no-ppo", action="store_true", help="env steps only")
+    parser.add_argument("--turnover-envs", nargs="+", default=list(BATCHED_IDS))
+    parser.add_argument("--turnover-sizes", type=int, nargs="+", default=[1, 64, TARGET_N])
+    parser.add_argument("--turnover-repeats", type=int, default=2, help="rounds (best kept)")
+    parser.add_argument("--bank-workers", type=int, default=None, help="default: one per core")
+    parser.add_argument("--ppo-short-limit", type=int, default=50, help="short episodes, steps")
+    parser.add_argument("--no-turnover", action="store_true", help="no turnover section")
     args = parser.parse_args(argv)
-    for name in ("seconds", "repeats", "ppo_timesteps", "ppo_repeats", "samples", "torch_threads"):
+    positive = ("seconds", "repeats", "ppo_timesteps", "ppo_repeats", "samples", "torch_threads")
+    for name in (*positive, "turnover_repeats", "ppo_short_limit"):
         if getattr(args, name) <= 0:
             parser.error(f"--{name.replace('_', '-')} must be > 0, got {getattr(args, name)}")
     torch.set_num_threads(args.torch_threads)
@@ -474,14 +739,34 @@ def main(argv: list[str] | None = None) -> None:
     measure_envs(envs, args.seconds, args.repeats)
     for b in envs:
         b.release()
-    ppo: list[PPOBench] = []
-    if not args.no_ppo:
-        ppo = ppo_benches(args.subproc_envs, args.ppo_vec_envs, args.samples, args.batch_sizes)
-        measure_ppo(ppo, args.ppo_timesteps, args.ppo_repeats)
+    with tempfile.TemporaryDirectory(prefix="park_env_bank_") as cache:
+        root = Path(cache)  # a cold cache: the report gives what a first run pays
+        turnover: list[TurnoverBench] = []
+        banks: dict[int, tuple[PlanBank, float, float]] = {}
+        if not args.no_turnover:
+            banks = turnover_banks(args.turnover_sizes, root, args.bank_workers)
+            turnover = measure_turnover(
+                args.turnover_envs, args.turnover_sizes, banks, args.turnover_repeats
+            )
+        ppo: list[PPOBench] = []
+        if not args.no_ppo:
+            ppo = ppo_benches(args.subproc_envs, args.ppo_vec_envs, args.samples, args.batch_sizes)
+            for n in args.ppo_vec_envs:
+                ppo += short_episode_ppo_benches(
+                    n,
+                    args.samples,
+                    max(args.batch_sizes),
+                    args.ppo_short_limit,
+                    args.ppo_timesteps,
+                    args.ppo_repeats,
+                    root,
+                )
+            measure_ppo(ppo, args.ppo_timesteps, args.ppo_repeats)
 
-    text = report(envs, ppo, args, (load_start, os.getloadavg()), command, commit)
+        load = (load_start, os.getloadavg())
+        text = report(envs, ppo, turnover, banks, args, load, command, commit)
     (args.out / "bench.md").write_text(text)
-    write_csvs(args.out, envs, ppo)
+    write_csvs(args.out, envs, ppo, turnover)
     print(text)
 
 

@@ -238,10 +238,11 @@ def reset_scenes(
             raise ValueError("every scene needs an episode with a feasible expert plan")
         paths.append(spec.plan.path)
         speeds.append(spec.plan.speed)
-    if full or state.reference is None:
+    if state.reference is None:
         state.reference = ReferenceBatch.from_paths(paths, speeds)
-    else:
-        state.reference = state.reference.with_rows(index, paths, speeds)
+    else:  # in place (the padding to the longest path so far changes no result)
+        rewritten = np.arange(state.n) if full else index
+        state.reference = state.reference.with_rows(rewritten, paths, speeds)
     # Progress along the reference at the start: 0, or a curriculum episode's start on the path.
     ref = state.reference
     start_progress = np.array([ep.start_progress for ep in episodes])

@@ -77,6 +77,7 @@ class StepRun:
     episode_steps: int  # steps of the episodes that ended
     reset_seconds: float  # of ``seconds``, spent starting new episodes
     resets: int
+    planned: int  # of ``resets``, those planned (not read from a plan bank)
 
     @property
     def rate(self) -> float:
@@ -103,6 +104,8 @@ def run_steps(
         raise ValueError(f"steps must be >= 1, got {steps!r}")
     scenes = venv.scenes
     reset_before, resets_before = scenes.reset_seconds, scenes.resets
+    bank = scenes.plan_bank
+    misses_before = bank.misses if bank is not None else 0
     seconds, ends, episode_steps = 0.0, 0, 0
     for _ in range(steps):
         lengths = scenes.batch.state.steps.copy()
@@ -120,6 +123,7 @@ def run_steps(
         episode_steps,
         scenes.reset_seconds - reset_before,
         scenes.resets - resets_before,
+        scenes.resets - resets_before if bank is None else bank.misses - misses_before,
     )
     return run, actions
 
