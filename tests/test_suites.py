@@ -188,3 +188,13 @@ def test_infeasible_suite_reports_it():
     too_short = replace(get_suite("nominal"), scene=SceneDistribution(slot_length=(1.05, 1.05)))
     with pytest.raises(ValueError, match="no scene with a feasible plan"):
         sample_episode(np.random.default_rng(0), "car", too_short)
+
+
+def test_episode_dicts_hold_the_scenes_and_disturbances_own_dicts():
+    rng = np.random.default_rng(12)
+    for suite in ("standard", "disturbed"):
+        spec = sample_episode(rng, "romeo-4r", suite)
+        d = spec.to_dict()
+        assert d["scene"] == spec.scene.to_dict()
+        assert d["disturbance"] == spec.disturbance.to_dict()
+        assert list(d["scene"]) == list(spec.scene.to_dict())  # the same order of keys

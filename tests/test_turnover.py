@@ -36,6 +36,7 @@ def test_run_steps_counts_the_ended_episodes_and_their_resets():
     standing = FixedActionDriver(4, np.random.default_rng(0), speed=(0.0, 0.0))
     run, _ = run_steps(venv, standing, 30, standing.start())
     assert run.scene_steps == 120 and run.episode_ends == 12 and run.resets == 12
+    assert run.planned == 12  # no plan bank: every reset planned
     assert run.mean_episode == 10  # standing still: every episode runs to its limit
     assert 0 < run.reset_seconds < run.seconds and run.rate > 0 and run.reset_cost > 0
 
@@ -43,11 +44,12 @@ def test_run_steps_counts_the_ended_episodes_and_their_resets():
 def test_a_banked_case_reads_the_bank_and_a_planned_one_plans(tmp_path):
     bank = load_or_build(BankSpec("romeo-4r", "standard", range(9, 11), 4), tmp_path, 1, False)
     banked = measure(TurnoverCase(FREE, 2, "fixed", 8, True), bank, 9, 4, 20)
-    assert bank.misses == 0 and bank.hits == 2 + banked.resets
+    assert bank.misses == 0 and bank.hits == 2 + banked.resets and banked.planned == 0
     hits = bank.hits
     planned = measure(TurnoverCase(FREE, 2, "fixed", 8, False), bank, 9, 4, 20)
     assert bank.hits == hits + 2  # the construction's reset only
     assert planned.episode_ends == banked.episode_ends  # the same episodes either way
+    assert planned.planned == planned.resets > 0
 
 
 @pytest.mark.parametrize(

@@ -10,6 +10,10 @@ Seeding: scene i draws its episodes from its own generator, seeded like a single
 scene i of a vector env replays exactly the episodes, observations and rewards of a single env
 reset once with ``seed_i`` and then reset without a seed after each episode.
 
+Resets: with a :class:`park_env.plan_bank.PlanBank` (``plan_bank=``), a reset reads its scene
+and plan from the bank where the bank holds the scene's generator state (the same episode), and
+plans otherwise. A reset does the work of the scenes it restarts only, whatever N.
+
 Autoreset: *same step* (gymnasium's ``AutoresetMode.SAME_STEP``, stated in ``metadata``): when
 a scene's episode ends, the observation returned for it is the first of its next episode; the
 last one is in the info (SB3: ``infos[i]["terminal_observation"]``; gymnasium:
