@@ -307,8 +307,11 @@ class PlanBank:
 
     @staticmethod
     def open(path: Path) -> PlanBank:
+        # Mapped with its page tables filled at once (where the OS can): a draw then reads
+        # memory instead of faulting in the pages of its episode.
+        flags = mmap.MAP_SHARED | getattr(mmap, "MAP_POPULATE", 0)
         with path.open("rb") as f:
-            data = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
+            data = mmap.mmap(f.fileno(), 0, flags=flags, prot=mmap.PROT_READ)
         (offset,) = _TRAILER.unpack(data[-_TRAILER.size :])
         index = pickle.loads(data[offset : -_TRAILER.size])
         return PlanBank(index["spec"], path, index["entries"], data)

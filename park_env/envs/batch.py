@@ -409,18 +409,28 @@ def advance(
 
 
 def track_expert(
-    state: BatchState, task: TaskParams, wheelbase: ArrayLike | None = None
+    state: BatchState,
+    task: TaskParams,
+    wheelbase: ArrayLike | None = None,
+    rows: NDArray[np.int64] | None = None,
 ) -> tuple[FloatArray, FloatArray, TrackerState]:
     """The expert tracker's (speed m/s, steering rate rad/s) commands from its own progress, and
     its progress after them (not stored); ``wheelbase`` (m, one or one per scene) replaces the
-    model's, the one the expert assumes."""
+    model's, the one the expert assumes. With ``rows``: of those scenes only."""
     assert state.reference is not None
     v = task.vehicle
     accel = state.actuator.max_accel  # one value, or one per scene when they differ
+    kin, ref, progress = state.kin, state.reference, state.expert_tracker
+    if rows is not None:
+        kin, ref = kin[rows], ref.rows(rows)
+        progress = TrackerState(progress.index[rows], progress.piece[rows], progress.done[rows])
+        accel = accel if np.ndim(accel) == 0 else np.asarray(accel)[rows]
+        if wheelbase is not None and np.ndim(wheelbase) > 0:
+            wheelbase = np.asarray(wheelbase)[rows]
     speed, rate, tracker, _ = track(
-        state.kin,
-        state.reference,
-        state.expert_tracker,
+        kin,
+        ref,
+        progress,
         v.wheelbase if wheelbase is None else wheelbase,
         v.max_steer,
         v.max_steer_rate,
@@ -430,9 +440,17 @@ def track_expert(
     return speed, rate, tracker
 
 
-def expert_commands(state: BatchState, task: TaskParams) -> tuple[FloatArray, FloatArray]:
-    """The expert tracker's (speed m/s, steering rate rad/s) commands; advances its pieces."""
-    speed, rate, state.expert_tracker = track_expert(state, task)
+def expert_commands(
+    state: BatchState, task: TaskParams, rows: NDArray[np.int64] | None = None
+) -> tuple[FloatArray, FloatArray]:
+    """The expert tracker's (speed m/s, steering rate rad/s) commands; advances its pieces.
+    With ``rows``: the commands of those scenes only, whose progress alone advances."""
+    speed, rate, tracker = track_expert(state, task, rows=rows)
+    if rows is None:
+        state.expert_tracker = tracker
+    else:
+        t = state.expert_tracker
+        t.index[rows], t.piece[rows], t.done[rows] = tracker.index, tracker.piece, tracker.done
     return speed, rate
 
 
@@ -544,14 +562,19 @@ class ParkingBatch:
 
     def reset(self, index: NDArray[np.int64], episodes: list[EpisodeSpec]) -> None:
         reset_scenes(self.state, self.task, index, episodes)
-        if self.variant.expert_drives:
-            self._update_expert_action()
+        if self.variant.expert_drives:  # the other scenes' expert actions stand
+            self._update_expert_action(None if len(index) == self.n else index)
 
-    def _update_expert_action(self) -> None:
-        speed, rate = expert_commands(self.state, self.task)
-        self.expert_action = np.stack(
+    def _update_expert_action(self, rows: NDArray[np.int64] | None = None) -> None:
+        speed, rate = expert_commands(self.state, self.task, rows)
+        action = np.stack(
             [speed / self.task.max_speed, rate / self.task.vehicle.max_steer_rate], axis=1
         )
+        if rows is None:
+            self.expert_action = action
+        else:
+            self.expert_action = self.expert_action.copy()  # a step's output keeps the old one
+            self.expert_action[rows] = action
 
     def step(self, actions: FloatArray) -> BatchStep:
         expert, clipped_flags = None, None
