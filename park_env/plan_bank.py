@@ -37,10 +37,11 @@ import struct
 import tempfile
 import zlib
 from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field, fields
 from functools import cache
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from tqdm import tqdm
@@ -52,7 +53,7 @@ from park_env.suites import EpisodeSpec, get_suite, sample_episode
 from park_env.tracking import PATH_FIELDS
 
 CACHE_DIR_VARIABLE = "PARK_ENV_CACHE_DIR"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 _TRAILER = struct.Struct("<Q")  # the index's offset, at the end of a bank file
 StateKey = tuple[int, int, int, int]  # PCG64 state, increment, has_uint32, uinteger
 
@@ -155,11 +156,23 @@ class BankSpec:
 
 
 # -- building ----------------------------------------------------------------------------------
-def seed_stream(
-    seed: int, vehicle: str, suite: str, episodes: int, curriculum: bool
-) -> list[tuple[StateKey, bytes, bytes]]:
+class Entry(NamedTuple):
+    """Where one episode is in a bank file (bytes): its record, the path's columns (float64,
+    ``PATH_FIELDS`` × ``samples``) and the full plan (zlib) right after them."""
+
+    offset: int
+    length: int
+    columns: int
+    samples: int
+    full: int
+
+
+Stream = list[tuple[StateKey, bytes, bytes, bytes]]  # seed_stream's draws
+
+
+def seed_stream(seed: int, vehicle: str, suite: str, episodes: int, curriculum: bool) -> Stream:
     """The first ``episodes`` draws of ``seed``'s stream: (state before, the record a reset
-    reads, the full plan compressed)."""
+    reads, its reference path's columns, the full plan compressed)."""
     rng = seeded_generator(seed)
     out = []
     for _ in range(episodes):
@@ -174,16 +187,19 @@ def seed_stream(
     return out
 
 
-def _records(episode: EpisodeSpec, after: StateKey) -> tuple[bytes, bytes]:
+def _records(episode: EpisodeSpec, after: StateKey) -> tuple[bytes, bytes, bytes]:
     plan, path = episode.plan, episode.plan.path
     assert path is not None and plan.speed is not None  # sample_episode returns feasible plans
-    columns = np.stack([getattr(path, f) for f in PATH_FIELDS])  # all float64: exact
-    record = (episode.scene, episode.disturbance, episode.start_pose, columns, plan.speed)
+    columns = np.stack([getattr(path, f) for f in PATH_FIELDS]).astype(np.float64, casting="no")
+    record = (episode.scene, episode.disturbance, episode.start_pose, plan.speed, plan.reason)
     full = zlib.compress(pickle.dumps(plan, protocol=pickle.HIGHEST_PROTOCOL), 1)
-    return pickle.dumps((record, plan.reason, after), protocol=pickle.HIGHEST_PROTOCOL), full
+    head = pickle.dumps((record, after), protocol=pickle.HIGHEST_PROTOCOL)
+    return head, columns.tobytes(), full
 
 
-def _stream_job(args: tuple[int, str, str, int, bool]) -> list[tuple[StateKey, bytes, bytes]]:
+def _stream_job(
+    args: tuple[int, str, str, int, bool],
+) -> list[tuple[StateKey, bytes, bytes, bytes]]:
     return seed_stream(*args)
 
 
@@ -200,21 +216,23 @@ def build(spec: BankSpec, path: Path, workers: int | None = None, progress: bool
         unit="scene",
         disable=not progress,
     )
-    streams: Iterator[list[tuple[StateKey, bytes, bytes]]]
-    with _pool(n) as pool:
+    streams: Iterator[Stream]
+    with _workers(n) as pool:
         streams = pool.imap(_stream_job, jobs) if pool is not None else map(_stream_job, jobs)
-        entries: dict[StateKey, tuple[int, int, int]] = {}
+        entries: dict[StateKey, Entry] = {}
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
         try:
             with os.fdopen(fd, "wb") as f:
                 offset = 0
                 for stream in streams:
-                    for key, record, full in stream:
-                        entries[key] = (offset, len(record), len(full))
-                        f.write(record)
-                        f.write(full)
-                        offset += len(record) + len(full)
+                    for key, head, columns, full in stream:
+                        padding = -(offset + len(head)) % 8  # columns 8-byte aligned
+                        at = offset + len(head) + padding
+                        samples = len(columns) // (8 * len(PATH_FIELDS))
+                        entries[key] = Entry(offset, len(head), at, samples, len(full))
+                        f.write(head + bytes(padding) + columns + full)
+                        offset = at + len(columns) + len(full)
                     bar.update(spec.episodes)
                 index = pickle.dumps(
                     {"spec": spec, "entries": entries}, protocol=pickle.HIGHEST_PROTOCOL
@@ -229,28 +247,23 @@ def build(spec: BankSpec, path: Path, workers: int | None = None, progress: bool
             bar.close()
 
 
-class _pool:
-    """A process pool of ``n`` workers (none for one: plan in this process)."""
-
-    def __init__(self, n: int) -> None:
-        self.n = n
-        self.pool: Any = None
-
-    def __enter__(self) -> Any:
-        if self.n > 1:
-            self.pool = multiprocessing.get_context("fork").Pool(self.n)
-        return self.pool
-
-    def __exit__(self, *exc: object) -> None:
-        if self.pool is not None:
-            self.pool.terminate()
-            self.pool.join()
+@contextmanager
+def _workers(n: int) -> Iterator[Any]:
+    """A process pool of ``n`` workers, or ``None`` for one (plan in this process)."""
+    if n == 1:
+        yield None
+        return
+    pool = multiprocessing.get_context("fork").Pool(n)
+    try:
+        yield pool
+    finally:
+        pool.terminate()
+        pool.join()
 
 
 # -- using a bank ------------------------------------------------------------------------------
-LAZY_PLAN_FIELDS = tuple(
-    f.name for f in fields(Plan) if f.name not in ("scene", "feasible", "reason", "speed", "path")
-)
+EAGER_PLAN_FIELDS = ("scene", "feasible", "reason", "speed", "path")  # what a reset reads
+LAZY_PLAN_FIELDS = tuple(f.name for f in fields(Plan) if f.name not in EAGER_PLAN_FIELDS)
 
 
 class BankedPlan(Plan):
@@ -300,7 +313,7 @@ class PlanBank:
 
     spec: BankSpec
     path: Path
-    _entries: dict[StateKey, tuple[int, int, int]] = field(repr=False)
+    _entries: dict[StateKey, Entry] = field(repr=False)
     _data: mmap.mmap = field(repr=False)
     hits: int = 0
     misses: int = 0
@@ -330,12 +343,15 @@ class PlanBank:
         if where is None:
             self.misses += 1
             return None
-        offset, length, full_length = where
-        record, reason, after = pickle.loads(self._data[offset : offset + length])
-        scene, disturbance, start_pose, columns, speed = record
-        path = PathSamples(*columns)
-        full = (self._data, offset + length, full_length)
-        plan = BankedPlan.read(scene, reason, speed, path, full)
+        record, after = pickle.loads(self._data[where.offset : where.offset + where.length])
+        scene, disturbance, start_pose, speed, reason = record
+        # The path's columns are read in place (read-only): a reset copies them once, into
+        # the batch's reference.
+        size = len(PATH_FIELDS) * where.samples
+        columns = np.frombuffer(self._data, np.float64, size, where.columns)
+        path = PathSamples(*columns.reshape(len(PATH_FIELDS), where.samples))
+        full_at = where.columns + 8 * size
+        plan = BankedPlan.read(scene, reason, speed, path, (self._data, full_at, where.full))
         set_state(rng, after)
         self.hits += 1
         return EpisodeSpec(scene, disturbance, start_pose, plan)

@@ -433,10 +433,10 @@ def scalar_fields(obj: Any, skip: str | None = None) -> dict[str, Any]:
     strings and tuples of them, without asdict's deep copies (an env builds one per reset);
     any other field type: asdict itself."""
     out = {}
-    for f in fields(obj):
-        if f.name == skip:
+    for name in _field_names(type(obj)):
+        if name == skip:
             continue
-        value = getattr(obj, f.name)
+        value = getattr(obj, name)
         if not isinstance(value, _SCALARS) and not (
             isinstance(value, tuple) and all(isinstance(v, _SCALARS) for v in value)
         ):
@@ -444,9 +444,18 @@ def scalar_fields(obj: Any, skip: str | None = None) -> dict[str, Any]:
             if skip is not None:
                 d.pop(skip)
             return d
-        out[f.name] = value
+        out[name] = value
     return out
 
+
+def _field_names(cls: type) -> tuple[str, ...]:
+    names = _FIELD_NAMES.get(cls)
+    if names is None:
+        names = _FIELD_NAMES[cls] = tuple(f.name for f in fields(cls))
+    return names
+
+
+_FIELD_NAMES: dict[type, tuple[str, ...]] = {}
 
 _SCALARS = (bool, int, float, str)
 

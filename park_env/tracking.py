@@ -228,15 +228,25 @@ def nearest_ahead(ref: ReferenceBatch, tstate: TrackerState, xy: FloatArray) -> 
 
 
 def errors_at(
-    ref: ReferenceBatch, index: IntArray, xy: FloatArray, heading: FloatArray | None
+    ref: ReferenceBatch,
+    index: IntArray,
+    xy: FloatArray,
+    heading: FloatArray | None,
+    rows: IntArray | None = None,
 ) -> TrackingErrors:
-    """Errors of positions ``xy`` (N, 2) and headings to reference samples ``index``."""
+    """Errors of positions ``xy`` (N, 2) and headings to reference samples ``index``; with
+    ``rows``, of those rows of ``ref`` (``index``, ``xy`` and ``heading`` given for them)."""
     n = len(index)
     lateral, head, along = np.empty(n), np.empty(n), np.empty(n)
+    x, y, h = (
+        (ref.x, ref.y, ref.heading)
+        if rows is None
+        else (ref.x[rows], ref.y[rows], ref.heading[rows])
+    )
     error_rows(
-        ref.x,
-        ref.y,
-        ref.heading,
+        x,
+        y,
+        h,
         index,
         xy,
         _NO_HEADING if heading is None else heading,

@@ -260,7 +260,7 @@ def reset_scenes(
         state.errors = errors_at(ref, state.tracker.index, poses[:, :2], poses[:, 2])
         poses = poses[index]
     else:
-        fresh = errors_at(ref.rows(index), start_index, poses[:, :2], poses[:, 2])
+        fresh = errors_at(ref, start_index, poses[:, :2], poses[:, 2], rows=index)
         old = state.errors
         errors = [a.copy() for a in (old.lateral, old.heading, old.along)]
         for kept, new in zip(errors, (fresh.lateral, fresh.heading, fresh.along), strict=True):
