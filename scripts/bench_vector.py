@@ -297,8 +297,9 @@ def turnover_table(items: list[TurnoverBench]) -> str:
     lines = [
         "| env | N | actions | episode limit | mean episode, steps | planned: steps/s "
         "| planned: reset per scene, ms | banked: steps/s | banked: reset per scene, µs "
-        "| banked / planned | banked / random actions | resets planned in the banked run |",
-        "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| banked: steps/s outside resets | banked / planned | banked / random actions "
+        "| resets planned in the banked run |",
+        "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for banked, planned in turnover_pairs(items):
         c, b, p = banked.case, banked.best, planned.best
@@ -308,7 +309,8 @@ def turnover_table(items: list[TurnoverBench]) -> str:
             f"| {limit_name(c.episode_limit)} "
             f"| {number(b.mean_episode, '.0f')} | {p.rate:,.0f} "
             f"| {number(p.reset_cost * 1e3, '.2f')} | {b.rate:,.0f} "
-            f"| {number(b.reset_cost * 1e6, '.0f')} | {b.rate / p.rate:.2f}× | {share:.0%} "
+            f"| {number(b.reset_cost * 1e6, '.0f')} | {b.rate_between_resets:,.0f} "
+            f"| {b.rate / p.rate:.2f}× | {share:.0%} "
             f"| {b.planned} |"
         )
     return "\n".join(lines)
@@ -581,7 +583,9 @@ def turnover_section(
         "puts their episodes out of step, then "
         "max(2 × warm-up, 20 000 / N) steps are timed; the reset at construction is not timed.",
         "Reset per scene: time spent drawing and starting episodes (inside `step`) per episode",
-        "started. Banked / random actions: against the banked `random` row of the same env and N.",
+        "started; steps/s outside resets: the rate of the rest of the step calls' time (the",
+        "stepping, observations and infos of the same run). Banked / random actions: against",
+        "the banked `random` row of the same env and N.",
         f"Best of {repeats} round-robin rounds (every round in `turnover.csv`).",
         "",
         f"Plan banks, built cold into an empty cache with one worker per core: {built}.",

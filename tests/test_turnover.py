@@ -39,6 +39,7 @@ def test_run_steps_counts_the_ended_episodes_and_their_resets():
     assert run.planned == 12  # no plan bank: every reset planned
     assert run.mean_episode == 10  # standing still: every episode runs to its limit
     assert 0 < run.reset_seconds < run.seconds and run.rate > 0 and run.reset_cost > 0
+    assert run.rate_between_resets > run.rate
 
 
 def test_a_banked_case_reads_the_bank_and_a_planned_one_plans(tmp_path):

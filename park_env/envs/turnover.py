@@ -85,6 +85,11 @@ class StepRun:
         return self.scene_steps / self.seconds
 
     @property
+    def rate_between_resets(self) -> float:
+        """Scene steps per second of the step calls' time outside starting new episodes."""
+        return self.scene_steps / (self.seconds - self.reset_seconds)
+
+    @property
     def mean_episode(self) -> float:
         """Mean length (steps) of the episodes that ended; nan if none did."""
         return self.episode_steps / self.episode_ends if self.episode_ends else float("nan")
