@@ -135,9 +135,7 @@ class ReferenceBatch:
         m, p = self.x.shape[1], self.piece_start.shape[1]
         new_m, new_p = max(len(path) for path in paths), max(len(pc) for pc in pieces)
         if new_m > m or new_p > p:
-            # Grown with room to spare, so that the next longer path is seldom a copy of the
-            # batch; the padding only repeats the last sample, which no kernel reads past.
-            grown = _grown(self, max(new_m, m + m // 4), max(p, new_p))
+            grown = _grown(self, *_with_room(max(m, new_m), max(p, new_p)))
             return grown.with_rows(index, paths, speeds)
         # Row by row, padded as from_paths pads (repeating the last sample and piece).
         for i, path, pc in zip(index.tolist(), paths, pieces, strict=True):
@@ -151,9 +149,19 @@ class ReferenceBatch:
         self.speed[index] = speeds
         return self
 
+    def with_room(self) -> ReferenceBatch:
+        """This batch padded with room for longer paths than its own (a quarter more samples,
+        two more pieces), so that replacing rows seldom copies the whole batch; the padding
+        repeats the last sample, which no kernel reads past."""
+        return _grown(self, *_with_room(self.x.shape[1], self.piece_start.shape[1]))
+
     def rows(self, index: IntArray) -> ReferenceBatch:
         """The rows ``index`` as a batch of their own (copies)."""
         return ReferenceBatch(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
+
+
+def _with_room(m: int, p: int) -> tuple[int, int]:
+    return m + m // 4, p + 2
 
 
 def _grown(ref: ReferenceBatch, m: int, p: int) -> ReferenceBatch:

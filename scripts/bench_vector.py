@@ -381,7 +381,6 @@ class PPOBench:
 
     def run(self, timesteps: int, seed: int) -> None:
         env = self.make_env()
-        env.seed(self.scene_seed + seed)
         model = PPO(
             "MlpPolicy",
             env,
@@ -390,6 +389,7 @@ class PPOBench:
             seed=seed,
             device="cpu",
         )
+        env.seed(self.scene_seed + seed)  # after the model's seeding, which reseeds the env
         timer = PhaseTimer()
         start = time.perf_counter()
         model.learn(timesteps, callback=timer)

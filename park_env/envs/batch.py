@@ -239,7 +239,7 @@ def reset_scenes(
         paths.append(spec.plan.path)
         speeds.append(spec.plan.speed)
     if state.reference is None:
-        state.reference = ReferenceBatch.from_paths(paths, speeds)
+        state.reference = ReferenceBatch.from_paths(paths, speeds).with_room()
     else:  # in place (the padding to the longest path so far changes no result)
         rewritten = np.arange(state.n) if full else index
         state.reference = state.reference.with_rows(rewritten, paths, speeds)
