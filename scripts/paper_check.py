@@ -501,6 +501,7 @@ def report(results: list[tuple[Case, Search, list[Run]]]) -> str:
             "| δf | fastest design's vmax | section 3.8 speed | exact speed | ratio |",
             "|---|---|---|---|---|---|---|---|---|---|---|---|",
             plan_row("searched match", found.plan, found.point),
+            plan_row("searched match, default planner", plan_parking(found.scene), found.point),
             plan_row(f"named scene `{named.name}`", plan_parking(named.scene()), None),
             "",
             "Driven on the searched scene (nominal plant, 10 Hz):",
