@@ -26,7 +26,7 @@ import numpy as np
 from agents.base import DEFAULT_VEHICLE
 from agents.expert import TrackingAgent
 from park_env.core.path import PathSamples
-from park_env.core.planner import Plan, plan_parking
+from park_env.core.planner import Plan, PlannerConfig, plan_parking
 from park_env.core.scene import Scene, SceneParams, build_scene
 from park_env.envs.batch import CURVATURE_GAIN_SCALE
 from park_env.envs.config import EnvConfig
@@ -36,10 +36,13 @@ DEFAULT_MARGIN = 1.08  # the disturbed suite's longest plant wheelbase, × the m
 
 
 def plan_for_wheelbase(scene: Scene, wheelbase: float) -> Plan:
-    """The planner's plan of ``scene``'s geometry (slot, gaps, street, start) for its vehicle
-    with another wheelbase (m): a plan within that vehicle's turning radius."""
+    """The planner's one-shot plan of ``scene``'s geometry (slot, gaps, street, start) for its
+    vehicle with another wheelbase (m): a plan within that vehicle's turning radius. One shot
+    only: where the longer vehicle needs several moves, the model's own plan is the better bet
+    (a multi-move plan takes longer than the episode's time limit allows)."""
     vehicle = scene.vehicle.with_changes(wheelbase=wheelbase)
-    return plan_parking(build_scene(vehicle, SceneParams.from_dict(scene.to_dict())))
+    one_shot = PlannerConfig(multi_move=False)
+    return plan_parking(build_scene(vehicle, SceneParams.from_dict(scene.to_dict())), one_shot)
 
 
 class AdaptiveExpertAgent(TrackingAgent):
