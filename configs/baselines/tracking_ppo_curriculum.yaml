@@ -1,0 +1,37 @@
+# Tracking RL from scratch (no behaviour cloning): PPO on 128 batched scenes of the tracking
+# env (standard suite, default reward), with a reverse curriculum of training starts along the
+# expert's path (validation always from the scene's start pose). Baseline table row
+# "PPO + curriculum, tracking"; results/baselines/.
+name: tracking_ppo_curriculum
+algo: ppo
+env_id: park_env/ParallelParkingTrack-v0
+env_config:
+  suite: standard
+n_envs: 128
+vectorised: batched
+total_timesteps: 25000000
+seed: 0
+torch_threads: 1
+policy:
+  net_arch: [128, 128]
+  activation: tanh
+  log_std_init: -1.0
+hyperparams:
+  learning_rate: 3.0e-4
+  n_steps: 128
+  batch_size: 4096
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+eval_freq: 500000
+eval_episodes: 64
+eval_envs: 64
+curriculum:
+  start_share: [0.9, 0.97]
+  step: 0.05
+  advance_at: 0.5
+  min_episodes: 64
