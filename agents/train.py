@@ -88,7 +88,7 @@ def scene_seed_base(seed: int, offset: int = 0) -> int:
 
 def make_env(config: TrainConfig, n_envs: int, vectorised: str) -> VecEnv:
     """The vector env of the config's task with a monitor (episode returns for the logs)."""
-    env_config = dict(config.env_config)
+    env_config = config.task_env_config()
     if vectorised == "batched":
         return VecMonitor(ParkingVecEnv(config.env_id, n_envs, env_config))
     vec_cls = SubprocVecEnv if vectorised == "subproc" else DummyVecEnv
@@ -374,7 +374,7 @@ def versions() -> dict[str, str | None]:
 
 
 def resolved_env_config(config: TrainConfig) -> dict[str, Any]:
-    env = gym.make(config.env_id, config=dict(config.env_config))
+    env = gym.make(config.env_id, config=config.task_env_config())
     try:
         return dict(env.unwrapped.config.resolved().to_dict())  # type: ignore[attr-defined]
     finally:
@@ -437,7 +437,7 @@ def train(
             model,
             config.bc,
             config.env_id,
-            dict(config.env_config),
+            config.task_env_config(),
             scene_seed_base(config.seed, BC_SEED_OFFSET),
             gamma,
             np.random.default_rng(config.seed),

@@ -6,6 +6,8 @@ A config file holds one mapping::
     algo: ppo                          # ppo, sac or td3
     env_id: park_env/ParallelParkingResidual-v0
     env_config: {suite: disturbed}     # EnvConfig overrides (validated by EnvConfig)
+    level: null                        # a rung of park_env.ladder under env_config (training
+                                       # and validation; the sidecar keeps env_config alone)
     n_envs: 64
     vectorised: batched                # batched (ParkingVecEnv), subproc or dummy
     total_timesteps: 3000000
@@ -41,6 +43,7 @@ import yaml
 
 from agents.base import check_env_id
 from park_env.envs.config import EnvConfig
+from park_env.ladder import get_level, level_overrides
 
 ALGORITHMS = ("ppo", "sac", "td3")
 ACTION_SIZE = 2  # every park_env env: (speed, steering rate)
@@ -383,6 +386,7 @@ class TrainConfig:
     algo: Literal["ppo", "sac", "td3"]
     env_id: str
     env_config: Mapping[str, Any] = field(default_factory=dict)
+    level: str | None = None
     n_envs: int = 64
     vectorised: Literal["batched", "subproc", "dummy"] = "batched"
     total_timesteps: int = 1_000_000
@@ -412,6 +416,9 @@ class TrainConfig:
             raise ValueError(f"config.env_config must be a mapping, got {self.env_config!r}")
         EnvConfig.from_overrides(None, dict(self.env_config))  # names an unknown key or value
         object.__setattr__(self, "env_config", types.MappingProxyType(dict(self.env_config)))
+        if self.level is not None:
+            get_level(self.level)  # names an unknown level
+            EnvConfig.from_overrides(None, self.task_env_config())
         _positive(self, "config", ("n_envs", "torch_threads"))
         _positive(self, "config", ("total_timesteps",), strict=self.bc is None)
         _positive(self, "config", ("eval_episodes", "eval_envs"))
@@ -443,14 +450,21 @@ class TrainConfig:
         if self.curriculum is not None:
             if self.vectorised != "batched":
                 raise ValueError(f"curriculum needs vectorised: batched, got {self.vectorised!r}")
-            if "start_share" in self.env_config:
+            if "start_share" in self.task_env_config():
                 raise ValueError(
-                    "env_config.start_share and curriculum both set the episode starts; keep one"
+                    "env_config.start_share (or the level's) and curriculum both set the "
+                    "episode starts; keep one"
                 )
         if self.algo == "td3" and self.policy.log_std_init is not None:
             raise ValueError("policy.log_std_init does not apply to td3 (a deterministic actor)")
         if self.policy.frozen_actions and self.algo != "ppo":
             raise ValueError(f"policy.frozen_actions is implemented for ppo only, not {self.algo}")
+
+    def task_env_config(self) -> dict[str, Any]:
+        """The env overrides of training and validation: the level's, then ``env_config``."""
+        if self.level is None:
+            return _plain(self.env_config)
+        return level_overrides(self.level, _plain(self.env_config))
 
     def to_dict(self) -> dict[str, Any]:
         """Plain-dict form, the same keys as the YAML file (for run records)."""

@@ -428,20 +428,34 @@ class EpisodeSpec:
         }
 
 
-def started_along_plan(episode: EpisodeSpec, share: float) -> EpisodeSpec:
+def started_along_plan(
+    episode: EpisodeSpec, share: float, from_reversing_point: bool = False
+) -> EpisodeSpec:
     """``episode`` started stopped on its plan's path with ``share`` of the path driven: at the
     first path sample at or beyond that arc length, heading along the path, steered to its
     curvature (the preset's wheelbase, within the steering limit). The path is collision-free by
     the planner's exact check, so the start is too; the disturbance's pose noise is not applied.
+
+    ``from_reversing_point``: ``share`` is of the path after its last gear change (share 0: at
+    the first sample of the final piece, stopped at the reversing point); ``ValueError`` if the
+    path has no gear change.
     """
     if not 0 <= share < 1:
         raise ValueError(f"start share must be in [0, 1), got {share!r}")
     path = episode.plan.path
     if path is None:
         raise ValueError("the episode has no planned path to start along")
-    if share == 0:
+    if from_reversing_point:
+        changes = np.flatnonzero(np.diff(path.direction) != 0)
+        if len(changes) == 0:
+            raise ValueError("the episode's path has no gear change to start at")
+        first = int(changes[-1]) + 1  # the final piece's first sample
+        target = path.s[first] + share * (path.s[-1] - path.s[first])
+        k = first + int(np.searchsorted(path.s[first:], target, side="left"))
+    elif share == 0:
         return episode
-    k = int(np.searchsorted(path.s, share * path.s[-1], side="left"))
+    else:
+        k = int(np.searchsorted(path.s, share * path.s[-1], side="left"))
     v = episode.scene.vehicle
     steer = float(np.clip(np.arctan(path.curvature[k] * v.wheelbase), -v.max_steer, v.max_steer))
     pose = (float(path.x[k]), float(path.y[k]), float(path.heading[k]))

@@ -126,6 +126,15 @@ class RewardWeights:
       step is |dκ/ds|·ds (curvature rate times distance) and while stopped is dry steering.
     * ``reference_shaping``: reward subtracted per metre of lateral distance to the expert's
       reference path per second (tracking env only; others ignore it).
+    * ``excess_curvature_rate``: reward subtracted per m⁻¹ of curvature change beyond what
+      ``curvature_rate_limit`` allows over the distance driven in a step,
+      ``max(0, |Δκ| − curvature_rate_limit · Δs)``, in every step that is not at rest (at rest,
+      |v| < ``stopped_speed`` before and after, it is 0): steering while creeping costs nearly
+      the whole |Δκ|, steering at a standstill or slowly enough while driving costs nothing, so
+      a policy learns to hold still while it steers at a stop. 0 (the default): no term.
+    * ``curvature_rate_limit``: m⁻², the curvature rate per metre the term above allows (1.0:
+      about the steering-rate limit at cruise speed for ROMEO-4R, 0.38 rad/s / (0.3 m/s ·
+      1.64 m) = 0.77 m⁻² straight ahead, more when steered).
     """
 
     progress: float = 1.0
@@ -134,12 +143,16 @@ class RewardWeights:
     time_penalty: float = 0.05
     curvature_change: float = 0.1
     reference_shaping: float = 1.0
+    excess_curvature_rate: float = 0.0
+    curvature_rate_limit: float = 1.0
 
     def __post_init__(self) -> None:
         _check_fields(self)
         for f in fields(self):
             value = getattr(self, f.name)
             _require("RewardWeights", f.name, value, value >= 0, ">= 0")
+        limit = self.curvature_rate_limit
+        _require("RewardWeights", "curvature_rate_limit", limit, limit > 0, "> 0")
 
     def to_dict(self) -> dict[str, float]:
         return asdict(self)
@@ -202,6 +215,10 @@ class EnvConfig:
       stopped on the expert's planned path with a share drawn uniformly from [lo, hi] of it
       already driven (:func:`park_env.suites.started_along_plan`); ``0 ≤ lo ≤ hi < 1``.
       (0, 0), the default and the benchmark's task: at the scene's start pose.
+    * ``start_from``: where ``start_share`` is measured from: ``"start_pose"`` (the default:
+      shares of the whole path) or ``"reversing_point"`` (shares of the path after its last
+      gear change; with (0, 0) every episode starts stopped at the reversing point, the
+      start of the final reverse manoeuvre).
     * ``reward``: :class:`RewardWeights`.
     * ``success``: :class:`SuccessTolerance`; ``None``: the suite's tolerance.
     * ``render_width``, ``render_height``: px, size of rendered frames.
@@ -221,6 +238,7 @@ class EnvConfig:
     terminate_on_collision: bool = True
     observe_curvature_gain: bool = False
     start_share: tuple[float, float] = (0.0, 0.0)
+    start_from: Literal["start_pose", "reversing_point"] = "start_pose"
     reward: RewardWeights = field(default_factory=RewardWeights)
     success: SuccessTolerance | None = None
     render_width: int = 600

@@ -54,7 +54,8 @@ Arguments
 ``config`` keys are those of :class:`park_env.envs.config.EnvConfig`, nested dicts for
 ``reward`` and ``success``. ``reset(options={"episode": EpisodeSpec})`` replays a given episode.
 For training curricula, ``config["start_share"] = (lo, hi)`` starts each sampled episode on the
-expert's path with a share in [lo, hi] of it driven (default (0, 0): the scene's start pose).
+expert's path with a share in [lo, hi] of it driven (default (0, 0): the scene's start pose);
+``config["start_from"] = "reversing_point"`` measures the share from the path's last gear change.
 
 Version history
 ---------------
@@ -104,8 +105,12 @@ def draw_episode(
     if episode is None:
         episode = sample_episode(rng, config.vehicle, config.suite)
         low, high = config.start_share
+        from_reversing_point = config.start_from == "reversing_point"
         if high > 0:  # no draw otherwise: the benchmark's episodes stay as they were
-            episode = started_along_plan(episode, float(rng.uniform(low, high)))
+            share = float(rng.uniform(low, high))
+            episode = started_along_plan(episode, share, from_reversing_point)
+        elif from_reversing_point:
+            episode = started_along_plan(episode, 0.0, from_reversing_point)
         return episode
     if not isinstance(episode, EpisodeSpec):
         raise ValueError(f"options['episode'] must be an EpisodeSpec, got {episode!r}")

@@ -33,6 +33,8 @@ WEIGHT_NAMES = (
     "reference_shaping",
     "goal_bonus",
     "collision_penalty",
+    "excess_curvature_rate",
+    "curvature_rate_limit",
 )
 
 
@@ -99,8 +101,10 @@ def advance_rows(
     rest_speed = tolerance[3]
     time_penalty, w_progress, curvature_change = weights[0], weights[1], weights[2]
     shaping, goal_bonus, collision_penalty = weights[3], weights[4], weights[5]
+    excess_rate, rate_limit = weights[6], weights[7]
     for j in range(kin.shape[0]):
         phi_start = kin[j, 4]
+        x_start, y_start, speed_start = kin[j, 0], kin[j, 1], kin[j, 3]
         kappa_before = np.tan(phi_start) / wheelbase
         ok = step_row(
             j,
@@ -175,6 +179,11 @@ def advance_rows(
             goal_measure[j] = measure
         kappa_after = np.tan(phi) / wheelbase
         r -= curvature_change * abs(kappa_after - kappa_before)
+        if excess_rate > 0 and not (abs(speed_start) < rest_speed and abs(speed) < rest_speed):
+            driven = np.hypot(x - x_start, y - y_start)
+            excess = abs(kappa_after - kappa_before) - rate_limit * driven
+            if excess > 0:
+                r -= excess_rate * excess
         if reference_shaping:
             r -= shaping * track_error * dt
         if success:

@@ -1,0 +1,160 @@
+"""The difficulty ladder (``park_env.ladder``): every level makes every env, passes both env
+checkers, starts where it says and scores with the tolerance it says; the reversing-point start
+and the excess-curvature-rate reward term leave the default envs unchanged."""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import replace
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env as gym_check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+import park_env  # noqa: F401  (registers the env ids)
+from park_env.envs.config import EnvConfig
+from park_env.ladder import LEVELS, LOOSE_SUCCESS, get_level, level_overrides
+from park_env.suites import eval_seed, sample_episode, started_along_plan
+
+ENV_IDS = (
+    "park_env/ParallelParking-v0",
+    "park_env/ParallelParkingTrack-v0",
+    "park_env/ParallelParkingResidual-v0",
+    "park_env/ParallelParkingGoal-v0",
+)
+EPISODE = sample_episode(np.random.default_rng(7), "romeo-4r", "standard")
+
+
+@pytest.mark.parametrize("level", list(LEVELS))
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_every_level_passes_both_checkers(level, env_id):
+    config = level_overrides(level)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        gym_check_env(gym.make(env_id, config=config).unwrapped)
+        sb3_check_env(gym.make(env_id, config=config).unwrapped, warn=True)
+    unexpected = [str(w.message) for w in caught if "infinity" not in str(w.message)]
+    assert unexpected == []
+
+
+def _start(level: str, seed: int = 3) -> tuple[dict, object]:
+    env = gym.make("park_env/ParallelParkingTrack-v0", config=level_overrides(level))
+    _, info = env.reset(seed=seed)
+    return info, env.unwrapped
+
+
+def test_reversing_level_starts_stopped_at_the_last_gear_change():
+    info, env = _start("reversing")
+    episode = env.episode  # type: ignore[attr-defined]
+    path = episode.plan.path
+    change = int(np.flatnonzero(np.diff(path.direction) != 0)[-1])
+    np.testing.assert_allclose(episode.start_pose, path.poses[change + 1])
+    assert episode.start_progress == path.s[change + 1]
+    assert env.state.kin[0, 3] == 0.0  # type: ignore[attr-defined]
+    # nothing but the final reverse is left
+    assert np.all(path.direction[change + 1 :] == path.direction[-1])
+
+
+def test_reversing_share_is_of_the_final_piece_and_a_path_without_gear_change_is_named():
+    path = EPISODE.plan.path
+    first = int(np.flatnonzero(np.diff(path.direction) != 0)[-1]) + 1
+    half = started_along_plan(EPISODE, 0.5, from_reversing_point=True)
+    midway = path.s[first] + 0.5 * (path.s[-1] - path.s[first])
+    assert half.start_progress >= midway
+    assert path.s[int(np.searchsorted(path.s, half.start_progress)) - 1] < midway
+    forward = replace(path, direction=np.ones_like(path.direction))
+    plan = replace(EPISODE.plan, path=forward)
+    with pytest.raises(ValueError, match="no gear change"):
+        started_along_plan(replace(EPISODE, plan=plan), 0.0, from_reversing_point=True)
+
+
+def test_near_goal_starts_late_on_the_path_and_start_is_the_benchmark():
+    info, env = _start("near_goal")
+    episode = env.episode  # type: ignore[attr-defined]
+    s_end = episode.plan.path.s[-1]
+    assert 0.9 * s_end <= episode.start_progress <= 0.975 * s_end
+    assert level_overrides("start") == {}
+    default = gym.make("park_env/ParallelParkingTrack-v0")
+    start = gym.make("park_env/ParallelParkingTrack-v0", config=level_overrides("start"))
+    a, _ = default.reset(seed=eval_seed(0))
+    b, _ = start.reset(seed=eval_seed(0))
+    np.testing.assert_array_equal(a, b)
+
+
+def test_loose_levels_use_the_loose_tolerance_and_others_the_contract():
+    for name in LEVELS:
+        tol = EnvConfig.from_overrides(None, level_overrides(name)).resolved().success
+        assert tol is not None
+        if name.endswith("_loose"):
+            assert tol.longitudinal == LOOSE_SUCCESS["longitudinal"]
+            assert tol.heading == pytest.approx(math.radians(10))
+        else:
+            assert (tol.longitudinal, tol.lateral) == (0.10, 0.05)
+            assert tol.heading == pytest.approx(math.radians(2))
+        assert tol.stopped_speed == 0.01
+
+
+def test_extra_overrides_merge_into_the_level_and_bad_names_are_named():
+    merged = level_overrides("start_loose", {"success": {"heading": 0.1}, "vehicle": "car"})
+    assert merged["success"] == {**LOOSE_SUCCESS, "heading": 0.1}
+    assert merged["vehicle"] == "car"
+    assert get_level("reversing").overrides == {"start_from": "reversing_point"}
+    with pytest.raises(ValueError, match="unknown level 'hard'"):
+        get_level("hard")
+    with pytest.raises(ValueError, match="start_from"):
+        EnvConfig.from_overrides(None, {"start_from": "goal"})
+
+
+@pytest.mark.parametrize("level", ["near_goal", "reversing", "reversing_loose"])
+def test_expert_parks_from_the_level_starts(level):
+    """The residual env with a zero residual is the expert, tracking from the level's start."""
+    env = gym.make("park_env/ParallelParkingResidual-v0", config=level_overrides(level))
+    ends = []
+    for i in range(3):
+        env.reset(seed=eval_seed(i))
+        done = False
+        while not done:
+            _, _, terminated, truncated, info = env.step(np.zeros(2, dtype=np.float32))
+            done = terminated or truncated
+        ends.append(bool(info["success"]))
+    assert all(ends), ends
+
+
+def _rewards_and_states(weights: dict, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    env = gym.make("park_env/ParallelParking-v0", config={"reward": weights})
+    env.reset(seed=eval_seed(1))
+    base = env.unwrapped
+    states = [base.state.kin[0].copy()]  # type: ignore[attr-defined]
+    rewards = []
+    for a in actions:
+        _, r, terminated, truncated, _ = env.step(a.astype(np.float32))
+        rewards.append(r)
+        states.append(base.state.kin[0].copy())  # type: ignore[attr-defined]
+        assert not (terminated or truncated)
+    return np.array(rewards), np.array(states)
+
+
+def test_excess_curvature_rate_term_charges_steering_while_creeping_not_at_rest():
+    # steer at rest, then creep at 0.05 × cruise while steering, then drive steering gently
+    actions = np.array([[0.0, 1.0]] * 5 + [[0.05, -1.0]] * 10 + [[1.0, 0.05]] * 10)
+    plain, states = _rewards_and_states({}, actions)
+    charged, states_too = _rewards_and_states({"excess_curvature_rate": 2.0}, actions)
+    np.testing.assert_array_equal(states, states_too)  # the reward does not change the driving
+    wheelbase, rest = 1.64, 0.01
+    kappa = np.tan(states[:, 4]) / wheelbase
+    driven = np.hypot(np.diff(states[:, 0]), np.diff(states[:, 1]))
+    at_rest = (np.abs(states[:-1, 3]) < rest) & (np.abs(states[1:, 3]) < rest)
+    excess = np.maximum(0.0, np.abs(np.diff(kappa)) - 1.0 * driven)
+    expected = np.where(at_rest, 0.0, 2.0 * excess)
+    np.testing.assert_allclose(plain - charged, expected, atol=1e-6)
+    assert np.all(expected[:5] == 0)  # steering at a standstill: free
+    assert expected[6:15].min() > 0.5 * 2.0 * np.abs(np.diff(kappa))[6:15].min()  # creeping
+    assert np.all(expected[16:] == 0)  # driving with a gentle steering rate: free
+
+
+def test_bad_curvature_rate_limit_is_named():
+    with pytest.raises(ValueError, match="curvature_rate_limit must be > 0"):
+        EnvConfig.from_overrides(None, {"reward": {"curvature_rate_limit": 0.0}})
