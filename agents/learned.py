@@ -35,7 +35,7 @@ from agents.base import (
     check_env_id,
 )
 
-ALGORITHMS = ("ppo", "sac", "td3")
+ALGORITHMS = ("ppo", "sac", "td3", "tqc")
 SIDECAR_KEYS = ("algo", "env_id", "env_config", "vec_normalize")
 
 
@@ -45,7 +45,7 @@ def sidecar_path(policy: str | Path) -> Path:
 
 
 def detect_algorithm(policy: str | Path) -> str:
-    """``ppo``, ``sac`` or ``td3`` from an SB3 model file's ``data`` entry."""
+    """``ppo``, ``sac``, ``td3`` or ``tqc`` from an SB3 model file's ``data`` entry."""
     try:
         with zipfile.ZipFile(policy) as z:
             data = json.loads(z.read("data"))
@@ -55,6 +55,9 @@ def detect_algorithm(policy: str | Path) -> str:
     for algo in ("sac", "td3"):
         if f"stable_baselines3.{algo}." in module:
             return algo
+    if "sb3_contrib.tqc." in module:
+        return "tqc"
+
     if "clip_range" in data and "n_epochs" in data:  # PPO's hyper-parameters (A2C has neither)
         return "ppo"
     raise ValueError(
@@ -161,13 +164,14 @@ class LearnedAgent(Agent):
 
     def load(self) -> None:
         """Load the model and check its spaces against the env's (``ValueError`` if they differ)."""
-        import stable_baselines3 as sb3
         import torch
+
+        from agents.algorithms import ALGORITHM_CLASSES
 
         # Small MLPs run fastest on one thread; an evaluation runs episodes in parallel.
         torch.set_num_threads(1)
 
-        cls: Any = {"ppo": sb3.PPO, "sac": sb3.SAC, "td3": sb3.TD3}[self.algo]
+        cls: Any = ALGORITHM_CLASSES[self.algo]
         env = gym.make(self.env_id, config={"vehicle": self.vehicle, **self.env_config})
         try:
             try:

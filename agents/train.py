@@ -50,7 +50,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import torch
-from stable_baselines3 import PPO, SAC, TD3, HerReplayBuffer
+from stable_baselines3 import HerReplayBuffer
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalCallback
 from stable_baselines3.common.env_util import make_vec_env
@@ -60,11 +60,11 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv,
 from tqdm import tqdm
 
 import park_env  # noqa: F401  (registers the env ids)
+from agents.algorithms import ALGORITHM_CLASSES, ClonePPO
 from agents.train_config import CurriculumConfig, TrainConfig, load_config
 from park_env.envs.vector import ParkingVecEnv
 from park_env.suites import train_seed, validation_seed
 
-ALGORITHM_CLASSES: dict[str, type[BaseAlgorithm]] = {"ppo": PPO, "sac": SAC, "td3": TD3}
 ACTIVATIONS: dict[str, type[torch.nn.Module]] = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}
 SEED_STRIDE = 1_000_000  # train seeds per run seed: scene i of seed S is S · stride + i
 BC_SEED_OFFSET = 500_000  # behaviour-cloning scenes, disjoint from the RL scenes of a seed
@@ -136,6 +136,8 @@ def build_model(config: TrainConfig, env: VecEnv, tensorboard_dir: Path | None) 
         }
     dict_obs = isinstance(env.observation_space, gym.spaces.Dict)
     cls = ALGORITHM_CLASSES[config.algo]
+    if config.clone_regulariser is not None:
+        cls = ClonePPO
     model = cls(
         "MultiInputPolicy" if dict_obs else "MlpPolicy",
         env,
@@ -163,7 +165,7 @@ def initialise_actor(model: BaseAlgorithm, config: TrainConfig) -> None:
             freeze_actions(policy, p.frozen_actions)
         return
     actor = policy.actor
-    if config.algo == "sac":
+    if config.algo in ("sac", "tqc"):
         if p.zero_init_action:
             actor.mu.weight.zero_()
             actor.mu.bias.zero_()
@@ -228,9 +230,17 @@ class ValidationCallback(EvalCallback):
     the collision rate and the mean episode time of the contract's metrics.
     """
 
-    def __init__(self, eval_env: VecEnv, scene_seed: int, **kwargs: Any) -> None:
+    def __init__(
+        self,
+        eval_env: VecEnv,
+        scene_seed: int,
+        select_by_success: Path | None = None,
+        **kwargs: Any,
+    ) -> None:
         super().__init__(eval_env, **kwargs)
         self.scene_seed = scene_seed
+        self.select_by_success = select_by_success  # save the best success − collision here
+        self.best_score = -np.inf
         self.history: list[dict[str, Any]] = []
         self._ended: list[dict[str, Any]] = []
 
@@ -269,6 +279,11 @@ class ValidationCallback(EvalCallback):
         }
         self.history.append(record)
         self.logger.record("eval/collision_rate", record["collision_rate"])
+        if self.select_by_success is not None:
+            score = (record["success_rate"] or 0.0) - (record["collision_rate"] or 0.0)
+            if score > self.best_score:  # the first of equals: the earliest checkpoint
+                self.best_score = score
+                self.model.save(self.select_by_success)
         return keep_going
 
 
@@ -390,6 +405,16 @@ def sidecar(config: TrainConfig) -> dict[str, Any]:
     }
 
 
+def best_evaluation(history: list[dict[str, Any]], select_by: str) -> dict[str, Any] | None:
+    """The validation the shipped checkpoint comes from: the highest mean return, or
+    (``success``) the first with the highest success rate minus collision rate."""
+    if not history:
+        return None
+    if select_by == "success":
+        return max(history, key=lambda r: (r["success_rate"] or 0) - (r["collision_rate"] or 0))
+    return max(history, key=lambda r: r["mean_reward"])
+
+
 # -- one run -----------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class TrainResult:
@@ -444,6 +469,9 @@ def train(
             validation_seed(0),
         )
         bc_time = time.monotonic() - t0
+        if config.clone_regulariser is not None:
+            assert isinstance(model, ClonePPO)
+            model.hold_to_clone(config.clone_regulariser.weight, config.clone_regulariser.epochs)
 
     callbacks: list[BaseCallback] = [ProgressBarCallback(config.total_timesteps, progress)]
     validation = None
@@ -455,7 +483,8 @@ def train(
             n_eval_episodes=config.eval_episodes,
             eval_freq=max(1, config.eval_freq // config.n_envs),
             log_path=str(run_dir),
-            best_model_save_path=str(run_dir),
+            best_model_save_path=str(run_dir) if config.select_by == "mean_reward" else None,
+            select_by_success=run_dir / "best_model" if config.select_by == "success" else None,
             deterministic=True,
             warn=False,
         )
@@ -477,7 +506,7 @@ def train(
     sidecar_file = out / f"{name}.json"
     sidecar_file.write_text(json.dumps(sidecar(config), indent=1) + "\n")
     history = validation.history if validation is not None else []
-    best_eval = max(history, key=lambda r: r["mean_reward"]) if history else None
+    best_eval = best_evaluation(history, config.select_by)
     run = {
         "name": name,
         "config": config.to_dict(),

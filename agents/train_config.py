@@ -3,7 +3,7 @@
 A config file holds one mapping::
 
     name: residual_ppo                 # run name: files are <out>/<name>_seed<S>.*
-    algo: ppo                          # ppo, sac or td3
+    algo: ppo                          # ppo, sac, td3 or tqc (sb3-contrib)
     env_id: park_env/ParallelParkingResidual-v0
     env_config: {suite: disturbed}     # EnvConfig overrides (validated by EnvConfig)
     level: null                        # a rung of park_env.ladder under env_config (training
@@ -20,8 +20,11 @@ A config file holds one mapping::
     eval_episodes: 32
     eval_envs: 16
     bc: null                           # behaviour-cloning warm start, see BCConfig
+    clone_regulariser: null            # PPO after bc: steps back towards the clone
     curriculum: null                   # episode starts along the expert's path, see
                                        # CurriculumConfig
+    select_by: mean_reward             # shipped checkpoint: best validation mean_reward, or
+                                       # success (success rate minus collision rate)
 
 Every section is a frozen dataclass; :func:`load_config` reads a file with ``yaml.safe_load``
 and builds them. An unknown key, algorithm, env id or vectorisation, or a value of the wrong
@@ -45,7 +48,7 @@ from agents.base import check_env_id
 from park_env.envs.config import EnvConfig
 from park_env.ladder import get_level, level_overrides
 
-ALGORITHMS = ("ppo", "sac", "td3")
+ALGORITHMS = ("ppo", "sac", "td3", "tqc")
 ACTION_SIZE = 2  # every park_env env: (speed, steering rate)
 VECTORISATIONS = ("batched", "subproc", "dummy")
 GOAL_ENV_IDS = ("park_env/ParallelParkingGoal-v0", "park_env/ParallelParkingTrackGoal-v0")
@@ -225,6 +228,17 @@ class SACParams:
 
 
 @dataclass(frozen=True)
+class TQCParams(SACParams):
+    """TQC's hyper-parameters (sb3-contrib): SAC's, and the quantiles dropped per critic."""
+
+    top_quantiles_to_drop_per_net: int = 2
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        _positive(self, "hyperparams", ("top_quantiles_to_drop_per_net",), strict=False)
+
+
+@dataclass(frozen=True)
 class TD3Params:
     """TD3's hyper-parameters; ``action_noise_std`` is Gaussian exploration noise (× range)."""
 
@@ -257,8 +271,13 @@ def _unit_interval(obj: Any, names: Sequence[str]) -> None:
             raise ValueError(f"hyperparams.{name} must be in (0, 1], got {value!r}")
 
 
-HYPERPARAMS: dict[str, type] = {"ppo": PPOParams, "sac": SACParams, "td3": TD3Params}
-Hyperparams = PPOParams | SACParams | TD3Params
+HYPERPARAMS: dict[str, type] = {
+    "ppo": PPOParams,
+    "sac": SACParams,
+    "td3": TD3Params,
+    "tqc": TQCParams,
+}
+Hyperparams = PPOParams | SACParams | TD3Params | TQCParams
 
 
 @dataclass(frozen=True)
@@ -344,6 +363,25 @@ class BCConfig:
 
 
 @dataclass(frozen=True)
+class CloneRegulariserConfig:
+    """PPO fine-tuning of a behaviour-cloned start held near the clone.
+
+    After each PPO update (SB3's clipped surrogate, unchanged), ``epochs`` passes over the
+    rollout's observations in minibatches of PPO's ``batch_size`` take Adam steps (PPO's
+    optimiser and learning rate) on ``weight`` × the mean squared difference between the
+    policy's deterministic action and the frozen clone's on the same observations: a proximal
+    step back towards the clone on the states the policy now visits.
+    """
+
+    weight: float = 1.0
+    epochs: int = 1
+
+    def __post_init__(self) -> None:
+        _check_fields(self, "clone_regulariser")
+        _positive(self, "clone_regulariser", ("weight", "epochs"))
+
+
+@dataclass(frozen=True)
 class CurriculumConfig:
     """A reverse curriculum along the expert's path, for the batched envs.
 
@@ -383,7 +421,7 @@ class TrainConfig:
     """One training run (see the module docstring)."""
 
     name: str
-    algo: Literal["ppo", "sac", "td3"]
+    algo: Literal["ppo", "sac", "td3", "tqc"]
     env_id: str
     env_config: Mapping[str, Any] = field(default_factory=dict)
     level: str | None = None
@@ -399,7 +437,9 @@ class TrainConfig:
     eval_episodes: int = 32
     eval_envs: int = 16
     bc: BCConfig | None = None
+    clone_regulariser: CloneRegulariserConfig | None = None
     curriculum: CurriculumConfig | None = None
+    select_by: Literal["mean_reward", "success"] = "mean_reward"
 
     def __post_init__(self) -> None:
         if self.algo not in ALGORITHMS:
@@ -455,6 +495,8 @@ class TrainConfig:
                     "env_config.start_share (or the level's) and curriculum both set the "
                     "episode starts; keep one"
                 )
+        if self.clone_regulariser is not None and (self.bc is None or self.algo != "ppo"):
+            raise ValueError("clone_regulariser needs algo: ppo and a bc warm start to hold to")
         if self.algo == "td3" and self.policy.log_std_init is not None:
             raise ValueError("policy.log_std_init does not apply to td3 (a deterministic actor)")
         if self.policy.frozen_actions and self.algo != "ppo":
@@ -506,7 +548,13 @@ def config_from_dict(values: Any, where: str = "config") -> TrainConfig:
     kwargs["algo"] = algo
     kwargs["policy"] = _build(PolicyConfig, values.get("policy"), "policy")
     kwargs["hyperparams"] = _build(HYPERPARAMS[algo], values.get("hyperparams"), "hyperparams")
-    for key, cls in (("her", HERConfig), ("bc", BCConfig), ("curriculum", CurriculumConfig)):
+    sections: tuple[tuple[str, type], ...] = (
+        ("her", HERConfig),
+        ("bc", BCConfig),
+        ("clone_regulariser", CloneRegulariserConfig),
+        ("curriculum", CurriculumConfig),
+    )
+    for key, cls in sections:
         if values.get(key) is not None:
             kwargs[key] = _build(cls, values[key], key)
     if kwargs.get("env_config") is None:
