@@ -34,7 +34,10 @@ class ClonePPO(PPO):
 
     def hold_to_clone(self, weight: float, epochs: int) -> None:
         """Freeze a copy of the current policy (the clone) and regularise towards it."""
-        self.clone = copy.deepcopy(self.policy)
+        self.clone = self.policy_class(  # type: ignore[call-arg]
+            self.observation_space, self.action_space, self.lr_schedule, **self.policy_kwargs
+        )
+        self.clone.load_state_dict(copy.deepcopy(self.policy.state_dict()))
         self.clone.set_training_mode(False)
         for p in self.clone.parameters():
             p.requires_grad_(False)

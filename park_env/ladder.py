@@ -5,7 +5,7 @@ one thing at a time on the way to the benchmark's task (``start``, the ``standar
 the scene's start pose with the contract's tolerance):
 
 * where an episode starts — near the goal on the expert's path (``near_goal``: 90–97 % of the
-  path driven, the last 0.4–1.3 m of the final reverse), stopped at the reversing point
+  path driven, the last 0.4–1.3 m of the final reverse, with a 200-step horizon), stopped at the reversing point
   (``reversing``: the final reverse manoeuvre, no gear change), or at the scene's start pose
   on the driving line (``start``: forward to the reversing point, stop, reverse);
 * the success tolerance — the contract's 0.10 m / 0.05 m / 2° or a loose one (``*_loose``:
@@ -50,7 +50,8 @@ def _plain(level: Level) -> dict[str, Any]:
     return {k: (dict(v) if isinstance(v, Mapping) else v) for k, v in level.overrides.items()}
 
 
-_NEAR = {"start_share": NEAR_GOAL_SHARE}
+NEAR_GOAL_STEPS = 200  # 20 s for the last 0.4-1.3 m and a steering sweep: a short horizon
+_NEAR = {"start_share": NEAR_GOAL_SHARE, "max_episode_steps": NEAR_GOAL_STEPS}
 _REVERSING = {"start_from": "reversing_point"}
 _LOOSE = {"success": LOOSE_SUCCESS}
 

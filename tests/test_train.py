@@ -13,6 +13,7 @@ import pytest
 import torch
 from stable_baselines3 import PPO, SAC
 
+from agents.algorithms import ALGORITHM_CLASSES, ClonePPO
 from agents.bc import Validation, action_weights, better_round, collect, validate
 from agents.evaluate import evaluate
 from agents.learned import LearnedAgent
@@ -38,7 +39,7 @@ from park_env.envs.vector import ParkingVecEnv
 from park_env.suites import validation_seed
 
 CONFIG_DIR = Path(__file__).resolve().parents[1] / "configs"
-CONFIGS = sorted(CONFIG_DIR.glob("*.yaml"))
+CONFIGS = sorted(CONFIG_DIR.glob("*.yaml")) + sorted((CONFIG_DIR / "baselines").glob("*.yaml"))
 RESIDUAL = CONFIG_DIR / "residual_ppo.yaml"
 TRACKING = CONFIG_DIR / "tracking_ppo_bc.yaml"
 
@@ -54,6 +55,7 @@ TINY_BY_ALGO = {
     "ppo": ("hyperparams.n_steps=64", "hyperparams.batch_size=64", "hyperparams.n_epochs=1"),
     "sac": ("hyperparams.learning_starts=64", "hyperparams.gradient_steps=1"),
     "td3": ("hyperparams.learning_starts=64", "hyperparams.gradient_steps=1"),
+    "tqc": ("hyperparams.learning_starts=64", "hyperparams.gradient_steps=1"),
 }
 TINY_BC = (
     "bc.n_envs=4",
@@ -394,7 +396,8 @@ def test_config_trains_saves_reloads_and_evaluates(tmp_path, path):
         # the best round on the validation scenes is kept, the latest of equals
         assert record["bc"]["kept_round"] == np.flatnonzero(scores == scores.max())[-1]
     if config.her is not None:  # SB3 loads a HER model with an env (agents/learned.py too)
-        model = SAC.load(result.policy, env=make_env(config, 1, "dummy"), device="cpu")
+        cls = ALGORITHM_CLASSES[config.algo]
+        model = cls.load(result.policy, env=make_env(config, 1, "dummy"), device="cpu")
         assert model.policy is not None
     summary = evaluate(
         ["expert", str(result.policy)], "standard", 1, 0, tmp_path / "eval", "car", 1, False

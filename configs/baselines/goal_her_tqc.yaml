@@ -1,0 +1,37 @@
+# Goal-conditioned free parking with TQC (sb3-contrib) and hindsight experience replay, the
+# family that solves highway-env's parking-v0 (about 90 % training success in 20 k steps
+# there). Four single envs in one process (the goal envs have no batched version). Run at a
+# rung of the difficulty ladder (park_env.ladder): `level` sets the training and validation
+# episodes' start and tolerance; the benchmark evaluation uses env_config alone.
+name: goal_her_tqc
+algo: tqc
+env_id: park_env/ParallelParkingGoal-v0
+env_config:
+  suite: standard
+level: near_goal
+n_envs: 4
+vectorised: dummy
+total_timesteps: 100000
+seed: 0
+torch_threads: 1
+policy:
+  net_arch: [256, 256]
+  activation: relu
+hyperparams:
+  learning_rate: 1.0e-3
+  buffer_size: 200000
+  learning_starts: 2000
+  batch_size: 512
+  tau: 0.05
+  gamma: 0.95
+  train_freq: 1
+  gradient_steps: 1
+  ent_coef: auto
+  top_quantiles_to_drop_per_net: 2
+her:
+  n_sampled_goal: 4
+  goal_selection_strategy: future
+eval_freq: 10000
+eval_episodes: 32
+eval_envs: 8
+select_by: success

@@ -1,0 +1,157 @@
+"""The RL baselines' parts: TQC and the clone-regularised PPO train deterministically, the
+regulariser pulls towards the clone, checkpoints can be chosen by validation success, the
+level key reaches the envs, and the table's helpers score drivers on a level."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from agents.algorithms import ALGORITHM_CLASSES, ClonePPO
+from agents.baselines import curve_points, expert_driver, level_ends, policy_driver, table_row
+from agents.train import best_evaluation, train
+from agents.train_config import load_config, with_changes
+from park_env.envs.vector import ParkingVecEnv
+from park_env.suites import validation_seed
+
+BASELINES = Path(__file__).resolve().parents[1] / "configs" / "baselines"
+TINY = ("env_config.vehicle=car", "n_envs=4", "eval_freq=0")
+TINY_BC = (
+    "bc.n_envs=4",
+    "bc.episodes=2",
+    "bc.dagger_rounds=0",
+    "bc.epochs=1",
+    "bc.value_epochs=1",
+    "bc.validation_episodes=0",
+)
+PPO_TINY = ("hyperparams.n_steps=32", "hyperparams.batch_size=64", "hyperparams.n_epochs=1")
+
+
+def _probe(config) -> np.ndarray:
+    probe = ParkingVecEnv(config.env_id, 8, config.task_env_config())
+    probe.seed(validation_seed(0))
+    return probe.reset()
+
+
+def test_tqc_same_seed_same_policy(tmp_path):
+    config = load_config(
+        BASELINES / "tracking_sac.yaml",
+        [
+            *TINY,
+            "algo=tqc",
+            "total_timesteps=192",
+            "hyperparams.learning_starts=64",
+            "hyperparams.gradient_steps=1",
+            "hyperparams.batch_size=32",
+            "policy.net_arch=[32, 32]",
+        ],
+    )
+    obs = _probe(config)
+    actions = []
+    for run in ("a", "b", "c"):
+        seeded = config if run != "c" else with_changes(config, seed=1)
+        result = train(seeded, tmp_path / run, command=["test"], progress=False)
+        model = ALGORITHM_CLASSES["tqc"].load(result.policy, device="cpu")
+        actions.append(model.predict(obs, deterministic=True)[0])
+    assert torch.get_num_threads() == 1
+    assert np.array_equal(actions[0], actions[1])
+    assert not np.array_equal(actions[0], actions[2])
+
+
+def _clone_config(weight: float | None):
+    extra = [] if weight is None else [f"clone_regulariser.weight={weight}"]
+    if weight is None:
+        extra = ["clone_regulariser=null"]
+    return load_config(
+        BASELINES / "free_bc_clone_ppo.yaml",
+        [
+            *TINY,
+            *TINY_BC,
+            *PPO_TINY,
+            *extra,
+            "total_timesteps=256",
+            "hyperparams.learning_rate=1.0e-3",
+            "hyperparams.target_kl=null",
+            "policy.net_arch=[32, 32]",
+        ],
+    )
+
+
+def test_clone_regulariser_is_deterministic_and_holds_the_policy_near_the_clone(tmp_path):
+    config = _clone_config(10.0)
+    obs = _probe(config)
+    result_a = train(config, tmp_path / "a", command=["test"], progress=False)
+    result_b = train(config, tmp_path / "b", command=["test"], progress=False)
+    free = train(_clone_config(None), tmp_path / "free", command=["test"], progress=False)
+    act = [
+        ALGORITHM_CLASSES["ppo"].load(r.policy, device="cpu").predict(obs, deterministic=True)[0]
+        for r in (result_a, result_b, free)
+    ]
+    assert np.array_equal(act[0], act[1])
+    # the clone: the BC warm start alone (0 RL steps) with the same seed
+    clone_only = train(
+        with_changes(_clone_config(None), total_timesteps=0), tmp_path / "bc", progress=False
+    )
+    clone = ALGORITHM_CLASSES["ppo"].load(clone_only.policy, device="cpu")
+    target = clone.predict(obs, deterministic=True)[0]
+    held, unheld = np.abs(act[0] - target).mean(), np.abs(act[2] - target).mean()
+    assert held < unheld
+
+
+def test_clone_regulariser_needs_ppo_and_bc():
+    with pytest.raises(ValueError, match="clone_regulariser needs algo: ppo and a bc"):
+        load_config(BASELINES / "free_bc_clone_ppo.yaml", ["bc=null"])
+    model_cls = ALGORITHM_CLASSES["ppo"]
+    assert issubclass(ClonePPO, model_cls)
+
+
+def test_best_evaluation_by_success_takes_the_first_best_score():
+    history = [
+        {"mean_reward": 5.0, "success_rate": 0.5, "collision_rate": 0.0},
+        {"mean_reward": 1.0, "success_rate": 0.9, "collision_rate": 0.1},
+        {"mean_reward": 2.0, "success_rate": 0.8, "collision_rate": 0.0},
+    ]
+    assert best_evaluation(history, "success") is history[1]
+    assert best_evaluation(history, "mean_reward") is history[0]
+    assert best_evaluation([], "success") is None
+
+
+def test_level_reaches_training_and_validation_but_not_the_sidecar(tmp_path):
+    config = load_config(
+        BASELINES / "tracking_sac.yaml",
+        [*TINY, "total_timesteps=64", "hyperparams.learning_starts=32", "eval_freq=32",
+         "eval_episodes=2", "eval_envs=2", "hyperparams.gradient_steps=1"],
+    )
+    assert config.task_env_config()["start_from"] == "reversing_point"
+    result = train(config, tmp_path, command=["test"], progress=False)
+    assert "start_from" not in json.loads(result.sidecar.read_text())["env_config"]
+    assert result.run["resolved_env_config"]["start_from"] == "reversing_point"
+    with pytest.raises(ValueError, match="unknown level 'easy'"):
+        load_config(BASELINES / "tracking_sac.yaml", ["level=easy"])
+    with pytest.raises(ValueError, match="curriculum both set"):
+        load_config(BASELINES / "tracking_ppo_curriculum.yaml", ["level=near_goal"])
+
+
+def test_table_helpers_score_the_expert_and_a_policy_on_a_level(tmp_path):
+    env_id, env_config, act = expert_driver()
+    ends = level_ends(env_id, "near_goal", {**env_config, "vehicle": "car"}, act, 4)
+    row = table_row(ends)
+    assert row["episodes"] == 4 and row["success"][0] == 1.0
+    assert row["collision"][:2] == (0.0, 0.0)
+    config = load_config(
+        BASELINES / "tracking_ppo_curriculum.yaml", [*TINY, *PPO_TINY, "total_timesteps=128",
+        "eval_freq=64", "eval_episodes=2", "eval_envs=2"]
+    )
+    result = train(config, tmp_path, command=["test"], progress=False)
+    env_id, env_config, act = policy_driver(result.policy)
+    assert env_id == config.env_id
+    ends = level_ends(env_id, "near_goal", env_config, act, 2)
+    assert len(ends) == 2 and all("max_curv_rate" in e for e in ends)
+    points = curve_points(result.record)
+    assert points[0]["env_steps"] == 0 and points[-1]["env_steps"] >= 128
+    with pytest.raises(ValueError, match="episodes must be >= 1"):
+        level_ends(env_id, "start", env_config, act, 0)
