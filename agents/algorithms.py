@@ -34,7 +34,7 @@ class ClonePPO(PPO):
 
     def hold_to_clone(self, weight: float, epochs: int) -> None:
         """Freeze a copy of the current policy (the clone) and regularise towards it."""
-        self.clone = self.policy_class(  # type: ignore[call-arg]
+        self.clone = self.policy_class(
             self.observation_space, self.action_space, self.lr_schedule, **self.policy_kwargs
         )
         self.clone.load_state_dict(copy.deepcopy(self.policy.state_dict()))

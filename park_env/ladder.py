@@ -4,10 +4,11 @@ Each :class:`Level` is a set of :class:`park_env.envs.config.EnvConfig` override
 one thing at a time on the way to the benchmark's task (``start``, the ``standard`` suite from
 the scene's start pose with the contract's tolerance):
 
-* where an episode starts — near the goal on the expert's path (``near_goal``: 90–97 % of the
-  path driven, the last 0.4–1.3 m of the final reverse, with a 200-step horizon), stopped at the reversing point
-  (``reversing``: the final reverse manoeuvre, no gear change), or at the scene's start pose
-  on the driving line (``start``: forward to the reversing point, stop, reverse);
+* where an episode starts — near the goal on the expert's path (``near_goal``: 90–97 % of
+  the path driven, the last 0.4–1.3 m of the final reverse, a 200-step horizon), stopped at
+  the reversing point (``reversing``: the final reverse manoeuvre, no gear change), or at the
+  scene's start pose on the driving line (``start``: forward to the reversing point, stop,
+  reverse);
 * the success tolerance — the contract's 0.10 m / 0.05 m / 2° or a loose one (``*_loose``:
   0.50 m / 0.25 m / 10°, five times wider, closer to highway-env ``parking-v0``'s goal test,
   which accepts positions about a metre off); stopped is required at every level;
@@ -69,7 +70,9 @@ LEVELS: dict[str, Level] = {
             "start stopped at the reversing point (no gear change left); loose tolerance",
             {**_REVERSING, **_LOOSE},
         ),
-        Level("reversing", "start stopped at the reversing point (no gear change left)", _REVERSING),
+        Level(
+            "reversing", "start stopped at the reversing point (no gear change left)", _REVERSING
+        ),
         Level(
             "start_loose",
             "the scene's start pose (forward, gear change, reverse); loose tolerance",

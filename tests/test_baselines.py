@@ -123,8 +123,15 @@ def test_best_evaluation_by_success_takes_the_first_best_score():
 def test_level_reaches_training_and_validation_but_not_the_sidecar(tmp_path):
     config = load_config(
         BASELINES / "tracking_sac.yaml",
-        [*TINY, "total_timesteps=64", "hyperparams.learning_starts=32", "eval_freq=32",
-         "eval_episodes=2", "eval_envs=2", "hyperparams.gradient_steps=1"],
+        [
+            *TINY,
+            "total_timesteps=64",
+            "hyperparams.learning_starts=32",
+            "eval_freq=32",
+            "eval_episodes=2",
+            "eval_envs=2",
+            "hyperparams.gradient_steps=1",
+        ],
     )
     assert config.task_env_config()["start_from"] == "reversing_point"
     result = train(config, tmp_path, command=["test"], progress=False)
@@ -143,8 +150,8 @@ def test_table_helpers_score_the_expert_and_a_policy_on_a_level(tmp_path):
     assert row["episodes"] == 4 and row["success"][0] == 1.0
     assert row["collision"][:2] == (0.0, 0.0)
     config = load_config(
-        BASELINES / "tracking_ppo_curriculum.yaml", [*TINY, *PPO_TINY, "total_timesteps=128",
-        "eval_freq=64", "eval_episodes=2", "eval_envs=2"]
+        BASELINES / "tracking_ppo_curriculum.yaml",
+        [*TINY, *PPO_TINY, "total_timesteps=128", "eval_freq=64", "eval_episodes=2", "eval_envs=2"],
     )
     result = train(config, tmp_path, command=["test"], progress=False)
     env_id, env_config, act = policy_driver(result.policy)

@@ -47,7 +47,7 @@ def _start(level: str, seed: int = 3) -> tuple[dict, object]:
 
 
 def test_reversing_level_starts_stopped_at_the_last_gear_change():
-    info, env = _start("reversing")
+    _, env = _start("reversing")
     episode = env.episode  # type: ignore[attr-defined]
     path = episode.plan.path
     change = int(np.flatnonzero(np.diff(path.direction) != 0)[-1])
@@ -72,7 +72,7 @@ def test_reversing_share_is_of_the_final_piece_and_a_path_without_gear_change_is
 
 
 def test_near_goal_starts_late_on_the_path_and_start_is_the_benchmark():
-    info, env = _start("near_goal")
+    _, env = _start("near_goal")
     episode = env.episode  # type: ignore[attr-defined]
     s_end = episode.plan.path.s[-1]
     assert 0.9 * s_end <= episode.start_progress <= 0.975 * s_end

@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
-from stable_baselines3 import PPO, SAC
+from stable_baselines3 import PPO
 
-from agents.algorithms import ALGORITHM_CLASSES, ClonePPO
+from agents.algorithms import ALGORITHM_CLASSES
 from agents.bc import Validation, action_weights, better_round, collect, validate
 from agents.evaluate import evaluate
 from agents.learned import LearnedAgent
