@@ -13,7 +13,7 @@ env_config:
     excess_curvature_rate: 1.0
 n_envs: 64
 vectorised: batched
-total_timesteps: 2000000
+total_timesteps: 1000000
 seed: 0
 torch_threads: 1
 policy:
