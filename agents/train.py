@@ -37,6 +37,7 @@ import argparse
 import json
 import platform
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -415,6 +416,11 @@ def best_evaluation(history: list[dict[str, Any]], select_by: str) -> dict[str, 
     return max(history, key=lambda r: r["mean_reward"])
 
 
+def _interrupt(signum: int, frame: Any) -> None:
+    """SIGTERM during training: stop as Ctrl-C does, so the run still writes its files."""
+    raise KeyboardInterrupt
+
+
 # -- one run -----------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class TrainResult:
@@ -494,7 +500,15 @@ def train(
         curriculum = StartCurriculum(config.curriculum, batched_env(env))
         callbacks.append(curriculum)
     t0 = time.monotonic()
-    model.learn(config.total_timesteps, callback=CallbackList(callbacks), tb_log_name=name)
+    interrupted = False
+    previous_handler = signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        model.learn(config.total_timesteps, callback=CallbackList(callbacks), tb_log_name=name)
+    except KeyboardInterrupt:  # Ctrl-C or SIGTERM: keep what was learnt, say so in the record
+        interrupted = True
+        print(f"interrupted at {model.num_timesteps} env steps", file=sys.stderr)
+    finally:
+        signal.signal(signal.SIGTERM, previous_handler)
     rl_time = time.monotonic() - t0
     model.save(run_dir / "final_model.zip")
     env.close()
@@ -526,6 +540,7 @@ def train(
         "resolved_env_config": resolved_env_config(config),
         "torch_threads": config.torch_threads,
         "env_steps": int(model.num_timesteps),
+        "interrupted": interrupted,
         "bc": bc_record,
         "curriculum": None if curriculum is None else curriculum.history,
         "evaluations": history,
