@@ -85,6 +85,7 @@ class PathSamples:
 
 
 PATH_FIELDS = ("x", "y", "heading", "curvature", "s", "direction")
+CURVATURE_MATCH = 1e-12  # m⁻¹: parts meeting at curvatures this close join without a stop
 
 
 def concatenate(*parts: PathSamples) -> PathSamples:
@@ -103,7 +104,7 @@ def concatenate(*parts: PathSamples) -> PathSamples:
         if (
             pieces
             and shifted.direction[0] == pieces[-1].direction[-1]
-            and shifted.curvature[0] == pieces[-1].curvature[-1]
+            and abs(shifted.curvature[0] - pieces[-1].curvature[-1]) <= CURVATURE_MATCH
         ):
             shifted = _drop_first(shifted)
         pieces.append(shifted)
