@@ -19,15 +19,24 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from agents.baselines import expert_driver, level_ends
+from agents.baselines import expert_driver, level_ends, level_env
 from park_env.envs.config import EnvConfig
 from park_env.ladder import LEVELS, level_overrides
+from park_env.suites import eval_seed
 
 
-def gear_changes_left(level: str) -> str:
-    if level.startswith("start"):
-        return "1"
-    return "0"
+def gear_changes_left(level: str, episodes: int) -> float:
+    """Mean number of gear changes on the expert's path after each episode's start."""
+    env = level_env("park_env/ParallelParking-v0", level, {}, episodes)
+    env.seed(eval_seed(0))
+    env.reset()
+    counts = []
+    for episode in env.scenes.episodes:  # type: ignore[attr-defined]
+        path = episode.plan.path
+        change_at = path.s[1:][np.diff(path.direction) != 0]
+        counts.append(int(np.sum(change_at > episode.start_progress)))
+    env.close()
+    return float(np.mean(counts))
 
 
 def main() -> None:
@@ -60,7 +69,7 @@ def main() -> None:
         rnd = level_ends("park_env/ParallelParking-v0", name, {}, random_act, args.episodes)
         lines.append(
             f"| `{name}` | {level.description} | {resolved.max_episode_steps} "
-            f"| {gear_changes_left(name)} | {steps.mean():.0f} [{steps.max():.0f}] "
+            f"| {gear_changes_left(name, args.episodes):.2f} | {steps.mean():.0f} [{steps.max():.0f}] "
             f"| {np.mean([e['stops'] for e in ends]):.2f} "
             f"| {np.mean([e['path_length'] for e in ends]):.2f} "
             f"| {np.mean([bool(e['success']) for e in ends]):.2f} "
