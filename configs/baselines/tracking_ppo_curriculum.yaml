@@ -15,7 +15,7 @@ torch_threads: 1
 policy:
   net_arch: [128, 128]
   activation: tanh
-  log_std_init: -1.0
+  log_std_init: -1.5
 hyperparams:
   learning_rate: 3.0e-4
   n_steps: 128
@@ -33,5 +33,5 @@ eval_envs: 64
 curriculum:
   start_share: [0.9, 0.97]
   step: 0.05
-  advance_at: 0.5
+  advance_at: 0.3
   min_episodes: 64
