@@ -1,6 +1,6 @@
 # Goal-conditioned free parking with TQC (sb3-contrib) and hindsight experience replay, the
 # family that solves highway-env's parking-v0 (about 90 % training success in 20 k steps
-# there). Four single envs in one process (the goal envs have no batched version). Run at a
+# there; the same 20 k env steps here). Four single envs in one process (the goal envs have no batched version). Run at a
 # rung of the difficulty ladder (park_env.ladder): `level` sets the training and validation
 # episodes' start and tolerance; the benchmark evaluation uses env_config alone.
 name: goal_her_tqc
@@ -11,7 +11,7 @@ env_config:
 level: near_goal
 n_envs: 4
 vectorised: dummy
-total_timesteps: 100000
+total_timesteps: 20000
 seed: 0
 torch_threads: 1
 policy:
@@ -31,7 +31,7 @@ hyperparams:
 her:
   n_sampled_goal: 4
   goal_selection_strategy: future
-eval_freq: 10000
+eval_freq: 5000
 eval_episodes: 32
 eval_envs: 8
 select_by: success
