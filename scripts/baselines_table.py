@@ -11,7 +11,7 @@ The spec (read with yaml.safe_load) is a list of rows::
 
 Each policy (an SB3 model file with its sidecar) or the expert drives one episode in each of
 the held-out scenes eval_seed(0 … episodes − 1) of the row's level; several policies of one row
-(seeds) are pooled. Writes table.md and table.csv: success and collisions (Wilson), time,
+(seeds) are pooled; a row's own ``episodes`` entry overrides --episodes. Writes table.md and table.csv: success and collisions (Wilson), time,
 max_curv_rate and dry_steer (Student-t), 95 % intervals, and the training budget from the run
 records (env steps, wall time).
 """
@@ -77,7 +77,7 @@ def main() -> None:
     ]
     out_rows = []
     for row in rows:
-        result = table_row(row_ends(row, args.episodes))
+        result = table_row(row_ends(row, int(row.get("episodes", args.episodes))))
         steps, minutes = budget(row)
         out_rows.append(
             {
