@@ -55,7 +55,7 @@ def level_ends(
         raise ValueError(f"episodes must be >= 1, got {episodes!r}")
     env = level_env(env_id, level, env_config, episodes)
     try:
-        return episode_ends(env, act, eval_seed(0))  # type: ignore[arg-type]
+        return episode_ends(env, act, eval_seed(0))
     finally:
         env.close()
 

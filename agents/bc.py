@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 import torch
+from stable_baselines3.common.vec_env import VecEnv
 
 from agents.train_config import BCConfig
 from park_env.envs.batch import track_expert
@@ -256,19 +257,24 @@ class Validation:
         return self.success_rate - self.collision_rate
 
 
+def _as_batch(obs: Any) -> Any:
+    """A vector env's observations as an array (a goal env's dict of arrays as it is)."""
+    return obs if isinstance(obs, dict) else np.asarray(obs)
+
+
 def episode_ends(
-    env: ParkingVecEnv, act: Callable[[np.ndarray], np.ndarray], scene_seed: int
+    env: ParkingVecEnv | VecEnv, act: Callable[[Any], np.ndarray], scene_seed: int
 ) -> list[dict[str, Any]]:
     """One episode in each of the env's scenes (scene i seeded with ``scene_seed + i``), the
     actions ``act(observations)`` ``(N, 2)`` every step; the end-of-episode info of each scene
     (later episodes of a scene that ended early are not waited for)."""
     env.seed(scene_seed)
-    obs = np.asarray(env.reset())
+    obs = _as_batch(env.reset())
     running = np.ones(env.num_envs, dtype=bool)
     ends: list[dict[str, Any]] = [{} for _ in range(env.num_envs)]
     while running.any():
         next_obs, _, dones, infos = env.step(act(obs))
-        obs = np.asarray(next_obs)
+        obs = _as_batch(next_obs)
         for i in np.flatnonzero(dones & running).tolist():
             ends[i] = infos[i]
             running[i] = False

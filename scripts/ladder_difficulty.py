@@ -69,7 +69,8 @@ def main() -> None:
         rnd = level_ends("park_env/ParallelParking-v0", name, {}, random_act, args.episodes)
         lines.append(
             f"| `{name}` | {level.description} | {resolved.max_episode_steps} "
-            f"| {gear_changes_left(name, args.episodes):.2f} | {steps.mean():.0f} [{steps.max():.0f}] "
+            f"| {gear_changes_left(name, args.episodes):.2f} "
+            f"| {steps.mean():.0f} [{steps.max():.0f}] "
             f"| {np.mean([e['stops'] for e in ends]):.2f} "
             f"| {np.mean([e['path_length'] for e in ends]):.2f} "
             f"| {np.mean([bool(e['success']) for e in ends]):.2f} "

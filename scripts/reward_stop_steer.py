@@ -5,8 +5,8 @@ holding still while steering against creeping while steering.
 
 From the start pose of held-out scene eval_seed(0) of the free env, at rest, the steering
 sweeps to full lock towards the kerb (31 steps at the steering-rate limit) and the vehicle
-then reverses towards the slot at cruise speed for 15 steps: *stopped* holds the speed action at 0 during the sweep, *creep*
-reverses at 0.1 (0.03 m/s). The returns of both under the default reward and with
+then reverses towards the slot at cruise speed for 15 steps: *stopped* holds the speed
+action at 0 during the sweep, *creep* reverses at 0.1 (0.03 m/s). The returns of both under the default reward and with
 ``reward.excess_curvature_rate`` = 1, and the benchmark's ``max_curv_rate`` and ``dry_steer`` of
 each, show which one a return-maximising policy is pushed towards.
 """
@@ -32,9 +32,8 @@ def episode(creep: float, reward: dict[str, float]) -> tuple[float, dict[str, fl
     env.reset(seed=eval_seed(0))
     actions = [(-creep, -1.0)] * SWEEP + [(-1.0, 0.0)] * DRIVE + [(0.0, 0.0)] * 10
     total = 0.0
-    info: dict = {}
     for k, a in enumerate(actions):
-        _, r, terminated, truncated, info = env.step(np.array(a, dtype=np.float32))
+        _, r, terminated, truncated, _ = env.step(np.array(a, dtype=np.float32))
         total += float(r)
         if terminated or truncated:
             raise RuntimeError(f"episode ended at step {k}")
