@@ -6,9 +6,10 @@ holding still while steering against creeping while steering.
 From the start pose of held-out scene eval_seed(0) of the free env, at rest, the steering
 sweeps to full lock towards the kerb (31 steps at the steering-rate limit) and the vehicle
 then reverses towards the slot at cruise speed for 15 steps: *stopped* holds the speed
-action at 0 during the sweep, *creep* reverses at 0.1 (0.03 m/s). The returns of both under the default reward and with
-``reward.excess_curvature_rate`` = 1, and the benchmark's ``max_curv_rate`` and ``dry_steer`` of
-each, show which one a return-maximising policy is pushed towards.
+action at 0 during the sweep, *creep* reverses at 0.1 (0.03 m/s). The returns of both under
+the default reward and with ``reward.excess_curvature_rate`` = 1, and the benchmark's
+``max_curv_rate`` and ``dry_steer`` of each, show which one a return-maximising policy is
+pushed towards.
 """
 
 from __future__ import annotations
