@@ -475,9 +475,12 @@ def train(
             validation_seed(0),
         )
         bc_time = time.monotonic() - t0
-        if config.clone_regulariser is not None:
-            assert isinstance(model, ClonePPO)
-            model.hold_to_clone(config.clone_regulariser.weight, config.clone_regulariser.epochs)
+    if config.init_policy is not None:
+        start_from = ALGORITHM_CLASSES[config.algo].load(config.init_policy, device="cpu")
+        model.policy.load_state_dict(start_from.policy.state_dict())
+    if config.clone_regulariser is not None:
+        assert isinstance(model, ClonePPO)
+        model.hold_to_clone(config.clone_regulariser.weight, config.clone_regulariser.epochs)
 
     callbacks: list[BaseCallback] = [ProgressBarCallback(config.total_timesteps, progress)]
     validation = None

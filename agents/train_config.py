@@ -21,6 +21,7 @@ A config file holds one mapping::
     eval_envs: 16
     bc: null                           # behaviour-cloning warm start, see BCConfig
     clone_regulariser: null            # PPO after bc: steps back towards the clone
+    init_policy: null                  # start from this model file's policy (instead of bc)
     curriculum: null                   # episode starts along the expert's path, see
                                        # CurriculumConfig
     select_by: mean_reward             # shipped checkpoint: best validation mean_reward, or
@@ -438,6 +439,7 @@ class TrainConfig:
     eval_envs: int = 16
     bc: BCConfig | None = None
     clone_regulariser: CloneRegulariserConfig | None = None
+    init_policy: str | None = None
     curriculum: CurriculumConfig | None = None
     select_by: Literal["mean_reward", "success"] = "mean_reward"
 
@@ -495,8 +497,13 @@ class TrainConfig:
                     "env_config.start_share (or the level's) and curriculum both set the "
                     "episode starts; keep one"
                 )
-        if self.clone_regulariser is not None and (self.bc is None or self.algo != "ppo"):
-            raise ValueError("clone_regulariser needs algo: ppo and a bc warm start to hold to")
+        start = self.bc is not None or self.init_policy is not None
+        if self.clone_regulariser is not None and (not start or self.algo != "ppo"):
+            raise ValueError(
+                "clone_regulariser needs algo: ppo and a bc warm start or init_policy to hold to"
+            )
+        if self.init_policy is not None and self.bc is not None:
+            raise ValueError("init_policy and bc both set the starting policy; keep one")
         if self.algo == "td3" and self.policy.log_std_init is not None:
             raise ValueError("policy.log_std_init does not apply to td3 (a deterministic actor)")
         if self.policy.frozen_actions and self.algo != "ppo":

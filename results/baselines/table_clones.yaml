@@ -5,3 +5,8 @@
   level: start_disturbed
   policies: [results/baselines/runs/residual_bc_clone_seed0.zip]
   records: [results/baselines/runs/residual_bc_clone_seed0.run.json]
+- algorithm: BC + DAgger, then PPO held near the clone (demonstrations)
+  task: free
+  level: start
+  policies: [results/policies/free_bc_clone_ppo_seed0.zip]
+  records: [results/policies/free_bc_clone_ppo_seed0.run.json]

@@ -1,0 +1,40 @@
+# free_bc_clone_ppo.yaml continued: its shipped policy (BC + DAgger, then 1 M PPO steps held
+# near the clone; validation success 0.30 -> 0.78, still rising) fine-tuned for 3 M more PPO
+# steps, held near that policy (the BC phase took 61 min on the loaded machine, so the RL phase
+# continues from the file instead of repeating it). Same env, reward and hyper-parameters.
+name: free_bc_clone_ppo_continued
+algo: ppo
+env_id: park_env/ParallelParking-v0
+env_config:
+  suite: standard
+  reward:
+    excess_curvature_rate: 1.0
+n_envs: 64
+vectorised: batched
+total_timesteps: 3000000
+seed: 0
+torch_threads: 1
+policy:
+  net_arch: [256, 256]
+  activation: relu
+  log_std_init: -3.0
+hyperparams:
+  learning_rate: 3.0e-5
+  n_steps: 256
+  batch_size: 2048
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.1
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  target_kl: 0.02
+eval_freq: 250000
+eval_episodes: 64
+eval_envs: 64
+select_by: success
+init_policy: results/policies/free_bc_clone_ppo_seed0.zip
+clone_regulariser:
+  weight: 1.0
+  epochs: 1
