@@ -195,3 +195,26 @@ def test_sigterm_stops_training_and_the_run_still_writes_its_files(tmp_path):
     assert result.run["env_steps"] < config.total_timesteps
     assert result.policy.is_file() and result.record.is_file()
     assert signal.getsignal(signal.SIGTERM) is not _interrupt  # the handler was put back
+
+
+def test_init_policy_starts_from_a_model_file_and_excludes_bc(tmp_path):
+    source = train(_clone_config(None), tmp_path / "source", command=["test"], progress=False)
+    config = load_config(
+        BASELINES / "free_bc_clone_ppo_continued.yaml",
+        [
+            *TINY,
+            *PPO_TINY,
+            f"init_policy={source.policy}",
+            "total_timesteps=64",
+            "hyperparams.learning_rate=1.0e-12",
+            "policy.net_arch=[32, 32]",
+        ],
+    )
+    result = train(config, tmp_path / "continued", command=["test"], progress=False)
+    obs = _probe(config)
+    ppo = ALGORITHM_CLASSES["ppo"]
+    before = ppo.load(source.policy, device="cpu").predict(obs, deterministic=True)[0]
+    after = ppo.load(result.policy, device="cpu").predict(obs, deterministic=True)[0]
+    np.testing.assert_allclose(after, before, atol=1e-5)  # a learning rate of 1e-12: unchanged
+    with pytest.raises(ValueError, match="init_policy and bc both"):
+        load_config(BASELINES / "free_bc_clone_ppo.yaml", [f"init_policy={source.policy}"])
