@@ -428,8 +428,14 @@ def test_config_trains_saves_reloads_and_evaluates(tmp_path, path):
                 for r in record["bc"]["rounds"]
             ]
         )
-        # the best round on the validation scenes is kept, the latest of equals
-        assert record["bc"]["kept_round"] == np.flatnonzero(scores == scores.max())[-1]
+        # the best round on the validation scenes is kept: the latest of equals, or with
+        # prefer: smoothest the one of lowest mean max_curv_rate
+        best = np.flatnonzero(scores == scores.max())
+        if config.bc.prefer == "smoothest":
+            curv = [record["bc"]["rounds"][i]["validation_max_curv_rate"] for i in best]
+            assert record["bc"]["kept_round"] == best[int(np.argmin(curv))]
+        else:
+            assert record["bc"]["kept_round"] == best[-1]
     if config.her is not None:  # SB3 loads a HER model with an env (agents/learned.py too)
         cls = ALGORITHM_CLASSES[config.algo]
         model = cls.load(result.policy, env=make_env(config, 1, "dummy"), device="cpu")
