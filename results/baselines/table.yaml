@@ -5,7 +5,7 @@
 - {algorithm: expert (reference), task: tracking, level: reversing, driver: expert}
 - {algorithm: expert (reference), task: tracking, level: start, driver: expert}
 - {algorithm: expert (reference), task: residual, level: start_disturbed, driver: expert}
-- algorithm: BC + DAgger tracking clone, planner v1 (reference, 0 RL steps)
+- algorithm: BC + DAgger tracking clone, shipped (reference, 0 RL steps)
   task: tracking
   level: start
   policies: [results/policies/tracking_ppo_bc_seed0.zip]
@@ -15,7 +15,7 @@
   level: near_goal
   policies: [results/baselines/runs/goal_her_tqc_seed0.zip]
   records: [results/baselines/runs/goal_her_tqc_seed0.run.json]
-- algorithm: BC + DAgger residual clone, planner v1 (reference, 0 RL steps)
+- algorithm: BC + DAgger residual clone, shipped (reference, 0 RL steps)
   task: residual
   level: start_disturbed
   policies: [results/policies/residual_ppo_bc_seed0.zip]

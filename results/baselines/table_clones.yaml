@@ -10,3 +10,8 @@
   level: start
   policies: [results/policies/free_bc_clone_ppo_seed0.zip]
   records: [results/policies/free_bc_clone_ppo_seed0.run.json]
+- algorithm: the same, RL continued to 4 M steps in all (demonstrations)
+  task: free
+  level: start
+  policies: [results/policies/free_bc_clone_ppo_continued_seed0.zip]
+  records: [results/policies/free_bc_clone_ppo_continued_seed0.run.json]
