@@ -109,7 +109,7 @@ def main() -> None:
         "* The benchmark's horizon is "
         f"{c.max_episode_steps} steps; the expert needs about half of it from the start pose "
         "(above), so a discount of 0.99 (a 100-step horizon) sees the goal bonus only in the "
-        "last tenth of the manoeuvre.",
+        "last fifth of the manoeuvre.",
         "",
     ]
     args.out.parent.mkdir(parents=True, exist_ok=True)
