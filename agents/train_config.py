@@ -3,9 +3,11 @@
 A config file holds one mapping::
 
     name: residual_ppo                 # run name: files are <out>/<name>_seed<S>.*
-    algo: ppo                          # ppo, sac or td3
+    algo: ppo                          # ppo, sac, td3 or tqc (sb3-contrib)
     env_id: park_env/ParallelParkingResidual-v0
     env_config: {suite: disturbed}     # EnvConfig overrides (validated by EnvConfig)
+    level: null                        # a rung of park_env.ladder under env_config (training
+                                       # and validation; the sidecar keeps env_config alone)
     n_envs: 64
     vectorised: batched                # batched (ParkingVecEnv), subproc or dummy
     total_timesteps: 3000000
@@ -18,8 +20,12 @@ A config file holds one mapping::
     eval_episodes: 32
     eval_envs: 16
     bc: null                           # behaviour-cloning warm start, see BCConfig
+    clone_regulariser: null            # PPO after bc: steps back towards the clone
+    init_policy: null                  # start from this model file's policy (instead of bc)
     curriculum: null                   # episode starts along the expert's path, see
                                        # CurriculumConfig
+    select_by: mean_reward             # shipped checkpoint: best validation mean_reward, or
+                                       # success (success rate minus collision rate)
     plan_bank_episodes: 0              # batched: episodes per training scene planned ahead
 
 ``plan_bank_episodes`` (batched only): before training, the first this many episodes of every
@@ -48,8 +54,9 @@ import yaml
 
 from agents.base import check_env_id
 from park_env.envs.config import EnvConfig
+from park_env.ladder import get_level, level_overrides
 
-ALGORITHMS = ("ppo", "sac", "td3")
+ALGORITHMS = ("ppo", "sac", "td3", "tqc")
 ACTION_SIZE = 2  # every park_env env: (speed, steering rate)
 VECTORISATIONS = ("batched", "subproc", "dummy")
 GOAL_ENV_IDS = ("park_env/ParallelParkingGoal-v0", "park_env/ParallelParkingTrackGoal-v0")
@@ -229,6 +236,17 @@ class SACParams:
 
 
 @dataclass(frozen=True)
+class TQCParams(SACParams):
+    """TQC's hyper-parameters (sb3-contrib): SAC's, and the quantiles dropped per critic."""
+
+    top_quantiles_to_drop_per_net: int = 2
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        _positive(self, "hyperparams", ("top_quantiles_to_drop_per_net",), strict=False)
+
+
+@dataclass(frozen=True)
 class TD3Params:
     """TD3's hyper-parameters; ``action_noise_std`` is Gaussian exploration noise (× range)."""
 
@@ -261,8 +279,13 @@ def _unit_interval(obj: Any, names: Sequence[str]) -> None:
             raise ValueError(f"hyperparams.{name} must be in (0, 1], got {value!r}")
 
 
-HYPERPARAMS: dict[str, type] = {"ppo": PPOParams, "sac": SACParams, "td3": TD3Params}
-Hyperparams = PPOParams | SACParams | TD3Params
+HYPERPARAMS: dict[str, type] = {
+    "ppo": PPOParams,
+    "sac": SACParams,
+    "td3": TD3Params,
+    "tqc": TQCParams,
+}
+Hyperparams = PPOParams | SACParams | TD3Params | TQCParams
 
 
 @dataclass(frozen=True)
@@ -348,6 +371,25 @@ class BCConfig:
 
 
 @dataclass(frozen=True)
+class CloneRegulariserConfig:
+    """PPO fine-tuning of a behaviour-cloned start held near the clone.
+
+    After each PPO update (SB3's clipped surrogate, unchanged), ``epochs`` passes over the
+    rollout's observations in minibatches of PPO's ``batch_size`` take Adam steps (PPO's
+    optimiser and learning rate) on ``weight`` × the mean squared difference between the
+    policy's deterministic action and the frozen clone's on the same observations: a proximal
+    step back towards the clone on the states the policy now visits.
+    """
+
+    weight: float = 1.0
+    epochs: int = 1
+
+    def __post_init__(self) -> None:
+        _check_fields(self, "clone_regulariser")
+        _positive(self, "clone_regulariser", ("weight", "epochs"))
+
+
+@dataclass(frozen=True)
 class CurriculumConfig:
     """A reverse curriculum along the expert's path, for the batched envs.
 
@@ -387,9 +429,10 @@ class TrainConfig:
     """One training run (see the module docstring)."""
 
     name: str
-    algo: Literal["ppo", "sac", "td3"]
+    algo: Literal["ppo", "sac", "td3", "tqc"]
     env_id: str
     env_config: Mapping[str, Any] = field(default_factory=dict)
+    level: str | None = None
     n_envs: int = 64
     vectorised: Literal["batched", "subproc", "dummy"] = "batched"
     total_timesteps: int = 1_000_000
@@ -402,7 +445,10 @@ class TrainConfig:
     eval_episodes: int = 32
     eval_envs: int = 16
     bc: BCConfig | None = None
+    clone_regulariser: CloneRegulariserConfig | None = None
+    init_policy: str | None = None
     curriculum: CurriculumConfig | None = None
+    select_by: Literal["mean_reward", "success"] = "mean_reward"
     plan_bank_episodes: int = 0
 
     def __post_init__(self) -> None:
@@ -420,6 +466,9 @@ class TrainConfig:
             raise ValueError(f"config.env_config must be a mapping, got {self.env_config!r}")
         EnvConfig.from_overrides(None, dict(self.env_config))  # names an unknown key or value
         object.__setattr__(self, "env_config", types.MappingProxyType(dict(self.env_config)))
+        if self.level is not None:
+            get_level(self.level)  # names an unknown level
+            EnvConfig.from_overrides(None, self.task_env_config())
         _positive(self, "config", ("n_envs", "torch_threads"))
         _positive(self, "config", ("total_timesteps",), strict=self.bc is None)
         _positive(self, "config", ("eval_episodes", "eval_envs"))
@@ -455,14 +504,28 @@ class TrainConfig:
         if self.curriculum is not None:
             if self.vectorised != "batched":
                 raise ValueError(f"curriculum needs vectorised: batched, got {self.vectorised!r}")
-            if "start_share" in self.env_config:
+            if "start_share" in self.task_env_config():
                 raise ValueError(
-                    "env_config.start_share and curriculum both set the episode starts; keep one"
+                    "env_config.start_share (or the level's) and curriculum both set the "
+                    "episode starts; keep one"
                 )
+        start = self.bc is not None or self.init_policy is not None
+        if self.clone_regulariser is not None and (not start or self.algo != "ppo"):
+            raise ValueError(
+                "clone_regulariser needs algo: ppo and a bc warm start or init_policy to hold to"
+            )
+        if self.init_policy is not None and self.bc is not None:
+            raise ValueError("init_policy and bc both set the starting policy; keep one")
         if self.algo == "td3" and self.policy.log_std_init is not None:
             raise ValueError("policy.log_std_init does not apply to td3 (a deterministic actor)")
         if self.policy.frozen_actions and self.algo != "ppo":
             raise ValueError(f"policy.frozen_actions is implemented for ppo only, not {self.algo}")
+
+    def task_env_config(self) -> dict[str, Any]:
+        """The env overrides of training and validation: the level's, then ``env_config``."""
+        if self.level is None:
+            return _plain(self.env_config)
+        return level_overrides(self.level, _plain(self.env_config))
 
     def to_dict(self) -> dict[str, Any]:
         """Plain-dict form, the same keys as the YAML file (for run records)."""
@@ -504,7 +567,13 @@ def config_from_dict(values: Any, where: str = "config") -> TrainConfig:
     kwargs["algo"] = algo
     kwargs["policy"] = _build(PolicyConfig, values.get("policy"), "policy")
     kwargs["hyperparams"] = _build(HYPERPARAMS[algo], values.get("hyperparams"), "hyperparams")
-    for key, cls in (("her", HERConfig), ("bc", BCConfig), ("curriculum", CurriculumConfig)):
+    sections: tuple[tuple[str, type], ...] = (
+        ("her", HERConfig),
+        ("bc", BCConfig),
+        ("clone_regulariser", CloneRegulariserConfig),
+        ("curriculum", CurriculumConfig),
+    )
+    for key, cls in sections:
         if values.get(key) is not None:
             kwargs[key] = _build(cls, values[key], key)
     if kwargs.get("env_config") is None:
