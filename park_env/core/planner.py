@@ -698,16 +698,18 @@ def max_spacing(path: PathSamples) -> float:
 
 
 def plan_summary(plan: Plan) -> dict[str, Any]:
-    """The scalar part of the plan, for tables."""
-    m = plan.manoeuvre
+    """The scalar part of the plan, for tables (R1, R2, Lp of the manoeuvre driven)."""
+    d = plan.design
     return {
         "feasible": plan.feasible,
         "outcome": plan.outcome.value if plan.outcome else None,
         "continuous": plan.continuous,
-        "R1": m.r1 if m else None,
-        "R2": m.r2 if m else None,
-        "Lp": m.lp if m else None,
+        "R1": d[0] if d else None,
+        "R2": d[1] if d else None,
+        "Lp": d[2] if d else None,
         "delta": plan.delta,
         "speed": plan.speed,
+        "moves": plan.moves,
+        "max_rate_ratio": plan.max_rate_ratio,
         "reason": plan.reason,
     }
