@@ -128,39 +128,6 @@ def profile_rows(pieces: Sequence[CurvaturePiece]) -> FloatArray:
     return np.array([(p.kappa0, p.sharpness, p.length) for p in pieces], dtype=float).reshape(-1, 3)
 
 
-def arc_end(kappa: float, length: float) -> tuple[float, float, float]:
-    """End pose of an arc (or straight) of curvature ``kappa`` driven forward from the origin."""
-    t = kappa * length
-    if abs(t) < 1e-9:
-        return length * (1 - t * t / 6), length * t / 2 * (1 - t * t / 12), t
-    return math.sin(t) / kappa, (1.0 - math.cos(t)) / kappa, t
-
-
-def piece_ends(pieces: Sequence[CurvaturePiece]) -> list[tuple[float, float, float]]:
-    """End pose of each piece driven forward from the origin."""
-    out = []
-    for p in pieces:
-        pose = np.zeros(3)
-        advance(pose, 0.0, p.kappa0, p.sharpness, 0.0, p.length)
-        out.append((float(pose[0]), float(pose[1]), float(pose[2])))
-    return out
-
-
-def piece_end(piece: CurvaturePiece) -> tuple[float, float, float]:
-    """End pose of ``piece`` driven forward from the origin."""
-    if piece.sharpness == 0.0:
-        return arc_end(piece.kappa0, piece.length)
-    return piece_ends([piece])[0]
-
-
-def compose(
-    a: tuple[float, float, float], b: tuple[float, float, float]
-) -> tuple[float, float, float]:
-    """Pose ``b``, given in the frame of pose ``a``, in the frame ``a`` is given in."""
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], a[2] + b[2]
-
-
 def integrate(
     pose: tuple[float, float, float],
     pieces: Sequence[CurvaturePiece],
