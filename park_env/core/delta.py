@@ -128,16 +128,22 @@ def max_speed_for_delta(
     return min(num / (K1 * rho1), num / (K2 * (rho1 + rho2)), num / (K3 * rho2))
 
 
+def rate_needs(
+    kappa: FloatArray, dkappa_ds: FloatArray, speed: float, wheelbase: float, max_steer_rate: float
+) -> FloatArray:
+    """φ̇ / φ̇max of the exact bound at each sample with curvature ``kappa`` and slope
+    ``dkappa_ds``, driven at ``speed``."""
+    k, dk = np.asarray(kappa, dtype=float), np.asarray(dkappa_ds, dtype=float)
+    need = speed * wheelbase * np.abs(dk) / (1.0 + (wheelbase * k) ** 2)
+    return np.asarray(need / max_steer_rate)
+
+
 def rate_ratio(
     kappa: FloatArray, dkappa_ds: FloatArray, speed: float, wheelbase: float, max_steer_rate: float
 ) -> float:
-    """max φ̇ / φ̇max of the exact bound along samples with curvature ``kappa`` and slope
-    ``dkappa_ds``, driven at ``speed``; 0 for no samples."""
-    if len(kappa) == 0:
-        return 0.0
-    k, dk = np.asarray(kappa, dtype=float), np.asarray(dkappa_ds, dtype=float)
-    need = speed * wheelbase * np.abs(dk) / (1.0 + (wheelbase * k) ** 2)
-    return float(np.max(need)) / max_steer_rate
+    """max φ̇ / φ̇max of the exact bound (:func:`rate_needs`); 0 for no samples."""
+    need = rate_needs(kappa, dkappa_ds, speed, wheelbase, max_steer_rate)
+    return float(np.max(need, initial=0.0))
 
 
 def max_rate_speed(ratio_at_speed: float, speed: float) -> float:

@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from park_env.core.clothoid import CurvaturePiece, clothoid_to, sampled
-from park_env.core.geometry import footprint_collides
+from park_env.core.delta import rate_needs
 from park_env.core.path import (
     MAX_SAMPLE_SPACING,
     SAMPLE_SPACING,
@@ -45,13 +45,13 @@ from park_env.core.path import (
     concatenate,
     straight,
 )
-from park_env.core.scene import Scene, infeasibility_reason
+from park_env.core.scene import CURVATURE_TOLERANCE, Scene, infeasibility_reason
+from park_env.core.scene import path_problem as exact_problem
 from park_env.core.vehicle import VehicleParams, require_positive
 
 Pose = tuple[float, float, float]
 
 SHARPNESS_SHARE = 0.9  # σ = 0.9 φ̇max / (l v): the rate bound holds with 10 % to spare
-CURVATURE_TOLERANCE = 1e-9  # m⁻¹, round-off allowed in |κ| ≤ 1/Rmin
 RATE_TOLERANCE = 1e-9  # round-off allowed in max_rate_ratio ≤ 1
 CLEARANCE_SHARE = 0.01  # × width: the search's footprint margin
 HEADING_CAP = 1.3  # rad: no shuffle ends with |heading| above this
@@ -141,16 +141,10 @@ class _Checker:
     """Footprint test of the search: the exact check with the footprint grown by ``margin``."""
 
     def __init__(self, scene: Scene, margin: float) -> None:
-        v = scene.vehicle
         self.scene, self.margin = scene, margin
-        self.dims = (v.length + 2 * margin, v.width + 2 * margin, v.rear_overhang + margin)
-
-    def hits(self, path: PathSamples) -> np.ndarray:
-        s = self.scene
-        return np.asarray(footprint_collides(path.poses, s.boxes, s.kerb_y, s.far_y, *self.dims))
 
     def free(self, path: PathSamples) -> bool:
-        return not bool(np.any(self.hits(path)))
+        return not self.scene.path_collides(path.poses, self.margin)
 
 
 def search_margin(scene: Scene) -> float:
@@ -387,29 +381,23 @@ def rate_ratios(path: PathSamples, vehicle: VehicleParams, speed: float) -> np.n
     """v · l · |dκ/ds| / ((1 + (lκ)²) φ̇max) on each moving interval between samples (dκ/ds by
     finite differences, exact on clothoids; κ the smaller of the two ends in magnitude)."""
     ds = np.diff(path.s)
-    dk = np.diff(path.curvature)
     moving = ds > 0
-    slope = np.abs(dk[moving]) / ds[moving]
+    slope = np.abs(np.diff(path.curvature)[moving]) / ds[moving]
     k = np.minimum(np.abs(path.curvature[:-1]), np.abs(path.curvature[1:]))[moving]
-    lk = vehicle.wheelbase * k
-    return np.asarray(speed * vehicle.wheelbase * slope / ((1 + lk**2) * vehicle.max_steer_rate))
+    return rate_needs(k, slope, speed, vehicle.wheelbase, vehicle.max_steer_rate)
 
 
 def path_problem(scene: Scene, path: PathSamples, speed: float) -> str | None:
     """Why a multi-move path fails the contract's checks, or None: exact footprint check on
     every sample, spacing, |κ| ≤ 1/Rmin, rate bound, zero curvature at each direction change,
     exact start and goal poses."""
-    hits = scene.collides(path.poses)
-    if np.any(hits):
-        i = int(np.argmax(hits))
-        return f"collides at s={path.s[i]:.3f} m (x={path.x[i]:.3f}, y={path.y[i]:.3f})"
+    problem = exact_problem(scene, path)
+    if problem is not None:
+        return problem
     spacing = float(np.max(np.diff(path.s))) if len(path) > 1 else 0.0
     if spacing > MAX_SAMPLE_SPACING:
         return f"sample spacing {spacing:.4f} m exceeds {MAX_SAMPLE_SPACING} m"
     v = scene.vehicle
-    k_max = float(np.max(np.abs(path.curvature)))
-    if k_max > v.max_curvature + CURVATURE_TOLERANCE:
-        return f"|curvature| reaches {k_max:.4f} > 1/Rmin = {v.max_curvature:.4f} m^-1"
     ratio = rate_ratios(path, v, speed)
     if ratio.size and float(ratio.max()) > 1 + RATE_TOLERANCE:
         return f"steering rate reaches {float(ratio.max()):.3f} x the limit at {speed:.3f} m/s"

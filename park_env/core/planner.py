@@ -55,17 +55,16 @@ from park_env.core.delta import (
     max_rate_speed,
     rate_ratio,
 )
-from park_env.core.geometry import FloatArray, footprint_collides
+from park_env.core.geometry import FloatArray
 from park_env.core.multi_move import MultiMovePlan, plan_multi_move
 from park_env.core.path import PathSamples, concatenate, straight
-from park_env.core.scene import Scene, infeasibility_reason
+from park_env.core.scene import CURVATURE_TOLERANCE, Scene, infeasibility_reason, path_problem
 from park_env.core.selector import SELECTORS
 from park_env.core.two_arc import ClosedForms, TwoArc, closed_forms, manoeuvre_for_lp
 
 # R1 / Rmin candidates, tightest first.
 R1_LADDER = (1.0, 1.1, 1.2, 1.35, 1.5, 1.6, 1.7, 1.8, 1.9, 2.0, 2.25, 2.5)
 SPLINES = ("clothoid", "arcs")
-CURVATURE_TOLERANCE = 1e-9  # m⁻¹, for floating-point round-off in |κ| ≤ 1/Rmin
 SPLINE_SAMPLE_SPACING = 0.018  # m, target spacing of spline samples (the contract allows 0.02)
 # Seed construction ("arcs"): end triples spaced END_SPACING·δ, first vertex on the arc
 # END_ARC_START·δ from the end: the least curvature overshoot in the end transitions over a
@@ -287,29 +286,6 @@ def approach_path(scene: Scene, lp: float) -> PathSamples:
     return straight(scene.start_x, scene.lateral_offset, 0.0, abs(distance), direction)
 
 
-def _path_problem(scene: Scene, path: PathSamples, margin: float = 0.0) -> str | None:
-    """Why a path fails the exact checks, or None; ``margin`` (m) inflates the footprint on
-    every side."""
-    v = scene.vehicle
-    hits = footprint_collides(
-        path.poses,
-        scene.boxes,
-        scene.kerb_y,
-        scene.far_y,
-        v.length + 2 * margin,
-        v.width + 2 * margin,
-        v.rear_overhang + margin,
-    )
-    if np.any(hits):
-        i = int(np.argmax(hits))
-        within = f" within {margin * 100:.0f} cm" if margin > 0 else ""
-        return f"collides{within} at s={path.s[i]:.3f} m (x={path.x[i]:.3f}, y={path.y[i]:.3f})"
-    kmax = float(np.max(np.abs(path.curvature)))
-    if kmax > v.max_curvature + CURVATURE_TOLERANCE:
-        return f"|curvature| reaches {kmax:.4f} > 1/Rmin = {v.max_curvature:.4f} m^-1"
-    return None
-
-
 _OUTCOME_RANK = {Outcome.CONTINUOUS: 0, Outcome.REDUCED_SPEED: 1, Outcome.DISCONTINUOUS: 2}
 
 
@@ -378,7 +354,7 @@ class _Planning:
         else:
             path = self.timed("spline", sample_reverse_spline, vertices)
             problem = self.timed(
-                "exact_check", _path_problem, scene, path, self.config.spline_clearance
+                "exact_check", path_problem, scene, path, self.config.spline_clearance
             )
         if problem is not None:
             self.rejections.append(f"{label}: {problem}")
@@ -393,7 +369,7 @@ class _Planning:
         manoeuvre, the plan's ``manoeuvre`` and the fallback."""
         for c in sorted(candidates, key=lambda c: c.forms.r1):
             problem = self.timed(
-                "exact_check", _path_problem, self.scene, c.manoeuvre.parking_path()
+                "exact_check", path_problem, self.scene, c.manoeuvre.parking_path()
             )
             if problem is None:
                 return c
@@ -413,7 +389,7 @@ class _Planning:
         """A feasible plan driving ``manoeuvre_path`` after the approach to P2 = design[2]."""
         scene, config = self.scene, self.config
         approach = approach_path(scene, design[2])
-        problem = self.timed("exact_check", _path_problem, scene, approach)
+        problem = self.timed("exact_check", path_problem, scene, approach)
         if problem is not None:  # the approach straight itself is blocked
             return self.infeasible(f"approach along the driving line {problem}")
         path = concatenate(approach, manoeuvre_path)

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from park_env.core.geometry import FloatArray, footprint_clearance, footprint_collides
+from park_env.core.path import PathSamples
 from park_env.core.vehicle import VehicleParams, require_finite, require_positive
 
 # Vehicle-relative defaults, chosen so that the default scene parks in one continuous manoeuvre.
@@ -122,11 +123,18 @@ class Scene:
         return (0.0, 0.0, 0.0)
 
     # -- exact checks -----------------------------------------------------------------------
-    def collides(self, poses: Any) -> Any:
-        """Whether the ego footprint at each pose ``(..., 3)`` overlaps an obstacle."""
+    def collides(self, poses: Any, margin: float = 0.0) -> Any:
+        """Whether the ego footprint at each pose ``(..., 3)``, grown by ``margin`` (m) on every
+        side, overlaps an obstacle."""
         v = self.vehicle
         return footprint_collides(
-            poses, self.boxes, self.kerb_y, self.far_y, v.length, v.width, v.rear_overhang
+            poses,
+            self.boxes,
+            self.kerb_y,
+            self.far_y,
+            v.length + 2 * margin,
+            v.width + 2 * margin,
+            v.rear_overhang + margin,
         )
 
     def clearance(self, poses: Any) -> Any:
@@ -136,9 +144,9 @@ class Scene:
             poses, self.boxes, self.kerb_y, self.far_y, v.length, v.width, v.rear_overhang
         )
 
-    def path_collides(self, poses: Any) -> bool:
+    def path_collides(self, poses: Any, margin: float = 0.0) -> bool:
         """Whether a sampled path (``(M, 3)`` poses) hits an obstacle anywhere."""
-        return bool(np.any(self.collides(poses)))
+        return bool(np.any(self.collides(poses, margin)))
 
     def to_dict(self) -> dict[str, float]:
         d = asdict(self)
@@ -156,6 +164,24 @@ def infeasibility_reason(scene: Scene) -> str | None:
         )
     if np.any(scene.collides(np.array(scene.goal_pose))):
         return "the goal pose overlaps an obstacle (kerb or parked car)"
+    return None
+
+
+CURVATURE_TOLERANCE = 1e-9  # m⁻¹, for floating-point round-off in |κ| ≤ 1/Rmin
+
+
+def path_problem(scene: Scene, path: PathSamples, margin: float = 0.0) -> str | None:
+    """Why a sampled path fails the exact checks every planned path must pass, or None: the
+    footprint (grown by ``margin``, m) collision-free at every sample and |κ| ≤ 1/Rmin."""
+    hits = scene.collides(path.poses, margin)
+    if np.any(hits):
+        i = int(np.argmax(hits))
+        within = f" within {margin * 100:.0f} cm" if margin > 0 else ""
+        return f"collides{within} at s={path.s[i]:.3f} m (x={path.x[i]:.3f}, y={path.y[i]:.3f})"
+    v = scene.vehicle
+    kmax = float(np.max(np.abs(path.curvature)))
+    if kmax > v.max_curvature + CURVATURE_TOLERANCE:
+        return f"|curvature| reaches {kmax:.4f} > 1/Rmin = {v.max_curvature:.4f} m^-1"
     return None
 
 
