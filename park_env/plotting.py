@@ -141,7 +141,6 @@ def draw_curvature(ax: Axes, plan: Plan) -> None:
     two_arc: PathSamples = plan.two_arc_path
     ax.plot(two_arc.s + start, two_arc.curvature, "k--", lw=1.0, label="two-arc")
     if plan.design is not None:  # the planned path reverses at its own P2
-        assert plan.manoeuvre is not None
         start = abs(plan.design[2] - plan.scene.start_x)
     label = "β-spline" if plan.continuous else "planned (stop and steer)"
     ax.plot(plan.path.s, plan.path.curvature, color="tab:red", lw=1.4, label=label)
