@@ -61,16 +61,37 @@ def clothoid_to(kappa0: float, kappa1: float, sharpness: float) -> CurvaturePiec
 def profile_samples(pieces: Sequence[CurvaturePiece], spacing: float) -> FloatArray:
     """Arc lengths along the whole profile at ≤ ``spacing``, with every piece's ends (a junction
     appears once)."""
-    out = []
+    return _grid(profile_rows(pieces), spacing)
+
+
+def _grid(rows: FloatArray, spacing: float) -> FloatArray:
+    return grid_rows(rows, spacing)
+
+
+@kernel
+def grid_rows(pieces: FloatArray, spacing: float) -> FloatArray:
+    """Row kernel of :func:`profile_samples` (pieces as rows κ0, σ, length). Piece i of length
+    L gets the points of ``linspace(0, L, n + 1)[:-1]``, n = ⌈L / spacing⌉, computed as numpy
+    does (k · L/n), then the profile's end."""
+    size = 1
+    for j in range(pieces.shape[0]):
+        if pieces[j, 2] != 0.0:
+            size += max(1, math.ceil(pieces[j, 2] / spacing))
+    out = np.empty(size)
+    count = 0
     offset = 0.0
-    for p in pieces:
-        if p.length == 0:
+    for j in range(pieces.shape[0]):
+        length = pieces[j, 2]
+        if length == 0.0:
             continue
-        n = max(1, math.ceil(p.length / spacing))
-        out.append(offset + np.linspace(0.0, p.length, n + 1)[:-1])
-        offset += p.length
-    out.append(np.array([offset]))
-    return np.concatenate(out)
+        n = max(1, math.ceil(length / spacing))
+        step = length / n
+        for k in range(n):
+            out[count] = offset + (k * step + 0.0)
+            count += 1
+        offset += length
+    out[count] = offset
+    return out
 
 
 # 4-point Gauss–Legendre nodes and weights on [0, 1].
@@ -137,28 +158,53 @@ def integrate(
     """The path of ``pieces`` driven in ``direction`` (+1 / −1) from ``pose``, at the sorted arc
     lengths ``s`` (within the profile's length; at a junction, the later piece). Reversing
     mirrors the forward path in the start frame's x axis."""
-    if direction not in (1, -1):
-        raise ValueError(f"direction must be +1 or -1, got {direction!r}")
-    if not pieces:  # the start pose alone
-        pieces = [CurvaturePiece(0.0, 0.0, 0.0)]
     s = np.ascontiguousarray(s, dtype=float)
     if np.any(np.diff(s) < 0):
         raise ValueError("arc lengths s must be sorted")
+    return _placed(pose, _rows_of(pieces), direction, s)
+
+
+def _rows_of(pieces: Sequence[CurvaturePiece]) -> FloatArray:
+    """:func:`profile_rows`, with the start pose alone (one empty piece) for no pieces."""
+    return profile_rows(pieces) if pieces else np.zeros((1, 3))
+
+
+def _placed(
+    pose: tuple[float, float, float], profile: FloatArray, direction: int, s: FloatArray
+) -> PathSamples:
+    """The path of the profile rows at arc lengths ``s`` known to be sorted."""
+    if direction not in (1, -1):
+        raise ValueError(f"direction must be +1 or -1, got {direction!r}")
     rows = np.empty((len(s), 4))
-    sample_rows(profile_rows(pieces), s, rows)
-    x, y, h, k = rows.T
-    # In the start frame: a reverse drive with steering κ is the forward one mirrored in x.
+    sample_rows(profile, s, rows)
     x0, y0, h0 = pose
-    fx, fh = direction * x, direction * h
-    c0, s0 = math.cos(h0), math.sin(h0)
-    return PathSamples(
-        x0 + c0 * fx - s0 * y,
-        y0 + s0 * fx + c0 * y,
-        h0 + fh,
-        k.copy(),
-        s.copy(),
-        np.full_like(s, float(direction)),
-    )
+    placed = np.empty((5, len(s)))
+    place_rows(rows, x0, y0, h0, math.cos(h0), math.sin(h0), float(direction), placed)
+    return PathSamples(placed[0], placed[1], placed[2], placed[3], s.copy(), placed[4])
+
+
+@kernel
+def place_rows(
+    rows: FloatArray,
+    x0: float,
+    y0: float,
+    h0: float,
+    c0: float,
+    s0: float,
+    direction: float,
+    out: FloatArray,
+) -> None:
+    """Forward rows (x, y, heading, κ) from the origin placed at the pose (x0, y0, h0) (c0, s0 its
+    cosine and sine), driven in ``direction``: out rows x, y, heading, κ, direction. In the start
+    frame a reverse drive with steering κ is the forward one mirrored in x."""
+    for i in range(rows.shape[0]):
+        fx = direction * rows[i, 0]
+        y = rows[i, 1]
+        out[0, i] = x0 + c0 * fx - s0 * y
+        out[1, i] = y0 + s0 * fx + c0 * y
+        out[2, i] = h0 + direction * rows[i, 2]
+        out[3, i] = rows[i, 3]
+        out[4, i] = direction
 
 
 def end_pose(
@@ -177,4 +223,5 @@ def sampled(
     spacing: float = SAMPLE_SPACING,
 ) -> PathSamples:
     """The path of ``pieces`` sampled at ≤ ``spacing``, every piece junction a sample."""
-    return integrate(pose, pieces, direction, profile_samples(pieces, spacing))
+    profile = _rows_of(pieces)
+    return _placed(pose, profile, direction, _grid(profile, spacing))
