@@ -88,9 +88,10 @@ def scene_seed_base(seed: int, offset: int = 0) -> int:
     return train_seed(seed * SEED_STRIDE + offset)
 
 
-def make_env(config: TrainConfig, n_envs: int, vectorised: str) -> VecEnv:
-    """The vector env of the config's task with a monitor (episode returns for the logs)."""
-    env_config = config.task_env_config()
+def make_env(config: TrainConfig, n_envs: int, vectorised: str, training: bool = False) -> VecEnv:
+    """The vector env of the config's task with a monitor (episode returns for the logs);
+    ``training``: with the config's training-only overrides."""
+    env_config = config.training_env_config() if training else config.task_env_config()
     if vectorised == "batched":
         return VecMonitor(ParkingVecEnv(config.env_id, n_envs, env_config))
     vec_cls = SubprocVecEnv if vectorised == "subproc" else DummyVecEnv
@@ -329,9 +330,15 @@ class StartCurriculum(BaseCallback):
 
     def _set(self) -> None:
         self.env.set_start_share(self.low, self.high)
-        self.history.append(
-            {"timesteps": int(self.num_timesteps), "start_share": [self.low, self.high]}
-        )
+        change: dict[str, Any] = {
+            "timesteps": int(self.num_timesteps),
+            "start_share": [self.low, self.high],
+        }
+        limit = self.curriculum.episode_limit(self.low)
+        if limit is not None:
+            self.env.set_episode_limit(limit)
+            change["max_episode_steps"] = limit
+        self.history.append(change)
 
     def _on_training_start(self) -> None:
         self._set()
@@ -470,7 +477,7 @@ def train(
         print("tensorboard is not installed: no TensorBoard logs", file=sys.stderr)
 
     train_base = scene_seed_base(config.seed)
-    env = make_env(config, config.n_envs, config.vectorised)
+    env = make_env(config, config.n_envs, config.vectorised, training=True)
     model = build_model(config, env, tensorboard_dir)
     env.seed(train_base)  # the model's seeding reseeded the env with the bare run seed
     banks: dict[str, PlanBank] = {}

@@ -8,6 +8,8 @@ A config file holds one mapping::
     env_config: {suite: disturbed}     # EnvConfig overrides (validated by EnvConfig)
     level: null                        # a rung of park_env.ladder under env_config (training
                                        # and validation; the sidecar keeps env_config alone)
+    train_env_config: {}               # EnvConfig overrides of the training episodes only
+                                       # (e.g. track_error_limit: 0.3); not in the sidecar
     n_envs: 64
     vectorised: batched                # batched (ParkingVecEnv), subproc or dummy
     total_timesteps: 3000000
@@ -117,8 +119,8 @@ def _check_value(where: str, value: Any, hint: Any) -> Any:
 def _check_fields(obj: Any, section: str) -> None:
     hints = typing.get_type_hints(type(obj))
     for f in fields(obj):
-        if f.name in ("env_config",):
-            continue
+        if f.name in ("env_config", "train_env_config"):
+            continue  # EnvConfig checks these
         value = getattr(obj, f.name)
         if hasattr(type(value), "__dataclass_fields__"):
             continue  # nested sections check themselves
@@ -402,12 +404,18 @@ class CurriculumConfig:
     * ``advance_at``: after a rollout in which at least ``min_episodes`` training episodes
       ended and at least this share of them succeeded, ``lo`` decreases by ``step`` (down to 0,
       where the starts cover the whole path up to ``hi``).
+    * ``horizon``: ``[first, last]`` policy steps, or ``None`` (the env's limit throughout).
+      The training episodes' limit grows linearly from ``first`` at the first ``lo`` to
+      ``last`` at ``lo = 0``, so that an episode from a start the policy cannot finish yet
+      costs about what the rest of the manoeuvre needs, not the full task's limit (which would
+      fill the rollouts with failures). Validation keeps the env's limit.
     """
 
     start_share: tuple[float, ...] = (0.9, 0.97)
     step: float = 0.05
     advance_at: float = 0.5
     min_episodes: int = 32
+    horizon: tuple[int, ...] | None = None
 
     def __post_init__(self) -> None:
         _check_fields(self, "curriculum")
@@ -418,10 +426,31 @@ class CurriculumConfig:
         _positive(self, "curriculum", ("step", "min_episodes"))
         if not 0 < self.advance_at <= 1:
             raise ValueError(f"curriculum.advance_at must be in (0, 1], got {self.advance_at!r}")
+        if self.horizon is not None:
+            if len(self.horizon) != 2 or not 0 < self.horizon[0] <= self.horizon[1]:
+                raise ValueError(
+                    f"curriculum.horizon must be [first, last] with 0 < first <= last, "
+                    f"got {list(self.horizon)!r}"
+                )
+            if self.start_share[0] == 0 and self.horizon[0] != self.horizon[1]:
+                raise ValueError(
+                    "curriculum.horizon: with start_share starting at 0 the horizon cannot "
+                    f"grow, so first must equal last, got {list(self.horizon)!r}"
+                )
 
     def advanced(self, low: float) -> float:
         """The next ``lo`` after ``low``."""
         return max(0.0, round(low - self.step, 9))
+
+    def episode_limit(self, low: float) -> int | None:
+        """The training episodes' limit while the starts begin at ``low`` (``None``: the
+        env's own)."""
+        if self.horizon is None:
+            return None
+        first, last = self.horizon
+        top = self.start_share[0]
+        share = 1.0 if top == 0 else (top - low) / top  # 0 at the first lo, 1 at lo = 0
+        return round(first + (last - first) * share)
 
 
 @dataclass(frozen=True)
@@ -433,6 +462,7 @@ class TrainConfig:
     env_id: str
     env_config: Mapping[str, Any] = field(default_factory=dict)
     level: str | None = None
+    train_env_config: Mapping[str, Any] = field(default_factory=dict)
     n_envs: int = 64
     vectorised: Literal["batched", "subproc", "dummy"] = "batched"
     total_timesteps: int = 1_000_000
@@ -469,6 +499,14 @@ class TrainConfig:
         if self.level is not None:
             get_level(self.level)  # names an unknown level
             EnvConfig.from_overrides(None, self.task_env_config())
+        if not isinstance(self.train_env_config, Mapping):
+            raise ValueError(
+                f"config.train_env_config must be a mapping, got {self.train_env_config!r}"
+            )
+        EnvConfig.from_overrides(None, self.training_env_config())
+        object.__setattr__(
+            self, "train_env_config", types.MappingProxyType(dict(self.train_env_config))
+        )
         _positive(self, "config", ("n_envs", "torch_threads"))
         _positive(self, "config", ("total_timesteps",), strict=self.bc is None)
         _positive(self, "config", ("eval_episodes", "eval_envs"))
@@ -527,6 +565,12 @@ class TrainConfig:
             return _plain(self.env_config)
         return level_overrides(self.level, _plain(self.env_config))
 
+    def training_env_config(self) -> dict[str, Any]:
+        """The env overrides of the training episodes: :meth:`task_env_config`, then
+        ``train_env_config`` (training aids such as ``track_error_limit``; validation, the
+        shipped sidecar and every evaluation use the task's config alone)."""
+        return {**self.task_env_config(), **_plain(self.train_env_config)}
+
     def to_dict(self) -> dict[str, Any]:
         """Plain-dict form, the same keys as the YAML file (for run records)."""
         out: dict[str, Any] = {}
@@ -534,6 +578,7 @@ class TrainConfig:
             value = getattr(self, f.name)
             out[f.name] = asdict(value) if hasattr(value, "__dataclass_fields__") else value
         out["env_config"] = _plain(self.env_config)
+        out["train_env_config"] = _plain(self.train_env_config)
         out["policy"]["net_arch"] = list(self.policy.net_arch)
         return out
 
@@ -576,8 +621,9 @@ def config_from_dict(values: Any, where: str = "config") -> TrainConfig:
     for key, cls in sections:
         if values.get(key) is not None:
             kwargs[key] = _build(cls, values[key], key)
-    if kwargs.get("env_config") is None:
-        kwargs["env_config"] = {}
+    for key in ("env_config", "train_env_config"):
+        if kwargs.get(key) is None:
+            kwargs[key] = {}
     return TrainConfig(**kwargs)
 
 

@@ -65,6 +65,7 @@ def test_to_dict_round_trips():
         ({"substeps": True}, "substeps"),
         ({"max_episode_steps": -1}, "max_episode_steps"),
         ({"terminate_on_collision": 1}, "terminate_on_collision"),
+        ({"track_error_limit": 0.0}, "track_error_limit"),
         ({"vehicle": "truck"}, "truck"),
         ({"suite": "easy"}, "easy"),
         ({"longitudinal": "acceleration"}, "longitudinal"),

@@ -125,6 +125,14 @@ def test_minimal_config_takes_the_defaults(tmp_path):
         (MINIMAL + "curriculum: {start_share: [0.9, 0.5]}\n", "start_share"),
         (MINIMAL + "curriculum: {final_share: [0.5, 1.0]}\n", "final_share"),
         (MINIMAL + "curriculum: {anneal_fraction: 0}\n", "anneal_fraction"),
+        (MINIMAL + "curriculum: {horizon: [300, 200]}\n", "curriculum.horizon"),
+        (MINIMAL + "train_env_config: {track_error_limit: -1}\n", "track_error_limit"),
+        (MINIMAL + "train_env_config: [1]\n", "train_env_config"),
+        (MINIMAL + "curriculum: {horizon: [200]}\n", "curriculum.horizon"),
+        (
+            MINIMAL + "curriculum: {start_share: [0.0, 0.9], horizon: [200, 900]}\n",
+            "cannot grow",
+        ),
         (MINIMAL + "vectorised: subproc\ncurriculum: {}\n", "batched"),
         (MINIMAL + "env_config: {start_share: [0.1, 0.2]}\ncurriculum: {}\n", "keep one"),
         (MINIMAL + "plan_bank_episodes: -1\n", "plan_bank_episodes"),
@@ -166,6 +174,43 @@ def test_curriculum_steps_back_to_the_start_pose_and_stops_there():
     assert curriculum.advanced(0.9) == 0.5
     assert curriculum.advanced(0.3) == 0.0
     assert curriculum.advanced(0.0) == 0.0
+
+
+def test_curriculum_horizon_grows_from_first_to_last_as_the_starts_move_back():
+    curriculum = CurriculumConfig(start_share=(0.8, 0.95), horizon=(200, 900))
+    assert curriculum.episode_limit(0.8) == 200
+    assert curriculum.episode_limit(0.4) == 550
+    assert curriculum.episode_limit(0.0) == 900
+    assert CurriculumConfig().episode_limit(0.5) is None
+
+
+def test_episode_limit_truncates_the_running_and_later_episodes():
+    env = ParkingVecEnv("park_env/ParallelParkingTrack-v0", 2, {"vehicle": "car"})
+    env.reset()
+    env.set_episode_limit(3)
+    ends = [env.step(np.zeros((2, 2), np.float32))[2].tolist() for _ in range(6)]
+    assert ends == [[False] * 2, [False] * 2, [True] * 2, [False] * 2, [False] * 2, [True] * 2]
+    with pytest.raises(ValueError, match="max_episode_steps must be > 0, got 0"):
+        env.set_episode_limit(0)
+
+
+def test_track_error_limit_ends_an_episode_that_leaves_the_reference_path():
+    env = ParkingVecEnv("park_env/ParallelParkingTrack-v0", 1, {"vehicle": "car"})
+    limited = ParkingVecEnv(
+        "park_env/ParallelParkingTrack-v0", 1, {"vehicle": "car", "track_error_limit": 0.05}
+    )
+    for e in (env, limited):
+        e.seed(3)
+        e.reset()
+    full_lock = np.ones((1, 2), np.float32)  # forward at full left steering: off the path
+    for _ in range(40):
+        _, reward, done, infos = limited.step(full_lock)
+        _, free_reward, free_done, _ = env.step(full_lock)
+        if done[0]:
+            break
+    assert done[0] and not free_done[0] and not infos[0]["is_success"]
+    assert infos[0]["metrics"]["track_err_max"] > 0.05
+    assert reward[0] == pytest.approx(free_reward[0] - 10.0)  # the collision penalty
 
 
 def test_config_must_be_plain_yaml_data(tmp_path):
@@ -318,6 +363,42 @@ def test_curriculum_moves_the_starts_back_as_the_policy_parks(tmp_path):
     assert lows[0] == 0.9 and len(lows) >= 2
     assert all(b == pytest.approx(max(0.0, a - 0.3)) for a, b in itertools.pairwise(lows))
     assert all(h["start_share"][1] == 0.95 for h in history)
+    assert all("max_episode_steps" not in h for h in history)
+
+
+def test_train_env_config_reaches_training_alone(tmp_path):
+    config = load_config(
+        TRACKING,
+        [
+            "env_config.vehicle=car",
+            "train_env_config={track_error_limit: 0.2}",
+            "n_envs=2",
+            "hyperparams.n_steps=32",
+            "hyperparams.batch_size=32",
+            "hyperparams.n_epochs=1",
+            "total_timesteps=64",
+            "eval_freq=0",
+        ],
+    )
+    assert (
+        make_env(config, 1, "batched", training=True).unwrapped.scenes.config.track_error_limit
+        == 0.2
+    )
+    assert make_env(config, 1, "batched").unwrapped.scenes.config.track_error_limit is None
+    result = train(config, tmp_path, command=["test"], progress=False)
+    assert "track_error_limit" not in json.loads(result.sidecar.read_text())["env_config"]
+    assert result.run["config"]["train_env_config"] == {"track_error_limit": 0.2}
+
+
+def test_curriculum_horizon_reaches_the_training_env(tmp_path):
+    history = _curriculum_run(
+        tmp_path,
+        RESIDUAL,
+        "{start_share: [0.9, 0.95], step: 0.3, advance_at: 0.5, min_episodes: 2, "
+        "horizon: [100, 400]}",
+    )
+    assert history[0]["max_episode_steps"] == 100 and len(history) >= 2
+    assert [h["max_episode_steps"] for h in history[1:3]] == [200, 300][: len(history) - 1]
 
 
 def test_curriculum_holds_the_starts_while_the_policy_fails(tmp_path):

@@ -7,9 +7,11 @@ algo: ppo
 env_id: park_env/ParallelParkingTrack-v0
 env_config:
   suite: standard
+train_env_config:
+  track_error_limit: 0.25
 n_envs: 128
 vectorised: batched
-total_timesteps: 25000000
+total_timesteps: 20000000
 seed: 0
 torch_threads: 1
 policy:
@@ -33,5 +35,6 @@ eval_envs: 64
 curriculum:
   start_share: [0.9, 0.97]
   step: 0.05
-  advance_at: 0.3
-  min_episodes: 64
+  advance_at: 0.9
+  min_episodes: 512
+  horizon: [200, 902]

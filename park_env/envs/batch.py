@@ -90,6 +90,7 @@ class TaskParams:
     preview_points: int
     preview_spacing: float  # m
     terminate_on_collision: bool
+    track_error_limit: float  # m; inf: no limit
     observe_curvature_gain: bool
     tracker: TrackerParams
 
@@ -116,6 +117,7 @@ class TaskParams:
             preview_points=c.preview_points,
             preview_spacing=c.preview_spacing,
             terminate_on_collision=c.terminate_on_collision,
+            track_error_limit=math.inf if c.track_error_limit is None else c.track_error_limit,
             observe_curvature_gain=c.observe_curvature_gain,
             tracker=TrackerParams(),
         )
@@ -333,7 +335,8 @@ def advance(
 
     Reward terms (weights in :class:`RewardWeights`): progress per metre, along the expert's
     reference (tracking envs) or of :func:`goal_measure` (free envs); goal bonus on success;
-    collision penalty; time penalty per second; |Δκ| steering-effort penalty per m⁻¹; with
+    collision penalty (also charged where the lateral error passes ``track_error_limit``);
+    time penalty per second; |Δκ| steering-effort penalty per m⁻¹; with
     ``reference_shaping`` the lateral distance to the reference, per metre and second.
     ``expert_action`` and ``residual_clipped`` (residual task) pass into the result.
 
@@ -382,6 +385,7 @@ def advance(
         progress_along_reference,
         reference_shaping,
         task.terminate_on_collision,
+        task.track_error_limit,
         task.max_episode_steps,
         np.empty((task.collision_substeps, n, 3)),
         np.empty((n, 3), dtype=bool),

@@ -208,6 +208,11 @@ class EnvConfig:
     * ``preview_points``: tracking env: reference points ahead in the observation.
     * ``preview_spacing``: m, arc length between preview points; ``None``: 0.1 vehicle length.
     * ``terminate_on_collision``: end the episode at the first collision.
+    * ``track_error_limit``: m, or ``None`` (the default: no limit). A training aid: an
+      episode whose lateral distance to the expert's reference path exceeds it ends there
+      (terminated, charged the collision penalty), so exploration far off the path costs a
+      few steps instead of the rest of the episode. Every env id (the free env's reference is
+      the same plan, never observed).
     * ``observe_curvature_gain``: append the odometry's curvature-gain estimate ĝ
       (:mod:`park_env.sim.odometry`) to the observation as ``10 (ĝ − 1)``, one entry (before
       the residual env's expert action).
@@ -236,6 +241,7 @@ class EnvConfig:
     preview_points: int = 8
     preview_spacing: float | None = None
     terminate_on_collision: bool = True
+    track_error_limit: float | None = None
     observe_curvature_gain: bool = False
     start_share: tuple[float, float] = (0.0, 0.0)
     start_from: Literal["start_pose", "reversing_point"] = "start_pose"
@@ -258,6 +264,7 @@ class EnvConfig:
             "sensor_range",
             "preview_points",
             "preview_spacing",
+            "track_error_limit",
             "render_width",
             "render_height",
         )

@@ -76,6 +76,7 @@ def advance_rows(
     progress_along_reference: bool,
     reference_shaping: bool,
     terminate_on_collision: bool,
+    track_error_limit: float,
     max_episode_steps: int,
     poses: FloatArray,
     flags: BoolArray,
@@ -188,10 +189,11 @@ def advance_rows(
             r -= shaping * track_error * dt
         if success:
             r += goal_bonus
-        if hit:
+        off_track = track_error > track_error_limit and not success
+        if hit or off_track:
             r -= collision_penalty
         reward[j] = r
-        terminated = success or (hit and terminate_on_collision)
+        terminated = success or (hit and terminate_on_collision) or off_track
         outcome[0, j] = terminated
         outcome[1, j] = not terminated and steps[j] >= max_episode_steps
         outcome[2, j] = success

@@ -110,6 +110,14 @@ class BatchedScenes:
         self.config = replace(self.config, start_share=(low, high))
         self.batch.config = self.config
 
+    def set_episode_limit(self, steps: int) -> None:
+        """Episodes end (truncated) after ``steps`` policy steps from now on, the running ones
+        included (the config's ``max_episode_steps``, validated by it): a curriculum's
+        horizon, which grows as its starts move back."""
+        self.config = replace(self.config, max_episode_steps=steps)
+        self.batch.config = self.config
+        self.batch.task = replace(self.batch.task, max_episode_steps=steps)
+
     def reset(
         self, seeds: list[int | None], options: list[dict[str, Any]] | None = None
     ) -> np.ndarray:
@@ -244,6 +252,10 @@ class ParkingVecEnv(VecEnv):
     def set_start_share(self, low: float, high: float) -> None:
         """See :meth:`BatchedScenes.set_start_share` (all scenes share one config)."""
         self.scenes.set_start_share(low, high)
+
+    def set_episode_limit(self, steps: int) -> None:
+        """See :meth:`BatchedScenes.set_episode_limit`."""
+        self.scenes.set_episode_limit(steps)
 
     def use_plan_bank(self, bank: PlanBank | None) -> None:
         """See :meth:`BatchedScenes.use_plan_bank`."""
