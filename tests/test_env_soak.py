@@ -59,7 +59,7 @@ def test_random_policy_soak_over_every_id_suite_and_vehicle():
         env.action_space.seed(k)
         obs, info = env.reset(seed=train_seed(next(seeds)))
         check_finite("reset observation", obs)
-        check_finite("reset info", info["episode"])
+        check_finite("reset info", info["episode_spec"])
         for _ in range(per_combo):
             obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
             steps += 1

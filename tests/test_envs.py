@@ -167,7 +167,7 @@ def test_same_seed_same_rollout_even_after_another_episode(env_id):
     obs_a, info_a = fresh.reset(seed=5)
     obs_b, info_b = used.reset(seed=5)
     assert_same(obs_a, obs_b)
-    assert info_a["episode"] == info_b["episode"]
+    assert info_a["episode_spec"] == info_b["episode_spec"]
     np.testing.assert_array_equal(info_a["plan"].path.x, info_b["plan"].path.x)
     for k, (step_a, step_b) in enumerate(
         zip(rollout(fresh, actions), rollout(used, actions), strict=True)
@@ -177,7 +177,7 @@ def test_same_seed_same_rollout_even_after_another_episode(env_id):
 
 def test_different_seeds_give_different_scenes():
     env = make(FREE)
-    scenes = [env.reset(seed=s)[1]["episode"]["scene"] for s in (0, 1, eval_seed(0))]
+    scenes = [env.reset(seed=s)[1]["episode_spec"]["scene"] for s in (0, 1, eval_seed(0))]
     assert scenes[0] != scenes[1] != scenes[2] != scenes[0]
 
 
@@ -193,8 +193,8 @@ def test_pickle_and_deepcopy_mid_episode_continue_identically(env_id):
         for k, (a, b) in enumerate(zip(expected, rollout(clone, actions), strict=True)):
             assert_same(a, b, f"step {k}")
     # The generator was copied too: the next unseeded reset draws the same scene.
-    episode = env.reset()[1]["episode"]
-    assert all(clone.reset()[1]["episode"] == episode for clone in clones)
+    episode = env.reset()[1]["episode_spec"]
+    assert all(clone.reset()[1]["episode_spec"] == episode for clone in clones)
 
 
 # -- vector envs ---------------------------------------------------------------------------------
@@ -244,7 +244,7 @@ def test_config_overrides_take_effect_and_do_not_leak():
     assert u.task.vehicle == vehicle_preset("car")
     assert u.task.reward.goal_bonus == 5.0
     assert u.task.reward.reference_shaping == 0.0  # the free env's own default survives merging
-    assert env.reset(seed=0)[1]["episode"]["vehicle"] == "car"
+    assert env.reset(seed=0)[1]["episode_spec"]["vehicle"] == "car"
     assert make(FREE).unwrapped.task.reward.goal_bonus == 10.0
 
 

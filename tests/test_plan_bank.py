@@ -41,14 +41,14 @@ def rollout(venv: ParkingVecEnv, steps: int = 90) -> list[Any]:
     """Everything a seeded rollout returns, under actions held per episode."""
     venv.seed(FIRST_SEED)
     driver = FixedActionDriver(SCENES, np.random.default_rng(3))
-    record: list[Any] = [venv.reset(), [info["episode"] for info in venv.reset_infos]]
+    record: list[Any] = [venv.reset(), [info["episode_spec"] for info in venv.reset_infos]]
     actions = driver.start()
     for _ in range(steps):
         obs, rewards, dones, infos = venv.step(actions)
         record += [obs, rewards, dones]
         for i in np.flatnonzero(dones).tolist():
             info = dict(infos[i])
-            record += [info.pop("terminal_observation"), info, venv.reset_infos[i]["episode"]]
+            record += [info.pop("terminal_observation"), info, venv.reset_infos[i]["episode_spec"]]
             plan = venv.reset_infos[i]["plan"]
             record += [getattr(plan.path, f) for f in PATH_FIELDS] + [plan.speed]
         actions = driver.next(dones)

@@ -80,7 +80,7 @@ def test_expert_parks_from_starts_along_its_path(share):
         episode = env.unwrapped.episode
         total = episode.plan.path.s[-1]
         assert share[0] * total <= episode.start_progress <= share[1] * total + 0.05
-        assert reset_info["episode"]["start_progress"] == episode.start_progress
+        assert reset_info["episode_spec"]["start_progress"] == episode.start_progress
         assert info["success"] and not info["collision"]
         # it drives only the rest of the path (the sample spacing is a few centimetres)
         assert info["path_length"] == pytest.approx(total - episode.start_progress, abs=0.15)

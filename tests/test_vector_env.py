@@ -137,7 +137,7 @@ class Rollout:
 def single_rollout(case: Case) -> Rollout:
     envs = [gym.make(case.env_id, config=case.cfg) for _ in range(case.n)]
     resets = [env.reset(seed=SEED + i) for i, env in enumerate(envs)]
-    out = Rollout(np.stack([o for o, _ in resets]), [info["episode"] for _, info in resets])
+    out = Rollout(np.stack([o for o, _ in resets]), [info["episode_spec"] for _, info in resets])
     for t, actions in enumerate(case.action_array()):
         obs, rewards, terms, truncs, infos = [], [], [], [], []
         for i, (env, a) in enumerate(zip(envs, actions, strict=True)):
@@ -212,7 +212,7 @@ def test_sb3_vec_env_replays_the_single_envs(case):
     venv = ParkingVecEnv(case.env_id, case.n, case.cfg)
     assert venv.seed(SEED) == [SEED + i for i in range(case.n)]
     np.testing.assert_array_equal(venv.reset(), expected.reset_obs)
-    assert [info["episode"] for info in venv.reset_infos] == expected.reset_episodes
+    assert [info["episode_spec"] for info in venv.reset_infos] == expected.reset_episodes
     for t, actions in enumerate(case.action_array()):
         obs, reward, done, infos = venv.step(actions)
         np.testing.assert_array_equal(obs, expected.obs[t], err_msg=f"step {t}")
@@ -319,12 +319,13 @@ def test_different_seeds_give_different_scenes():
     venv = ParkingVecEnv(FREE, 4, {"max_episode_steps": 10})
     venv.seed(SEED)
     obs = venv.reset()
-    scenes = [info["episode"]["scene"] for info in venv.reset_infos]
+    scenes = [info["episode_spec"]["scene"] for info in venv.reset_infos]
     assert all(a != b for i, a in enumerate(scenes) for b in scenes[i + 1 :])
     assert len(np.unique(obs, axis=0)) == 4
     venv.seed(SEED + 4)  # seeds 104..107: none of the scenes above
     venv.reset()
-    assert not {str(s) for s in scenes} & {str(i["episode"]["scene"]) for i in venv.reset_infos}
+    later = {str(i["episode_spec"]["scene"]) for i in venv.reset_infos}
+    assert not {str(s) for s in scenes} & later
 
 
 def test_same_seeds_give_identical_rollouts_twice():
@@ -348,7 +349,7 @@ def test_unseeded_reset_continues_each_scenes_generator():
     for i in range(2):
         env = gym.make(FREE)
         env.reset(seed=SEED + i)
-        assert venv.reset_infos[i]["episode"] == env.reset()[1]["episode"]
+        assert venv.reset_infos[i]["episode_spec"] == env.reset()[1]["episode_spec"]
 
 
 def test_gymnasium_seeds_int_list_and_none():
@@ -373,7 +374,7 @@ def test_reset_options_replay_a_given_episode_in_every_scene(cls):
         venv.seed(SEED + 50)
         venv.set_options({"episode": episode})
         obs = venv.reset()
-        assert all(i["episode"] == info["episode"] for i in venv.reset_infos)
+        assert all(i["episode_spec"] == info["episode_spec"] for i in venv.reset_infos)
         again = venv.reset()  # options apply to one reset only
     else:
         obs, _ = venv.reset(seed=SEED + 50, options={"episode": episode})
@@ -397,13 +398,13 @@ def test_sb3_reset_infos_follow_autoresets_as_in_dummy_vec_env():
     for venv in (dummy, ours):
         venv.seed(SEED)
         venv.reset()
-    first = dummy.reset_infos[0]["episode"]
+    first = dummy.reset_infos[0]["episode_spec"]
     for actions in np.zeros((3, 2, 2)):
         dummy.step(actions)
         ours.step(actions)
-    assert dummy.reset_infos[0]["episode"] != first  # every scene autoreset at step 3
+    assert dummy.reset_infos[0]["episode_spec"] != first  # every scene autoreset at step 3
     for i in range(2):
-        assert ours.reset_infos[i]["episode"] == dummy.reset_infos[i]["episode"], i
+        assert ours.reset_infos[i]["episode_spec"] == dummy.reset_infos[i]["episode_spec"], i
 
 
 # -- infos ---------------------------------------------------------------------------------------

@@ -163,7 +163,7 @@ class ParallelParkingEnv(gym.Env[np.ndarray, np.ndarray]):
         self.episode = episode
         self.batch.reset(np.array([0]), [episode])
         self._trace = [(episode.start_pose[0], episode.start_pose[1])]
-        info = {"is_success": False, "episode": episode.to_dict(), "plan": episode.plan}
+        info = {"is_success": False, "episode_spec": episode.to_dict(), "plan": episode.plan}
         return self.batch.observe()[0], info
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:

@@ -39,6 +39,7 @@ from gymnasium import spaces
 
 from park_env.core.geometry import broadcast_rows
 from park_env.core.jit import kernel
+from park_env.envs.batch import TaskParams
 from park_env.envs.parallel_parking import ParallelParkingEnv
 from park_env.envs.parallel_parking_track import ParallelParkingTrackEnv
 from park_env.metrics import wrapped
@@ -63,59 +64,72 @@ class GoalConditionedMixin:
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> Any:
         obs, info = super().reset(seed=seed, options=options)  # type: ignore[misc]
-        return _wrap(obs), info
+        return goal_observation(obs), info
 
     def step(self, action: Any) -> Any:
         obs, _, terminated, truncated, info = super().step(action)  # type: ignore[misc]
-        goal_obs = _wrap(obs)
+        goal_obs = goal_observation(obs)
         reward = self.compute_reward(goal_obs["achieved_goal"], goal_obs["desired_goal"], info)
         return goal_obs, float(reward), terminated, truncated, info
 
     def compute_reward(self, achieved_goal: Any, desired_goal: Any, info: Any) -> Any:
         a = np.asarray(achieved_goal, dtype=float)
-        d = np.asarray(desired_goal, dtype=float)
-        collided = _collided(info, a.shape[:-1])
-        lead = np.broadcast_shapes(a.shape[:-1], d.shape[:-1], collided.shape)
-        out = np.empty(math.prod(lead))
-        _goal_reward_rows(
-            broadcast_rows(a, lead, 1),
-            broadcast_rows(d, lead, 1),
-            broadcast_rows(collided, lead, 0),
-            self._reward_params(),
-            out,
-        )
-        reward = out.reshape(lead)
-        return reward if reward.ndim else float(reward)
+        return goal_reward(a, desired_goal, _collided(info, a.shape[:-1]), self._reward_params())
 
     def _reward_params(self) -> np.ndarray:
         params = self.__dict__.get("_goal_reward_params")
         if params is None:
-            w, tol = self.task.reward, self.task.success
-            params = np.array(
-                [
-                    self.task.vehicle.length,
-                    w.progress,
-                    w.collision_penalty,
-                    w.goal_bonus,
-                    tol.longitudinal,
-                    tol.lateral,
-                    tol.heading,
-                ]
-            )
+            params = goal_reward_params(self.task)
             self.__dict__["_goal_reward_params"] = params
         return params
+
+
+def goal_reward_params(task: TaskParams) -> np.ndarray:
+    """The task's numbers that :func:`goal_reward` needs, in the kernel's order."""
+    w, tol = task.reward, task.success
+    return np.array(
+        [
+            task.vehicle.length,
+            w.progress,
+            w.collision_penalty,
+            w.goal_bonus,
+            tol.longitudinal,
+            tol.lateral,
+            tol.heading,
+        ]
+    )
+
+
+def goal_reward(achieved: Any, desired: Any, collided: Any, params: np.ndarray) -> Any:
+    """The goal reward (module docstring) of goals broadcast together: rows ``(..., 4)`` and
+    collision flags of their leading shape; a float for single goals."""
+    a = np.asarray(achieved, dtype=float)
+    d = np.asarray(desired, dtype=float)
+    hit = np.asarray(collided, dtype=bool)
+    lead = np.broadcast_shapes(a.shape[:-1], d.shape[:-1], hit.shape)
+    out = np.empty(math.prod(lead))
+    _goal_reward_rows(
+        broadcast_rows(a, lead, 1),
+        broadcast_rows(d, lead, 1),
+        broadcast_rows(hit, lead, 0),
+        params,
+        out,
+    )
+    reward = out.reshape(lead)
+    return reward if reward.ndim else float(reward)
 
 
 # The desired goal: the goal pose (0, 0, 0) as x/L, y/L, cos θ, sin θ.
 _GOAL = np.array([0.0, 0.0, 1.0, 0.0], dtype=np.float32)
 
 
-def _wrap(obs: np.ndarray) -> dict[str, np.ndarray]:
-    """The goal observation; the achieved goal is the ego pose that leads the observation."""
+def goal_observation(obs: np.ndarray) -> dict[str, np.ndarray]:
+    """The goal observation of one observation or a batch ``(N, D)``; the achieved goal is the
+    ego pose that leads the observation."""
     return {
         "observation": obs,
-        "achieved_goal": obs[:GOAL_SIZE].copy(),
-        "desired_goal": _GOAL.copy(),
+        "achieved_goal": obs[..., :GOAL_SIZE].copy(),
+        "desired_goal": np.broadcast_to(_GOAL, (*obs.shape[:-1], GOAL_SIZE)).copy(),
     }
 
 

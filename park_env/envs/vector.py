@@ -34,6 +34,12 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
 from park_env.envs.batch import FREE, RESIDUAL, TRACK, BatchStep, ParkingBatch, Variant
 from park_env.envs.parallel_parking import check_action, draw_episode
+from park_env.envs.parallel_parking_goal import (
+    GOAL_SIZE,
+    goal_observation,
+    goal_reward,
+    goal_reward_params,
+)
 from park_env.plan_bank import PlanBank
 from park_env.render import ParkingRenderer
 from park_env.sim.kinematics import HEADING, STEER, X, Y
@@ -44,6 +50,28 @@ VARIANTS = {
     "park_env/ParallelParkingTrack-v0": TRACK,
     "park_env/ParallelParkingResidual-v0": RESIDUAL,
 }
+
+
+# A goal-conditioned id batches the scenes of its underlying id and wraps their observations.
+GOAL_BASES = {
+    "park_env/ParallelParkingGoal-v0": "park_env/ParallelParking-v0",
+    "park_env/ParallelParkingTrackGoal-v0": "park_env/ParallelParkingTrack-v0",
+}
+
+
+AUTORESET_MODES = (AutoresetMode.SAME_STEP, AutoresetMode.NEXT_STEP)
+
+
+def autoreset_mode_of(mode: AutoresetMode | str) -> AutoresetMode:
+    """The gymnasium ``AutoresetMode`` named by ``mode`` (an enum member or its value)."""
+    try:
+        chosen = AutoresetMode(mode)
+    except ValueError:
+        chosen = None
+    if chosen not in AUTORESET_MODES:
+        names = [m.value for m in AUTORESET_MODES]
+        raise ValueError(f"autoreset_mode must be one of {names}, got {mode!r}")
+    return chosen
 
 
 def variant_of(env_id: str) -> Variant:
@@ -135,8 +163,10 @@ class BatchedScenes:
         self.reset_seconds += time.perf_counter() - start
         self.resets += len(index)
 
-    def step(self, actions: Any) -> tuple[np.ndarray, BatchStep, list[dict[str, Any]], np.ndarray]:
-        """Step every scene and autoreset those whose episode ended.
+    def step(
+        self, actions: Any, autoreset: bool = True
+    ) -> tuple[np.ndarray, BatchStep, list[dict[str, Any]], np.ndarray]:
+        """Step every scene and (``autoreset``) restart those whose episode ended.
 
         Returns the observations (after autoreset), the step output, the info of every scene
         (taken before the autoreset, so an ended episode's info has its metrics) and the
@@ -150,18 +180,23 @@ class BatchedScenes:
         infos = self.batch.step_infos(out)
         done = np.flatnonzero(out.terminated | out.truncated)
         final = np.zeros_like(obs)
-        if len(done):
+        if len(done) and autoreset:
             final[done] = obs[done]
-            self._start(done)
-            obs[done] = self.batch.observe(done)  # the other scenes' observations stand
+            self.restart(done, obs)
         return obs, out, infos, final
+
+    def restart(self, index: np.ndarray, obs: np.ndarray) -> None:
+        """Start the next episode of scenes ``index`` and write their observations into
+        ``obs`` (the other scenes' observations stand)."""
+        self._start(index)
+        obs[index] = self.batch.observe(index)
 
     def reset_info(self, i: int) -> dict[str, Any]:
         """What a single env's ``reset`` returns in its info for scene ``i``'s episode."""
         ep = self.episodes[i]
         if ep is None:
             raise RuntimeError("reset the vector env first")
-        return {"episode": ep.to_dict(), "plan": ep.plan}
+        return {"episode_spec": ep.to_dict(), "plan": ep.plan}
 
     def frame(self) -> np.ndarray | None:
         """An rgb frame of scene ``render_index``."""
@@ -287,19 +322,20 @@ class ParkingVectorEnv(VectorEnv):
         render_mode: str | None = None,
         render_index: int = 0,
         plan_bank: PlanBank | None = None,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.SAME_STEP,
     ) -> None:
+        self.autoreset_mode = autoreset_mode_of(autoreset_mode)
         self.scenes = BatchedScenes(env_id, num_envs, config, render_mode, render_index, plan_bank)
         self.num_envs = num_envs
+        # next-step mode: the scenes whose episode ended at the last step, restarted at this one
+        self._pending = np.zeros(num_envs, dtype=bool)
         self.single_observation_space = self.scenes.observation_space
         self.single_action_space = self.scenes.action_space
         self.observation_space = gym.vector.utils.batch_space(
             self.single_observation_space, num_envs
         )
         self.action_space = gym.vector.utils.batch_space(self.single_action_space, num_envs)
-        self.metadata = {
-            "render_modes": ["rgb_array"],
-            "autoreset_mode": AutoresetMode.SAME_STEP,
-        }
+        self.metadata = {"render_modes": ["rgb_array"], "autoreset_mode": self.autoreset_mode}
         self.render_mode = render_mode
 
     def reset(
@@ -316,6 +352,7 @@ class ParkingVectorEnv(VectorEnv):
             raise ValueError(f"seed list must have {self.num_envs} entries, got {len(seeds)}")
         per_scene = [dict(options)] * self.num_envs if options else None
         obs = self.scenes.reset(seeds, per_scene)
+        self._pending[:] = False
         infos: dict[str, Any] = {}
         for i in range(self.num_envs):
             infos = self._add_info(infos, {"is_success": False, **self.scenes.reset_info(i)}, i)
@@ -323,13 +360,43 @@ class ParkingVectorEnv(VectorEnv):
 
     def step(self, actions: Any) -> tuple[np.ndarray, Any, Any, Any, dict[str, Any]]:
         """One step of every scene; infos in gymnasium's layout (dict of arrays with ``_key``
-        masks), as ``SyncVectorEnv`` in same-step mode gives them: a scene whose episode ended
-        has ``final_obs`` and ``final_info`` and, at top level, its new episode's reset info."""
-        obs, out, scene_infos, final = self.scenes.step(actions)
-        everyone = np.ones(self.num_envs, dtype=bool)
+        masks), as ``SyncVectorEnv`` in the same autoreset mode gives them. Same step: a scene
+        whose episode ended has ``final_obs`` and ``final_info`` and, at top level, its new
+        episode's reset info. Next step: an ended scene has its episode's info at top level;
+        at the next step it ignores its action, restarts (reward 0, not terminated or
+        truncated) and has the reset info."""
+        obs, out, infos, _ = self._step(actions)
+        return obs, out.reward, out.terminated, out.truncated, infos
+
+    def _final_observation(self, row: np.ndarray) -> Any:
+        """What ``infos["final_obs"][i]`` holds for an ended scene's last observation row."""
+        return row
+
+    def _step(self, actions: Any) -> tuple[np.ndarray, BatchStep, dict[str, Any], np.ndarray]:
+        """The scenes' step in the autoreset mode (restarted scenes: reward 0, not ended) with
+        the infos in gymnasium's layout, and the final observations (same-step mode)."""
+        same_step = self.autoreset_mode is AutoresetMode.SAME_STEP
+        obs, out, scene_infos, final = self.scenes.step(actions, autoreset=same_step)
+        done = out.terminated | out.truncated
+        if same_step:
+            restarted = done
+        else:
+            # The pending scenes took a step past their episode's end: drop it, restart them.
+            restarted = self._pending.copy()
+            if restarted.any():
+                self.scenes.restart(np.flatnonzero(restarted), obs)
+                out = replace(
+                    out,
+                    reward=np.where(restarted, 0.0, out.reward),
+                    terminated=out.terminated & ~restarted,
+                    truncated=out.truncated & ~restarted,
+                )
+                done = done & ~restarted
+            self._pending = done.copy()
+        everyone = ~restarted
         infos: dict[str, Any] = {
-            "is_success": out.success.copy(),
-            "_is_success": everyone,
+            "is_success": out.success & everyone,
+            "_is_success": np.ones(self.num_envs, dtype=bool),
             "collided": out.collided.copy(),
             "_collided": everyone.copy(),
         }
@@ -340,15 +407,22 @@ class ParkingVectorEnv(VectorEnv):
                 residual_clipped=out.residual_clipped.copy(),
                 _residual_clipped=everyone.copy(),
             )
-        for i in np.flatnonzero(out.terminated | out.truncated).tolist():
-            infos = self._add_info(infos, {"final_obs": final[i], "final_info": scene_infos[i]}, i)
-            # The scene was reset: its top-level info is that of the reset.
-            infos["is_success"][i] = False
-            for key in ("collided", "expert_action", "residual_clipped"):
-                if f"_{key}" in infos:
-                    infos[f"_{key}"][i] = False
+        for i in np.flatnonzero(done).tolist():
+            if same_step:
+                ended = {
+                    "final_obs": self._final_observation(final[i]),
+                    "final_info": scene_infos[i],
+                }
+            else:
+                ended = scene_infos[i]  # the episode's metrics at top level
+            infos = self._add_info(infos, ended, i)
+        for i in np.flatnonzero(restarted).tolist():
             infos = self._add_info(infos, self.scenes.reset_info(i), i)
-        return obs, out.reward, out.terminated, out.truncated, infos
+        if not everyone.any():  # no scene stepped on: no step entries (as SyncVectorEnv)
+            for key in ("collided", "expert_action", "residual_clipped"):
+                infos.pop(key, None)
+                infos.pop(f"_{key}", None)
+        return obs, out, infos, final
 
     @property
     def render_index(self) -> int:
@@ -359,3 +433,98 @@ class ParkingVectorEnv(VectorEnv):
 
     def close_extras(self, **kwargs: Any) -> None:
         self.scenes.close()
+
+
+class ParkingGoalVectorEnv(ParkingVectorEnv):
+    """Gymnasium ``VectorEnv`` of a goal-conditioned id (``Dict`` observations and the goal
+    reward of :mod:`park_env.envs.parallel_parking_goal`) over the batched scenes of its
+    underlying id: scene i replays the single goal env as :class:`ParkingVectorEnv` does."""
+
+    def __init__(
+        self,
+        env_id: str = "park_env/ParallelParkingGoal-v0",
+        num_envs: int = 64,
+        config: dict[str, Any] | None = None,
+        render_mode: str | None = None,
+        render_index: int = 0,
+        plan_bank: PlanBank | None = None,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.SAME_STEP,
+    ) -> None:
+        if env_id not in GOAL_BASES:
+            raise ValueError(f"no goal-conditioned {env_id!r}; choose one of {sorted(GOAL_BASES)}")
+        super().__init__(
+            GOAL_BASES[env_id], num_envs, config, render_mode, render_index, plan_bank,
+            autoreset_mode,
+        )
+        self.env_id = env_id
+        goal = gym.spaces.Box(-np.inf, np.inf, (GOAL_SIZE,), dtype=np.float32)
+        self.single_observation_space = gym.spaces.Dict(
+            {
+                "observation": self.scenes.observation_space,
+                "achieved_goal": goal,
+                "desired_goal": goal,
+            }
+        )
+        self.observation_space = gym.vector.utils.batch_space(
+            self.single_observation_space, num_envs
+        )
+        self._reward_params = goal_reward_params(self.scenes.batch.task)
+
+    def reset(
+        self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[Any, dict[str, Any]]:
+        obs, infos = super().reset(seed=seed, options=options)
+        return goal_observation(obs), infos
+
+    def step(self, actions: Any) -> tuple[Any, Any, Any, Any, dict[str, Any]]:
+        restarting = self._pending.copy()  # next-step mode: the scenes this step restarts
+        obs, out, infos, final = self._step(actions)
+        last = obs
+        if self.autoreset_mode is AutoresetMode.SAME_STEP:
+            # An ended scene's reward is that of its last observation, not its next episode's.
+            last = np.where((out.terminated | out.truncated)[:, None], final, obs)
+        goal = goal_observation(last)
+        reward = goal_reward(
+            goal["achieved_goal"], goal["desired_goal"], out.collided, self._reward_params
+        )
+        reward = np.where(restarting, 0.0, reward)
+        return goal_observation(obs), reward, out.terminated, out.truncated, infos
+
+    def _final_observation(self, row: np.ndarray) -> Any:
+        return goal_observation(row)
+
+
+def make_vector_env(
+    env_id: str,
+    num_envs: int = 1,
+    autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+    **kwargs: Any,
+) -> ParkingVectorEnv:
+    """The batched gymnasium vector env of any registered id, what ``gym.make_vec`` builds:
+    by default in gymnasium's default autoreset mode (next step, as ``SyncVectorEnv``), which
+    every wrapper of ``gymnasium.wrappers.vector`` accepts; ``kwargs`` are those of
+    :class:`ParkingVectorEnv` (``config``, ``render_mode``, ``render_index``, ``plan_bank``)."""
+    cls = ParkingGoalVectorEnv if env_id in GOAL_BASES else ParkingVectorEnv
+    return cls(env_id, num_envs, autoreset_mode=autoreset_mode, **kwargs)
+
+
+# The ids' vector entry points (``park_env.VECTOR_ENTRY_POINTS``): gymnasium calls them with
+# ``num_envs`` and make_vec's keyword arguments.
+def free_vector_env(num_envs: int = 1, **kwargs: Any) -> ParkingVectorEnv:
+    return make_vector_env("park_env/ParallelParking-v0", num_envs, **kwargs)
+
+
+def track_vector_env(num_envs: int = 1, **kwargs: Any) -> ParkingVectorEnv:
+    return make_vector_env("park_env/ParallelParkingTrack-v0", num_envs, **kwargs)
+
+
+def residual_vector_env(num_envs: int = 1, **kwargs: Any) -> ParkingVectorEnv:
+    return make_vector_env("park_env/ParallelParkingResidual-v0", num_envs, **kwargs)
+
+
+def goal_vector_env(num_envs: int = 1, **kwargs: Any) -> ParkingVectorEnv:
+    return make_vector_env("park_env/ParallelParkingGoal-v0", num_envs, **kwargs)
+
+
+def track_goal_vector_env(num_envs: int = 1, **kwargs: Any) -> ParkingVectorEnv:
+    return make_vector_env("park_env/ParallelParkingTrackGoal-v0", num_envs, **kwargs)
