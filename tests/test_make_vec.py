@@ -4,6 +4,7 @@ wrappers of ``gymnasium.wrappers.vector`` on it."""
 
 from __future__ import annotations
 
+import inspect
 import warnings
 from typing import Any
 
@@ -147,6 +148,15 @@ def test_record_episode_statistics_counts_every_episode(env_id, mode):
     venv = vector_wrappers.RecordEpisodeStatistics(
         gym.make_vec(env_id, num_envs=n, config=config_of(env_id), autoreset_mode=mode)
     )
+    # Older wrappers count every episode as next-step autoreset does, whatever the metadata.
+    wrapper_step = inspect.getsource(vector_wrappers.RecordEpisodeStatistics.step)
+    counts_same_step = "SAME_STEP" in wrapper_step
+    if mode is AutoresetMode.SAME_STEP and not counts_same_step:
+        pytest.skip(
+            f"gymnasium {gym.__version__}'s vector RecordEpisodeStatistics assumes next-step "
+            "autoreset (same-step support came with Gymnasium PR #1624); make_vec's default "
+            "is next step"
+        )
     venv.reset(seed=SEED)
     returns, lengths = np.zeros(n), np.zeros(n, dtype=int)
     restarting = np.zeros(n, dtype=bool)  # next-step mode: a step that only restarts a scene

@@ -432,7 +432,10 @@ class ParkingVectorEnv(VectorEnv):
         return None if self.render_mode is None else self.scenes.frame()
 
     def close_extras(self, **kwargs: Any) -> None:
-        self.scenes.close()
+        # gymnasium's __del__ closes an env whose construction raised: it may have no scenes
+        scenes = self.__dict__.get("scenes")
+        if scenes is not None:
+            scenes.close()
 
 
 class ParkingGoalVectorEnv(ParkingVectorEnv):
