@@ -769,7 +769,11 @@ def main(argv: list[str] | None = None) -> None:
 
         load = (load_start, os.getloadavg())
         text = report(envs, ppo, turnover, banks, args, load, command, commit)
-    (args.out / "bench.md").write_text(text)
+    report_path = args.out / "bench.md"
+    # keep the gym.make_vec section that scripts/bench_make_vec.py writes at the end
+    old = report_path.read_text() if report_path.exists() else ""
+    kept = old[old.index("<!-- make_vec: begin -->") :] if "<!-- make_vec: begin -->" in old else ""
+    report_path.write_text(text + ("\n" + kept if kept else ""))
     write_csvs(args.out, envs, ppo, turnover)
     print(text)
 
