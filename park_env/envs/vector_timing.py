@@ -30,7 +30,8 @@ def step_rate(venv: gym.vector.VectorEnv, calls: int, seed: int) -> float:
     if isinstance(calls, bool) or not isinstance(calls, int) or calls < 1:
         raise ValueError(f"calls must be an integer >= 1, got {calls!r}")
     rng = np.random.default_rng(seed)
-    actions = rng.uniform(-1.0, 1.0, (calls, *venv.action_space.shape)).astype(np.float32)
+    shape = venv.action_space.shape or ()
+    actions = rng.uniform(-1.0, 1.0, (calls, *shape)).astype(np.float32)
     venv.reset(seed=seed)
     start = time.perf_counter()
     for a in actions:
