@@ -28,6 +28,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv
 import park_env  # noqa: F401  (registers the env ids)
 from agents.bc import episode_ends
 from agents.learned import read_sidecar
+from agents.policy_file import load_policy
 from agents.report import t_interval, wilson_interval
 from agents.train_config import BATCHED_ENV_IDS
 from park_env.envs.vector import ParkingVecEnv
@@ -62,17 +63,21 @@ def level_ends(
 
 def policy_driver(policy: str | Path) -> tuple[str, dict[str, Any], Act]:
     """(env id, env config, deterministic actions) of an SB3 model file and its sidecar."""
-    from agents.algorithms import ALGORITHM_CLASSES
-
     side = read_sidecar(policy)
     if not side:
         raise ValueError(f"{str(policy)!r} has no sidecar (the env it was trained on)")
     env_id, env_config = side["env_id"], dict(side.get("env_config", {}))
-    cls: Any = ALGORITHM_CLASSES[side["algo"]]
-    if env_id in BATCHED_ENV_IDS:
-        model = cls.load(str(policy), device="cpu")
-    else:  # a HER model's replay buffer needs an env to load
-        model = cls.load(str(policy), env=level_env(env_id, "start", env_config, 1), device="cpu")
+    spaces = level_env(env_id, "start", env_config, 1)
+    try:  # weights only, no unpickling (agents.policy_file)
+        model = load_policy(
+            Path(policy).read_bytes(),
+            str(policy),
+            side["algo"],
+            spaces.observation_space,
+            spaces.action_space,
+        )
+    finally:
+        spaces.close()
 
     def act(obs: Any) -> np.ndarray:
         action, _ = model.predict(obs, deterministic=True)

@@ -30,6 +30,7 @@ import json
 import math
 import multiprocessing
 import os
+import re
 import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -45,6 +46,7 @@ from agents.base import DEFAULT_VEHICLE, Agent
 from agents.discontinuous import DiscontinuousAgent
 from agents.expert import ExpertAgent
 from agents.logs import LOG_FORMAT, TrajectoryLog, json_ready, read_log, write_log
+from agents.manifest import SHIPPED_MANIFEST, shipped_policies
 from agents.report import by_outcome_table, means_table, paired_table
 from park_env.core.plan_file import VEHICLE_FIELDS
 from park_env.core.planner import plan_summary
@@ -58,7 +60,6 @@ BUILTIN_AGENTS = {
     "adaptive": AdaptiveExpertAgent,
 }
 DEFAULT_AGENTS = ("expert", "discontinuous")
-POLICY_DIR = Path("results/policies")
 DEFAULT_SUITE = "standard"
 DEFAULT_EPISODES = 50
 DEFAULT_OUT = Path("results/standard")
@@ -74,6 +75,7 @@ CSV_COLUMNS = (
 )
 FIGURE_EPISODES = 3  # episodes drawn: the first of each plan outcome, then the first others
 EXIT_OK, EXIT_OUTPUT_ERROR, EXIT_BAD_INPUT = 0, 1, 2
+AGENT_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.+-]{0,99}")  # a folder name under logs/
 
 
 # -- agents ------------------------------------------------------------------------------------
@@ -92,9 +94,10 @@ def make_agent(spec: str, vehicle: str = DEFAULT_VEHICLE) -> Agent:
     )
 
 
-def default_agent_specs(policy_dir: Path = POLICY_DIR) -> list[str]:
-    """The built-in agents and every policy ``*.zip`` under ``policy_dir``."""
-    return [*DEFAULT_AGENTS, *(str(p) for p in sorted(policy_dir.glob("*.zip")))]
+def default_agent_specs(manifest: Path = SHIPPED_MANIFEST) -> list[str]:
+    """The built-in agents and the shipped policies ``manifest`` lists (verified at loading);
+    never the ``*.zip`` files a folder happens to hold."""
+    return [*DEFAULT_AGENTS, *(str(p) for p in shipped_policies(manifest))]
 
 
 def parse_agent_list(text: str) -> list[str]:
@@ -272,6 +275,12 @@ def _agents(agents: Sequence[Agent | str], vehicle: str) -> list[Agent]:
     for agent in out:
         agent.check()  # e.g. a policy's spaces against its env, before any worker starts
     names = [a.name for a in out]
+    for name in names:
+        if not AGENT_NAME.fullmatch(name):
+            raise ValueError(
+                f"agent name {name!r} cannot name its log folder: use letters, digits and "
+                "_ . + - (not first), e.g. rename the policy file"
+            )
     repeated = sorted({n for n in names if names.count(n) > 1})
     if repeated:
         raise ValueError(f"agent names must be unique, got {repeated} more than once")
@@ -490,8 +499,11 @@ def add_evaluate_arguments(parser: argparse.ArgumentParser) -> None:
         "--agents",
         default=None,
         metavar="LIST",
-        help="comma-separated agents: expert, discontinuous or paths of SB3 policy .zip files "
-        f"(default: {','.join(DEFAULT_AGENTS)} and every {POLICY_DIR}/*.zip)",
+        help="comma-separated agents: expert, discontinuous, adaptive or paths of SB3 policy "
+        f".zip files (default: {','.join(DEFAULT_AGENTS)} and the policies listed, with their "
+        "sha256, in the shipped results/policies/manifest.json). A policy named here that no "
+        "manifest lists is loaded unverified: its weights are read without unpickling "
+        "anything but tensors (torch.load weights_only=True), but name only files you trust",
     )
     parser.add_argument(
         "--suite", default=DEFAULT_SUITE, help=f"scene suite (default {DEFAULT_SUITE})"

@@ -1,25 +1,26 @@
-"""A learned policy: any stable-baselines3 PPO, SAC or TD3 model file, loaded by path.
+"""A learned policy: any stable-baselines3 PPO, SAC, TD3 or TQC model file, loaded by path.
 
 The algorithm, the env and its config come from the sidecar ``<policy>.json`` next to the
 model (``policy.zip`` → ``policy.json``) written by the training code::
 
     {"algo": "sac", "env_id": "park_env/ParallelParkingTrack-v0", "env_config": {...},
-     "vec_normalize": "policy_vecnormalize.pkl"}          # optional, relative to the sidecar
+     "vec_normalize": "policy_vecnormalize.npz"}   # optional, in the policy's folder
 
 Without a sidecar the algorithm is read from the model file itself (the policy class and the
 algorithm's own hyper-parameters in its ``data`` entry) and the agent acts in the free env
 with the default config. ``docs/evaluation.md`` defines the sidecar.
 
-At the first reset the model is loaded (on the CPU) and its observation and action spaces are
-checked against the env's: a mismatch raises ``ValueError`` naming both. Actions are the
-policy's deterministic ones.
+At the first reset the model is loaded (on the CPU) without unpickling anything but tensors
+(:mod:`agents.policy_file`): the policy is built for the env's spaces from the file's readable
+settings and its weights are read with ``torch.load(weights_only=True)``; a file whose shape or
+weights do not fit the env raises ``ValueError`` naming both. A policy in a folder whose
+``manifest.json`` lists it is checked against its sha256 first (:mod:`agents.manifest`).
+Actions are the policy's deterministic ones.
 """
 
 from __future__ import annotations
 
 import json
-import pickle
-import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -34,6 +35,8 @@ from agents.base import (
     check_env_config,
     check_env_id,
 )
+from agents.manifest import ManifestEntry, check_hash, manifest_entry
+from agents.policy_file import Normalizer, load_policy, read_model_data, read_normalizer
 
 ALGORITHMS = ("ppo", "sac", "td3", "tqc")
 SIDECAR_KEYS = ("algo", "env_id", "env_config", "vec_normalize")
@@ -47,10 +50,10 @@ def sidecar_path(policy: str | Path) -> Path:
 def detect_algorithm(policy: str | Path) -> str:
     """``ppo``, ``sac``, ``td3`` or ``tqc`` from an SB3 model file's ``data`` entry."""
     try:
-        with zipfile.ZipFile(policy) as z:
-            data = json.loads(z.read("data"))
-    except (OSError, KeyError, zipfile.BadZipFile, json.JSONDecodeError) as e:
-        raise ValueError(f"{str(policy)!r} is not a stable-baselines3 model file: {e}") from None
+        content = Path(policy).read_bytes()
+    except OSError as e:
+        raise ValueError(f"cannot read the model file {str(policy)!r}: {e}") from None
+    data = read_model_data(content, str(policy))
     module = str(data.get("policy_class", {}).get("__module__", ""))
     for algo in ("sac", "td3"):
         if f"stable_baselines3.{algo}." in module:
@@ -92,31 +95,27 @@ def read_sidecar(policy: str | Path) -> dict[str, Any]:
     return values
 
 
-def spaces_mismatch(expected: gym.Space[Any], actual: gym.Space[Any]) -> str | None:
-    """Why a policy's space ``actual`` does not fit the env's ``expected``, or None."""
-    if isinstance(expected, gym.spaces.Dict):
-        if not isinstance(actual, gym.spaces.Dict):
-            return f"expected a Dict space {expected}, got {actual}"
-        if set(expected.spaces) != set(actual.spaces):
-            return f"expected keys {sorted(expected.spaces)}, got {sorted(actual.spaces)}"
-        for key, space in expected.spaces.items():
-            why = spaces_mismatch(space, actual.spaces[key])
-            if why is not None:
-                return f"{key!r}: {why}"
-        return None
-    if isinstance(expected, gym.spaces.Box):
-        if not isinstance(actual, gym.spaces.Box):
-            return f"expected a Box space {expected}, got {actual}"
-        if expected.shape != actual.shape:
-            return f"expected shape {expected.shape}, got {actual.shape}"
-        same_low = np.array_equal(expected.low, actual.low)
-        if not (same_low and np.array_equal(expected.high, actual.high)):
-            return (
-                f"expected bounds [{expected.low}, {expected.high}], "
-                f"got [{actual.low}, {actual.high}]"
-            )
-        return None
-    return None if expected == actual else f"expected {expected}, got {actual}"
+def normalizer_path(policy: Path, name: Any) -> Path:
+    """The ``vec_normalize`` file a sidecar names: an ``.npz`` inside the policy's folder."""
+    side = str(sidecar_path(policy))
+    folder = policy.parent.resolve()
+    target = (policy.parent / str(name)).resolve()
+    if not target.is_relative_to(folder):
+        raise ValueError(
+            f"the sidecar {side!r} names vec_normalize {name!r} outside the policy's folder "
+            f"{str(folder)!r}"
+        )
+    if target.suffix != ".npz":
+        raise ValueError(
+            f"the sidecar {side!r} names vec_normalize {name!r}: it must be an .npz of the "
+            "statistics (agents.policy_file.save_normalizer); pickled VecNormalize files are "
+            "not loaded"
+        )
+    if not target.is_file():
+        raise ValueError(
+            f"the VecNormalize statistics {str(target)!r} named by {side!r} do not exist"
+        )
+    return target
 
 
 class LearnedAgent(Agent):
@@ -127,6 +126,8 @@ class LearnedAgent(Agent):
         path = Path(policy)
         if not path.is_file():
             raise ValueError(f"policy file {str(policy)!r} does not exist")
+        self.manifest: ManifestEntry | None = manifest_entry(path)
+        self._verify_sidecar(path)
         sidecar = read_sidecar(path)
         self.policy_path = path
         self.name = path.stem
@@ -143,14 +144,16 @@ class LearnedAgent(Agent):
             config.pop(key, None)  # the evaluation's suite replaces the training suite
         self._env_config = check_env_config(config)
         normalizer = sidecar.get("vec_normalize")
-        self.vec_normalize = None if normalizer is None else path.parent / str(normalizer)
-        if self.vec_normalize is not None and not self.vec_normalize.is_file():
-            raise ValueError(
-                f"the VecNormalize statistics {str(self.vec_normalize)!r} named by "
-                f"{str(sidecar_path(path))!r} do not exist"
-            )
+        self.vec_normalize = None if normalizer is None else normalizer_path(path, normalizer)
         self._model: Any = None
-        self._normalizer: Any = None
+        self._normalizer: Normalizer | None = None
+
+    def _verify_sidecar(self, path: Path) -> None:
+        side = sidecar_path(path)
+        if self.manifest is None or self.manifest.sidecar_sha256 is None or not side.is_file():
+            return
+        manifest = path.parent / "manifest.json"
+        check_hash(side, side.read_bytes(), self.manifest.sidecar_sha256, manifest)
 
     @property
     def env_config(self) -> dict[str, Any]:
@@ -163,45 +166,27 @@ class LearnedAgent(Agent):
         return state
 
     def load(self) -> None:
-        """Load the model and check its spaces against the env's (``ValueError`` if they differ)."""
+        """Load the policy for its env's spaces (``ValueError`` if the file does not fit)."""
         import torch
-
-        from agents.algorithms import ALGORITHM_CLASSES
 
         # Small MLPs run fastest on one thread; an evaluation runs episodes in parallel.
         torch.set_num_threads(1)
-
-        cls: Any = ALGORITHM_CLASSES[self.algo]
+        content = self.policy_path.read_bytes()  # hashed and parsed from the same bytes
+        if self.manifest is not None:
+            manifest = self.policy_path.parent / "manifest.json"
+            check_hash(self.policy_path, content, self.manifest.sha256, manifest)
         env = gym.make(self.env_id, config={"vehicle": self.vehicle, **self.env_config})
         try:
-            try:
-                model = cls.load(str(self.policy_path), device="cpu")
-            except Exception:
-                # A HER replay buffer needs the env (for compute_reward) to be rebuilt.
-                from stable_baselines3.common.vec_env import DummyVecEnv
-
-                try:
-                    vec = DummyVecEnv([lambda: env.unwrapped])
-                    model = cls.load(str(self.policy_path), env=vec, device="cpu")
-                except Exception as e:  # a corrupt or foreign file: say which and why
-                    raise ValueError(
-                        f"cannot load {str(self.policy_path)!r} as {self.algo.upper()}: {e}"
-                    ) from None
-            for what, expected, actual in (
-                ("observation", env.observation_space, model.observation_space),
-                ("action", env.action_space, model.action_space),
-            ):
-                why = spaces_mismatch(expected, actual)
-                if why is not None:
-                    raise ValueError(
-                        f"policy {str(self.policy_path)!r} does not fit {self.env_id} "
-                        f"({self.vehicle}): {what} space mismatch: {why}"
-                    )
+            where = str(self.policy_path)
+            model = load_policy(content, where, self.algo, env.observation_space, env.action_space)
+        except ValueError as e:
+            raise ValueError(
+                f"policy {str(self.policy_path)!r} does not fit {self.env_id} ({self.vehicle}): {e}"
+            ) from None
         finally:
             env.close()
         if self.vec_normalize is not None:
-            with open(self.vec_normalize, "rb") as f:
-                self._normalizer = pickle.load(f)
+            self._normalizer = read_normalizer(self.vec_normalize)
         self._model = model
 
     def check(self) -> None:

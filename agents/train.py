@@ -62,6 +62,7 @@ from tqdm import tqdm
 
 import park_env  # noqa: F401  (registers the env ids)
 from agents.algorithms import ALGORITHM_CLASSES, ClonePPO
+from agents.policy_file import read_weights
 from agents.train_config import CurriculumConfig, TrainConfig, load_config
 from park_env.envs.vector import ParkingVecEnv
 from park_env.plan_bank import BankSpec, PlanBank, load_or_build
@@ -499,8 +500,8 @@ def train(
         )
         bc_time = time.monotonic() - t0
     if config.init_policy is not None:
-        start_from = ALGORITHM_CLASSES[config.algo].load(config.init_policy, device="cpu")
-        model.policy.load_state_dict(start_from.policy.state_dict())
+        start_from = Path(config.init_policy)  # weights only, no unpickling
+        model.policy.load_state_dict(read_weights(start_from.read_bytes(), str(start_from)))
     if config.clone_regulariser is not None:
         assert isinstance(model, ClonePPO)
         model.hold_to_clone(config.clone_regulariser.weight, config.clone_regulariser.epochs)

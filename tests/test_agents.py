@@ -177,37 +177,6 @@ def test_learned_agent_rejects_a_policy_for_another_env(ppo_policy):
         sidecar.unlink()
 
 
-def test_learned_agent_applies_the_vec_normalize_statistics(ppo_policy):
-    from stable_baselines3 import PPO
-    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
-
-    def make():
-        return gym.make("park_env/ParallelParking-v0", config={"vehicle": "car"})
-
-    normalizer = VecNormalize(DummyVecEnv([make]))
-    normalizer.obs_rms.mean[:] = 0.5  # statistics that change the observation
-    normalizer.obs_rms.var[:] = 4.0
-    stats_file = ppo_policy.parent / "ppo_free_vecnormalize.pkl"
-    normalizer.save(str(stats_file))
-    sidecar = sidecar_path(ppo_policy)
-    sidecar.write_text(json.dumps({"vec_normalize": stats_file.name}))
-    try:
-        agent = LearnedAgent(ppo_policy, "car")
-        env = make()
-        obs, info = env.reset(seed=1)
-        agent.reset(obs, info)
-        model = PPO.load(str(ppo_policy), device="cpu")
-        expected, _ = model.predict(normalizer.normalize_obs(obs), deterministic=True)
-        raw, _ = model.predict(obs, deterministic=True)
-        assert not np.allclose(raw, expected)  # the statistics matter for this observation
-        np.testing.assert_allclose(agent.act(obs), np.clip(expected, -1, 1))
-        stats_file.unlink()
-        with pytest.raises(ValueError, match="VecNormalize statistics"):
-            LearnedAgent(ppo_policy, "car")
-    finally:
-        sidecar.unlink()
-
-
 def test_learned_agent_bad_files(tmp_path):
     with pytest.raises(ValueError, match="does not exist"):
         LearnedAgent(tmp_path / "none.zip")

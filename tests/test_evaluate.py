@@ -22,6 +22,7 @@ from agents.evaluate import (
     run_evaluate,
 )
 from agents.logs import read_log
+from agents.manifest import write_manifest
 from agents.report import t_interval, wilson_interval
 from park_env.core.path import PATH_FIELDS, PathSamples
 from park_env.core.plan_file import scene_of_plan_file
@@ -174,11 +175,13 @@ def test_bad_input_exits_2_naming_the_value(argv, named, tmp_path, capsys):
     assert not (tmp_path / "out" / "metrics.csv").exists()
 
 
-def test_default_agents_include_every_policy(tmp_path):
-    assert default_agent_specs(tmp_path) == ["expert", "discontinuous"]
+def test_default_agents_are_the_builtins_and_the_manifests_policies(tmp_path):
+    assert default_agent_specs(tmp_path / "manifest.json") == ["expert", "discontinuous"]
     for name in ("b.zip", "a.zip", "notes.txt"):
         (tmp_path / name).write_bytes(b"")
-    assert default_agent_specs(tmp_path) == [
+    assert default_agent_specs(tmp_path / "manifest.json") == ["expert", "discontinuous"]
+    write_manifest(tmp_path)
+    assert default_agent_specs(tmp_path / "manifest.json") == [
         "expert",
         "discontinuous",
         str(tmp_path / "a.zip"),
@@ -186,7 +189,6 @@ def test_default_agents_include_every_policy(tmp_path):
     ]
 
 
-# -- confidence intervals ------------------------------------------------------------------------
 def test_t_interval_by_hand():
     e = t_interval([1.0, 2.0, 3.0, float("nan")])
     half = stats.t.ppf(0.975, 2) * 1.0 / math.sqrt(3)  # sd of 1, 2, 3 is 1
