@@ -23,18 +23,28 @@ One run, top to bottom (:func:`train`):
    and, every ``eval_freq`` env steps and once before training, a deterministic evaluation
    on the validation scenes (SB3's ``EvalCallback``; best model by mean return).
 6. Output in ``--out`` (default ``runs``), for run ``<name>_seed<S>``:
-   ``<run>.zip`` (the best evaluated model, else the final one), ``<run>.json`` (the sidecar
-   the evaluation reads: ``algo``, ``env_id``, ``env_config``), ``<run>.run.json`` (the run
-   record: config, command line, git SHA, seed, versions, evaluations, wall time) and
-   ``<run>/`` (final and best models, ``evaluations.npz``, TensorBoard logs).
+   ``<run>.zip`` (the best model this run evaluated, else the final one; shipped only when the
+   run completes), ``<run>.json`` (the sidecar the evaluation reads: ``algo``, ``env_id``,
+   ``env_config``), ``<run>.run.json`` (the run record: ``status`` running / completed /
+   interrupted / failed, config, command line, git SHA, seed, versions, evaluations, wall
+   time) and ``<run>/`` (final and best models, ``evaluations.npz``, TensorBoard logs and the
+   checkpoint, :mod:`agents.checkpoint`).
 
-Exit codes of the command: 0 done, 1 output error, 2 bad input (the message names it).
+A run starts in a fresh run folder: an earlier run's files are refused (``--overwrite``
+removes them first), so a stale ``best_model.zip`` is never shipped. Every
+``--checkpoint-every`` env steps the checkpoint is rewritten whole. Ctrl-C or SIGTERM stops the
+run: the model, a checkpoint, the sidecar and the record (``interrupted: true``) are written
+and nothing is shipped; ``--resume`` continues from the checkpoint to ``total_timesteps``.
+
+Exit codes of the command: 0 done, 1 output error, 2 bad input (the message names it),
+130 interrupted.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import shutil
 import signal
@@ -62,6 +72,7 @@ from tqdm import tqdm
 
 import park_env  # noqa: F401  (registers the env ids)
 from agents.algorithms import ALGORITHM_CLASSES, ClonePPO
+from agents.checkpoint import read_state, restore_weights, write_checkpoint
 from agents.policy_file import read_weights
 from agents.train_config import CurriculumConfig, TrainConfig, load_config
 from park_env.envs.vector import ParkingVecEnv
@@ -72,8 +83,11 @@ ACTIVATIONS: dict[str, type[torch.nn.Module]] = {"tanh": torch.nn.Tanh, "relu": 
 SEED_STRIDE = 1_000_000  # train seeds per run seed: scene i of seed S is S · stride + i
 BC_SEED_OFFSET = 500_000  # behaviour-cloning scenes, disjoint from the RL scenes of a seed
 DEFAULT_OUT = Path("runs")
+DEFAULT_CHECKPOINT_EVERY = 100_000  # env steps between checkpoints
+CLONE_WEIGHTS = "clone.pth"  # the clone regulariser's frozen policy, for a resume
 FROZEN_LOG_STD = -20.0  # a frozen action's noise: e^-20 of the range, nothing in float32 terms
 EXIT_OK, EXIT_OUTPUT_ERROR, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_INTERRUPTED = 130  # as a shell reports a command stopped by Ctrl-C
 VERSIONED_PACKAGES = ("park_env", "stable_baselines3", "torch", "gymnasium", "highway-env", "numpy")
 
 
@@ -262,14 +276,49 @@ class ValidationCallback(EvalCallback):
         self.best_score = -np.inf
         self.history: list[dict[str, Any]] = []
         self._ended: list[dict[str, Any]] = []
+        self.resumed = False
 
     def _due(self) -> bool:
         return self.eval_freq > 0 and self.n_calls % self.eval_freq == 0
 
     def _on_training_start(self) -> None:
+        if self.resumed:  # the initial policy was evaluated before the interruption
+            return
         calls, self.n_calls = self.n_calls, 0  # 0 % freq == 0: evaluate the initial policy
         self._on_step()
         self.n_calls = calls
+
+    def saved_best(self) -> bool:
+        """Whether this run saved a best model (never one an earlier run left)."""
+        return bool(np.isfinite(self.best_score) or np.isfinite(self.best_mean_reward))
+
+    def state(self) -> dict[str, Any]:
+        """What a resumed run needs: the validations so far and the best score."""
+        return {
+            "history": self.history,
+            "best_score": None if not np.isfinite(self.best_score) else self.best_score,
+            "best_mean_reward": (
+                None if not np.isfinite(self.best_mean_reward) else float(self.best_mean_reward)
+            ),
+            "n_calls": int(self.n_calls),
+        }
+
+    def restore(self, state: dict[str, Any], run_dir: Path) -> None:
+        self.resumed = True
+        self.history = list(state["history"])
+        self.best_score = -np.inf if state["best_score"] is None else state["best_score"]
+        best = state["best_mean_reward"]
+        self.best_mean_reward = -np.inf if best is None else best
+        self.n_calls = int(state["n_calls"])  # evaluations keep their spacing
+        saved = run_dir / "evaluations.npz"
+        if saved.is_file():  # SB3's record of the evaluations so far
+            with np.load(saved, allow_pickle=False) as f:
+                self.evaluations_timesteps = list(f["timesteps"])
+                self.evaluations_results = [list(r) for r in f["results"]]
+                self.evaluations_length = [list(r) for r in f["ep_lengths"]]
+                if "successes" in f.files:
+                    self._is_success_buffer = []
+                    self.evaluations_successes = [list(r) for r in f["successes"]]
 
     def _log_success_callback(self, locals_: dict[str, Any], globals_: dict[str, Any]) -> None:
         super()._log_success_callback(locals_, globals_)
@@ -336,6 +385,13 @@ class StartCurriculum(BaseCallback):
 
     def _on_training_start(self) -> None:
         self._set()
+
+    def state(self) -> dict[str, Any]:
+        return {"start_share": [self.low, self.high], "history": self.history}
+
+    def restore(self, state: dict[str, Any]) -> None:
+        self.low, self.high = state["start_share"]
+        self.history = list(state["history"])
 
     def _on_step(self) -> bool:
         for done, info in zip(self.locals["dones"], self.locals["infos"], strict=True):
@@ -442,11 +498,82 @@ def _interrupt(signum: int, frame: Any) -> None:
 # -- one run -----------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class TrainResult:
-    policy: Path  # the shipped model: best on validation, else final
+    policy: Path | None  # the shipped model (best on validation, else final); None: interrupted
     sidecar: Path
     record: Path
     run_dir: Path
     run: dict[str, Any]  # the run record's content
+
+
+class PeriodicCheckpoint(BaseCallback):
+    """Writes the run's checkpoint (:mod:`agents.checkpoint`) every ``every`` env steps."""
+
+    def __init__(self, run_dir: Path, every: int, state: Any) -> None:
+        super().__init__()
+        self.run_dir = run_dir
+        self.every = every
+        self.state = state  # () -> the checkpoint's state dict
+        self.written: list[int] = []
+
+    def _on_step(self) -> bool:
+        due = self.num_timesteps // self.every
+        if self.every > 0 and due > (self.written[-1] // self.every if self.written else 0):
+            self.save()
+        return True
+
+    def save(self) -> None:
+        write_checkpoint(self.run_dir, self.model, self.state())
+        self.written.append(int(self.model.num_timesteps))
+
+
+def run_files(config: TrainConfig, out: Path) -> tuple[Path, Path, Path, Path]:
+    """(run folder, shipped model, sidecar, run record) of ``config``'s run in ``out``."""
+    name = run_name(config)
+    return out / name, out / f"{name}.zip", out / f"{name}.json", out / f"{name}.run.json"
+
+
+def prepare_run(
+    config: TrainConfig, out: Path, resume: bool, overwrite: bool
+) -> dict[str, Any] | None:
+    """A fresh run folder (refusing or, with ``overwrite``, removing an earlier run's files),
+    or with ``resume`` the checkpoint state to continue from. ``ValueError`` names the files."""
+    run_dir, policy, sidecar_file, record = run_files(config, out)
+    if resume:
+        if policy.exists():
+            raise ValueError(f"{str(policy)!r} exists: the run finished; nothing to resume")
+        state = read_state(run_dir)
+        before, now = dict(state["config"]), json.loads(json.dumps(config.to_dict()))
+        before.pop("total_timesteps", None)
+        now.pop("total_timesteps", None)
+        changed = sorted(k for k in set(before) | set(now) if before.get(k) != now.get(k))
+        if changed:
+            raise ValueError(
+                f"--resume needs the config of the interrupted run in {str(run_dir)!r}; "
+                f"these entries differ: {changed}"
+            )
+        if state["env_steps"] >= config.total_timesteps:
+            raise ValueError(
+                f"the checkpoint in {str(run_dir)!r} is at {state['env_steps']} env steps, "
+                f"total_timesteps is {config.total_timesteps}: nothing to resume"
+            )
+        return state
+    earlier = [str(p) for p in (run_dir, policy, sidecar_file, record) if p.exists()]
+    if earlier and not overwrite:
+        raise ValueError(
+            f"run {run_name(config)!r} already has files in {str(out)!r}: {earlier}; pass "
+            "--resume to continue it, --overwrite to start it afresh, or another --out"
+        )
+    shutil.rmtree(run_dir, ignore_errors=True)
+    for path in (policy, sidecar_file, record):
+        path.unlink(missing_ok=True)
+    return None
+
+
+def write_json(path: Path, content: Any) -> None:
+    """Write JSON whole: to a temporary file, then renamed over ``path``."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(content, indent=1) + "\n")
+    os.replace(tmp, path)
 
 
 def train(
@@ -454,14 +581,38 @@ def train(
     out_dir: str | Path = DEFAULT_OUT,
     command: Sequence[str] | None = None,
     progress: bool = True,
+    resume: bool = False,
+    overwrite: bool = False,
+    checkpoint_every: int = DEFAULT_CHECKPOINT_EVERY,
 ) -> TrainResult:
-    """Train one run of ``config`` and write its files (see the module docstring)."""
+    """Train one run of ``config`` and write its files (see the module docstring).
+
+    A new run needs a fresh run folder (``overwrite`` removes an earlier run's files first);
+    ``resume`` continues from the run's checkpoint. Ctrl-C or SIGTERM stops the run: its
+    model, checkpoint, sidecar and a record saying ``interrupted`` are written, and no model
+    is shipped (``TrainResult.policy`` is None)."""
     start = time.monotonic()
     sha = git_sha()  # the code the run starts with
     name = run_name(config)
     out = Path(out_dir)
-    run_dir = out / name
+    run_dir, policy, sidecar_file, record = run_files(config, out)
+    if checkpoint_every < 0:
+        raise ValueError(f"checkpoint_every must be >= 0 env steps, got {checkpoint_every!r}")
+    previous = prepare_run(config, out, resume, overwrite)
     run_dir.mkdir(parents=True, exist_ok=True)
+    write_json(sidecar_file, sidecar(config))
+    if previous is not None:
+        start -= float(previous["wall_time_s"])  # wall time counts the earlier part too
+    run: dict[str, Any] = {
+        "name": name,
+        "status": "running",
+        "config": config.to_dict(),
+        "command": list(command) if command is not None else list(sys.argv),
+        "git_sha": sha,
+        "seed": config.seed,
+        "resumed_from": None if previous is None else previous["env_steps"],
+    }
+    write_json(record, run)  # a record exists from the start, saying the run is not done
     torch.set_num_threads(config.torch_threads)
     set_random_seed(config.seed)
     if find_spec("tensorboard") is not None:
@@ -471,22 +622,171 @@ def train(
         print("tensorboard is not installed: no TensorBoard logs", file=sys.stderr)
 
     train_base = scene_seed_base(config.seed)
-    env = make_env(config, config.n_envs, config.vectorised)
-    model = build_model(config, env, tensorboard_dir)
-    env.seed(train_base)  # the model's seeding reseeded the env with the bare run seed
+    phase = "setup"
+    interrupted = False
+    model: BaseAlgorithm | None = None
     banks: dict[str, PlanBank] = {}
-    if config.plan_bank_episodes:
-        starts_along = config.curriculum is not None
-        banks["train"] = use_plan_bank(
-            env, train_base, config.plan_bank_episodes, progress, starts_along
-        )
+    bc_record = None if previous is None else previous.get("bc")
+    bc_time = 0.0 if previous is None else float(previous.get("bc_time_s", 0.0))
+    rl_time = 0.0
+    validation: ValidationCallback | None = None
+    curriculum: StartCurriculum | None = None
+    checkpoints: PeriodicCheckpoint | None = None
+    env: VecEnv | None = None
 
+    def state_now() -> dict[str, Any]:
+        assert model is not None
+        return {
+            "config": config.to_dict(),
+            "env_steps": int(model.num_timesteps),
+            "validation": None if validation is None else validation.state(),
+            "curriculum": None if curriculum is None else curriculum.state(),
+            "bc": bc_record,
+            "bc_time_s": round(bc_time, 1),
+            "wall_time_s": round(time.monotonic() - start, 1),
+        }
+
+    previous_handler = signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        env = make_env(config, config.n_envs, config.vectorised)
+        model = build_model(config, env, tensorboard_dir)
+        env.seed(train_base)  # the model's seeding reseeded the env with the bare run seed
+        if config.plan_bank_episodes:
+            phase = "plan bank"
+            starts_along = config.curriculum is not None
+            banks["train"] = use_plan_bank(
+                env, train_base, config.plan_bank_episodes, progress, starts_along
+            )
+        phase = "warm start"
+        if previous is not None:
+            restore_start(config, model, run_dir)
+        else:
+            bc_record, bc_time = warm_start_model(config, model, run_dir)
+
+        callbacks: list[BaseCallback] = [ProgressBarCallback(config.total_timesteps, progress)]
+        if config.eval_freq > 0:
+            eval_env = make_eval_env(config)
+            validation = ValidationCallback(
+                eval_env,
+                validation_seed(0),
+                n_eval_episodes=config.eval_episodes,
+                eval_freq=max(1, config.eval_freq // config.n_envs),
+                log_path=str(run_dir),
+                best_model_save_path=str(run_dir) if config.select_by == "mean_reward" else None,
+                select_by_success=run_dir / "best_model" if config.select_by == "success" else None,
+                deterministic=True,
+                warn=False,
+            )
+            callbacks += [validation, WallClock(validation, start)]
+            if config.plan_bank_episodes:  # every evaluation replays the same validation episodes
+                per_scene = (
+                    -(-config.eval_episodes // config.eval_envs) + 1
+                )  # + the one begun after
+                banks["validation"] = use_plan_bank(
+                    eval_env, validation_seed(0), per_scene, progress
+                )
+        if config.curriculum is not None:
+            curriculum = StartCurriculum(config.curriculum, batched_env(env))
+            callbacks.append(curriculum)
+        if previous is not None:
+            if validation is not None and previous.get("validation") is not None:
+                validation.restore(previous["validation"], run_dir)
+            if curriculum is not None and previous.get("curriculum") is not None:
+                curriculum.restore(previous["curriculum"])
+        checkpoints = PeriodicCheckpoint(run_dir, checkpoint_every, state_now)
+        callbacks.append(checkpoints)
+        phase = "rl"
+        t0 = time.monotonic()
+        remaining = config.total_timesteps - model.num_timesteps
+        try:
+            model.learn(
+                remaining,
+                callback=CallbackList(callbacks),
+                tb_log_name=name,
+                reset_num_timesteps=previous is None,
+            )
+        finally:
+            rl_time = time.monotonic() - t0
+    except KeyboardInterrupt:  # Ctrl-C or SIGTERM: keep what was learnt, say so in the record
+        interrupted = True
+        steps = 0 if model is None else model.num_timesteps
+        print(f"interrupted during {phase} at {steps} env steps", file=sys.stderr)
+    except Exception as e:  # the record says the run failed, and where
+        write_json(record, {**run, "status": "failed", "failed_during": phase, "error": repr(e)})
+        raise
+    finally:
+        signal.signal(signal.SIGTERM, previous_handler)
+        if env is not None:
+            env.close()
+    if previous is not None:
+        rl_time += float(previous.get("rl_time_s", 0.0))
+    if model is not None:
+        model.save(run_dir / "final_model.zip")
+        if interrupted and checkpoints is not None and phase == "rl":
+            checkpoints.save()  # --resume continues from here
+
+    best = run_dir / "best_model.zip"
+    best_saved = validation is not None and validation.saved_best()
+    chosen = best if best_saved and best.is_file() else run_dir / "final_model.zip"
+    shipped = None
+    if not interrupted:
+        shipped = policy
+        tmp = policy.with_name(policy.name + ".tmp")
+        shutil.copyfile(chosen, tmp)
+        os.replace(tmp, policy)
+    history = validation.history if validation is not None else []
+    best_eval = best_evaluation(history, config.select_by)
+    run.update(
+        {
+            "status": "interrupted" if interrupted else "completed",
+            "scene_seeds": {
+                "train": f"train_seed({config.seed} * {SEED_STRIDE} + i) = {train_base} + i",
+                "bc": (
+                    f"{scene_seed_base(config.seed, BC_SEED_OFFSET)} + i"
+                    if config.bc is not None
+                    else None
+                ),
+                "validation": f"validation_seed(i) = {validation_seed(0)} + i",
+            },
+            "versions": versions(),
+            "resolved_env_config": resolved_env_config(config),
+            "torch_threads": config.torch_threads,
+            "env_steps": 0 if model is None else int(model.num_timesteps),
+            "interrupted": interrupted,
+            "interrupted_during": phase if interrupted else None,
+            "checkpoints": [] if checkpoints is None else checkpoints.written,
+            "bc": bc_record,
+            "curriculum": None if curriculum is None else curriculum.history,
+            "plan_bank": {
+                name: {"file": str(b.path), "episodes": len(b), "read": b.hits, "planned": b.misses}
+                for name, b in banks.items()
+            },
+            "evaluations": history,
+            "best_evaluation": best_eval,
+            "policy": None if shipped is None else shipped.name,
+            "selected": None if shipped is None else ("best" if chosen == best else "final"),
+            "tensorboard": None if tensorboard_dir is None else str(tensorboard_dir),
+            "wall_time_s": {
+                "bc": round(bc_time, 1),
+                "rl": round(rl_time, 1),
+                "total": round(time.monotonic() - start, 1),
+            },
+        }
+    )
+    write_json(record, run)
+    return TrainResult(shipped, sidecar_file, record, run_dir, run)
+
+
+def warm_start_model(
+    config: TrainConfig, model: BaseAlgorithm, run_dir: Path
+) -> tuple[dict[str, Any] | None, float]:
+    """The run's starting policy: behaviour cloning or ``init_policy``, then the clone
+    regulariser's frozen copy (kept in ``<run>/clone.pth`` for a resume). (BC record, time.)"""
     bc_record = None
-    bc_time = 0.0
+    t0 = time.monotonic()
     if config.bc is not None:
         from agents.bc import warm_start
 
-        t0 = time.monotonic()
         gamma = float(getattr(config.hyperparams, "gamma", 0.99))
         bc_record = warm_start(
             model,
@@ -498,99 +798,26 @@ def train(
             np.random.default_rng(config.seed),
             validation_seed(0),
         )
-        bc_time = time.monotonic() - t0
+    bc_time = time.monotonic() - t0 if config.bc is not None else 0.0
     if config.init_policy is not None:
         start_from = Path(config.init_policy)  # weights only, no unpickling
         model.policy.load_state_dict(read_weights(start_from.read_bytes(), str(start_from)))
     if config.clone_regulariser is not None:
         assert isinstance(model, ClonePPO)
         model.hold_to_clone(config.clone_regulariser.weight, config.clone_regulariser.epochs)
+        torch.save(model.policy.state_dict(), run_dir / CLONE_WEIGHTS)
+    return bc_record, bc_time
 
-    callbacks: list[BaseCallback] = [ProgressBarCallback(config.total_timesteps, progress)]
-    validation = None
-    if config.eval_freq > 0:
-        eval_env = make_eval_env(config)
-        validation = ValidationCallback(
-            eval_env,
-            validation_seed(0),
-            n_eval_episodes=config.eval_episodes,
-            eval_freq=max(1, config.eval_freq // config.n_envs),
-            log_path=str(run_dir),
-            best_model_save_path=str(run_dir) if config.select_by == "mean_reward" else None,
-            select_by_success=run_dir / "best_model" if config.select_by == "success" else None,
-            deterministic=True,
-            warn=False,
-        )
-        callbacks += [validation, WallClock(validation, start)]
-        if config.plan_bank_episodes:  # every evaluation replays the same validation episodes
-            per_scene = -(-config.eval_episodes // config.eval_envs) + 1  # + the one begun after
-            banks["validation"] = use_plan_bank(eval_env, validation_seed(0), per_scene, progress)
-    curriculum = None
-    if config.curriculum is not None:
-        curriculum = StartCurriculum(config.curriculum, batched_env(env))
-        callbacks.append(curriculum)
-    t0 = time.monotonic()
-    interrupted = False
-    previous_handler = signal.signal(signal.SIGTERM, _interrupt)
-    try:
-        model.learn(config.total_timesteps, callback=CallbackList(callbacks), tb_log_name=name)
-    except KeyboardInterrupt:  # Ctrl-C or SIGTERM: keep what was learnt, say so in the record
-        interrupted = True
-        print(f"interrupted at {model.num_timesteps} env steps", file=sys.stderr)
-    finally:
-        signal.signal(signal.SIGTERM, previous_handler)
-    rl_time = time.monotonic() - t0
-    model.save(run_dir / "final_model.zip")
-    env.close()
 
-    best = run_dir / "best_model.zip"
-    chosen = best if best.is_file() else run_dir / "final_model.zip"
-    policy = out / f"{name}.zip"
-    shutil.copyfile(chosen, policy)
-    sidecar_file = out / f"{name}.json"
-    sidecar_file.write_text(json.dumps(sidecar(config), indent=1) + "\n")
-    history = validation.history if validation is not None else []
-    best_eval = best_evaluation(history, config.select_by)
-    run = {
-        "name": name,
-        "config": config.to_dict(),
-        "command": list(command) if command is not None else list(sys.argv),
-        "git_sha": sha,
-        "seed": config.seed,
-        "scene_seeds": {
-            "train": f"train_seed({config.seed} * {SEED_STRIDE} + i) = {train_base} + i",
-            "bc": (
-                f"{scene_seed_base(config.seed, BC_SEED_OFFSET)} + i"
-                if config.bc is not None
-                else None
-            ),
-            "validation": f"validation_seed(i) = {validation_seed(0)} + i",
-        },
-        "versions": versions(),
-        "resolved_env_config": resolved_env_config(config),
-        "torch_threads": config.torch_threads,
-        "env_steps": int(model.num_timesteps),
-        "interrupted": interrupted,
-        "bc": bc_record,
-        "curriculum": None if curriculum is None else curriculum.history,
-        "plan_bank": {
-            name: {"file": str(b.path), "episodes": len(b), "read": b.hits, "planned": b.misses}
-            for name, b in banks.items()
-        },
-        "evaluations": history,
-        "best_evaluation": best_eval,
-        "policy": policy.name,
-        "selected": "best" if chosen == best else "final",
-        "tensorboard": None if tensorboard_dir is None else str(tensorboard_dir),
-        "wall_time_s": {
-            "bc": round(bc_time, 1),
-            "rl": round(rl_time, 1),
-            "total": round(time.monotonic() - start, 1),
-        },
-    }
-    record = out / f"{name}.run.json"
-    record.write_text(json.dumps(run, indent=1) + "\n")
-    return TrainResult(policy, sidecar_file, record, run_dir, run)
+def restore_start(config: TrainConfig, model: BaseAlgorithm, run_dir: Path) -> None:
+    """A resumed run's model: the clone regulariser's copy, then the checkpoint's weights."""
+    if config.clone_regulariser is not None:
+        assert isinstance(model, ClonePPO)
+        clone = torch.load(run_dir / CLONE_WEIGHTS, map_location="cpu", weights_only=True)
+        model.policy.load_state_dict(clone)
+        model.hold_to_clone(config.clone_regulariser.weight, config.clone_regulariser.epochs)
+    restore_weights(run_dir, model)
+    model.num_timesteps = int(read_state(run_dir)["env_steps"])
 
 
 # -- the command -------------------------------------------------------------------------------
@@ -620,6 +847,25 @@ def add_train_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="KEY=VALUE",
         help="override a config entry, e.g. --set hyperparams.n_steps=64 (value read as YAML)",
     )
+    parser.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue the interrupted run of this config and seed in --out from its checkpoint",
+    )
+    parser.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="remove an earlier run's files of this config and seed in --out, then start afresh "
+        "(without it an existing run is refused)",
+    )
+    parser.add_argument(
+        "--checkpoint-every",
+        type=int,
+        default=DEFAULT_CHECKPOINT_EVERY,
+        metavar="N",
+        help=f"env steps between checkpoints (default {DEFAULT_CHECKPOINT_EVERY}; 0: only at an "
+        "interruption)",
+    )
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
@@ -638,14 +884,30 @@ def run_train(args: argparse.Namespace) -> int:
     try:
         config = config_from_args(args)
         scene_seed_base(config.seed)  # checks the seed range before any work
+        if args.resume and args.overwrite:
+            raise ValueError("--resume and --overwrite exclude each other")
+        result = train(
+            config,
+            args.out,
+            command=sys.argv,
+            progress=not args.no_progress,
+            resume=args.resume,
+            overwrite=args.overwrite,
+            checkpoint_every=args.checkpoint_every,
+        )
     except ValueError as e:
         print(f"park-bench: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    try:
-        result = train(config, args.out, command=sys.argv, progress=not args.no_progress)
     except OSError as e:
         print(f"park-bench: error: cannot write output: {e}", file=sys.stderr)
         return EXIT_OUTPUT_ERROR
+    if result.policy is None:
+        print(
+            f"interrupted: no policy shipped; {result.record.name} says so and "
+            f"{result.run_dir} holds the model and a checkpoint (--resume continues)",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
     best = result.run["best_evaluation"]
     summary = f"wrote {result.policy}, {result.sidecar.name}, {result.record.name}"
     if best is not None:

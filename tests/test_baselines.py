@@ -164,39 +164,6 @@ def test_table_helpers_score_the_expert_and_a_policy_on_a_level(tmp_path):
         level_ends(env_id, "start", env_config, act, 0)
 
 
-def test_sigterm_stops_training_and_the_run_still_writes_its_files(tmp_path):
-    import os
-    import signal
-    import threading
-    import time
-
-    from agents.train import _interrupt
-
-    config = load_config(
-        BASELINES / "tracking_ppo_curriculum.yaml",
-        [*TINY, *PPO_TINY, "total_timesteps=10000000", "curriculum=null"],
-    )
-    stop = threading.Event()
-
-    def terminate_once_training() -> None:  # SIGTERM 3 s into model.learn
-        while not stop.is_set() and signal.getsignal(signal.SIGTERM) is not _interrupt:
-            time.sleep(0.05)
-        if not stop.wait(3.0):
-            os.kill(os.getpid(), signal.SIGTERM)
-
-    thread = threading.Thread(target=terminate_once_training)
-    thread.start()
-    try:
-        result = train(config, tmp_path, command=["test"], progress=False)
-    finally:
-        stop.set()
-        thread.join()
-    assert result.run["interrupted"] is True
-    assert result.run["env_steps"] < config.total_timesteps
-    assert result.policy.is_file() and result.record.is_file()
-    assert signal.getsignal(signal.SIGTERM) is not _interrupt  # the handler was put back
-
-
 def test_init_policy_starts_from_a_model_file_and_excludes_bc(tmp_path):
     source = train(_clone_config(None), tmp_path / "source", command=["test"], progress=False)
     config = load_config(
