@@ -31,6 +31,7 @@ import math
 import multiprocessing
 import os
 import re
+import shutil
 import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -75,6 +76,21 @@ CSV_COLUMNS = (
 )
 FIGURE_EPISODES = 3  # episodes drawn: the first of each plan outcome, then the first others
 EXIT_OK, EXIT_OUTPUT_ERROR, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_INTERRUPTED = 130  # as a shell reports a command stopped by Ctrl-C
+MAX_WORKERS = 64  # processes; each holds its envs and, for a policy, torch
+PARTIAL = ".partial"  # where an evaluation is written until it is complete
+PARTIAL_PARAMS = "partial.json"
+COMPLETE_MARKER = "complete.json"
+COMPLETE_FORMAT = "park_env.evaluation_complete/1"
+OUTPUTS = (
+    "logs",
+    "metrics.csv",
+    "summary.md",
+    "paths.png",
+    "profiles.png",
+    "outcomes.png",
+    "run.json",
+)
 AGENT_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.+-]{0,99}")  # a folder name under logs/
 
 
@@ -253,6 +269,7 @@ class EvaluationResult:
     out_dir: Path
     files: list[Path]  # every file written
     summary: str  # the markdown of summary.md
+    resumed: int = 0  # episodes kept from an interrupted evaluation (``resume``)
 
 
 def _check_int(name: str, value: Any, low: int) -> int:
@@ -414,12 +431,16 @@ def evaluate(
     vehicle: str = DEFAULT_VEHICLE,
     workers: int | None = None,
     progress: bool = True,
+    resume: bool = False,
 ) -> EvaluationResult:
     """Run every agent on ``episodes`` seeded episodes and write the results to ``out_dir``.
 
     ``agents``: :class:`Agent` objects or names for :func:`make_agent`. ``workers``: processes
-    (default ``min(2, cpu count)``; 1 runs in this process). Bad input raises ``ValueError``
-    naming the value.
+    (default ``min(2, cpu count)``, at most :data:`MAX_WORKERS` and the episodes to run; 1 runs
+    in this process). Everything is written into ``out_dir/.partial`` and moved into
+    ``out_dir`` when complete, with the marker ``complete.json`` (:func:`publish`); an
+    interruption leaves ``out_dir`` as it was. ``resume``: keep the episodes an interrupted
+    evaluation of the same agents finished. Bad input raises ``ValueError`` naming the value.
     """
     vehicle_preset(vehicle)
     get_suite(suite)
@@ -430,40 +451,11 @@ def evaluate(
             f"seed + episodes must be at most {len(EVAL_SEEDS)}, got {seed} + {episodes}"
         )
     workers = min(2, os.cpu_count() or 1) if workers is None else _check_int("workers", workers, 1)
+    if workers > MAX_WORKERS:
+        raise ValueError(f"workers must be at most {MAX_WORKERS}, got {workers}")
     agent_list = _agents(agents, vehicle)
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-
-    specs = [episode_spec(seed, i, vehicle, suite) for i in range(episodes)]
-    tasks = [
-        EpisodeTask(j, i, rng_seed, spec, suite, str(log_path(out, agent.name, i)))
-        for j, agent in enumerate(agent_list)
-        for i, (rng_seed, spec) in enumerate(specs)
-    ]
-    results: list[tuple[int, int, dict[str, Any]]] = []
-    bar = tqdm(total=len(tasks), desc="evaluate", unit="episode", disable=not progress)
-    if workers == 1:
-        _init_worker(agent_list)
-        for task in tasks:
-            results.append(_run_task(task))
-            bar.update()
-        _WORKER_ENVS.clear()
-    else:
-        ctx = multiprocessing.get_context("spawn")  # no forked torch or env state
-        with ctx.Pool(workers, initializer=_init_worker, initargs=(agent_list,)) as pool:
-            for result in pool.imap_unordered(_run_task, tasks):
-                results.append(result)
-                bar.update()
-    bar.close()
-    rows = [r for _, _, r in sorted(results, key=lambda x: (x[0], x[1]))]
-
     names = [a.name for a in agent_list]
-    files = [Path(t.log_path) for t in tasks]
-    write_csv(out / "metrics.csv", rows)
-    summary = summary_markdown(rows, names, suite, vehicle, seed)
-    (out / "summary.md").write_text(summary)
-    files += [out / "metrics.csv", out / "summary.md"]
-    files += write_figures(out, rows, names)
     run = {
         "agents": [
             {"name": a.name, "env_id": a.env_id, "env_config": a.env_config} for a in agent_list
@@ -472,11 +464,116 @@ def evaluate(
         "episodes": episodes,
         "seed": seed,
         "vehicle": vehicle,
-        "episode_seeds": [s for s, _ in specs],
     }
-    (out / "run.json").write_text(json.dumps(run, indent=1) + "\n")
-    files.append(out / "run.json")
-    return EvaluationResult(rows, out, files, summary)
+    partial = start_partial(out, run, resume)
+
+    specs = [episode_spec(seed, i, vehicle, suite) for i in range(episodes)]
+    tasks = [
+        EpisodeTask(j, i, rng_seed, spec, suite, str(log_path(partial, agent.name, i)))
+        for j, agent in enumerate(agent_list)
+        for i, (rng_seed, spec) in enumerate(specs)
+    ]
+    results: list[tuple[int, int, dict[str, Any]]] = []
+    todo = []
+    for task in tasks:
+        kept = finished_row(task, names[task.agent_index]) if resume else None
+        if kept is None:
+            todo.append(task)
+        else:
+            results.append((task.agent_index, task.episode, kept))
+    workers = min(workers, max(1, len(todo)))  # no idle processes for a short run
+    bar = tqdm(total=len(tasks), desc="evaluate", unit="episode", disable=not progress)
+    bar.update(len(results))
+    if workers == 1:
+        _init_worker(agent_list)
+        for task in todo:
+            results.append(_run_task(task))
+            bar.update()
+        _WORKER_ENVS.clear()
+    elif todo:
+        ctx = multiprocessing.get_context("spawn")  # no forked torch or env state
+        with ctx.Pool(workers, initializer=_init_worker, initargs=(agent_list,)) as pool:
+            for result in pool.imap_unordered(_run_task, todo):
+                results.append(result)
+                bar.update()
+    bar.close()
+    rows = [r for _, _, r in sorted(results, key=lambda x: (x[0], x[1]))]
+
+    write_csv(partial / "metrics.csv", rows)
+    summary = summary_markdown(rows, names, suite, vehicle, seed)
+    (partial / "summary.md").write_text(summary)
+    write_figures(partial, rows, names)
+    run["episode_seeds"] = [s for s, _ in specs]
+    (partial / "run.json").write_text(json.dumps(run, indent=1) + "\n")
+    files = publish(partial, out, {"run": run, "resumed_episodes": len(tasks) - len(todo)})
+    return EvaluationResult(rows, out, files, summary, len(tasks) - len(todo))
+
+
+# -- outputs written whole ---------------------------------------------------------------------
+def start_partial(out: Path, run: dict[str, Any], resume: bool) -> Path:
+    """The folder the evaluation writes into, ``out/.partial``: kept for ``resume`` when an
+    interrupted evaluation of the same agents, suite, seed and vehicle left it, else new."""
+    partial = out / PARTIAL
+    params = partial / PARTIAL_PARAMS
+    if partial.exists() and resume and params.is_file():
+        before = json.loads(params.read_text())
+        changed = sorted(k for k in run if k != "episodes" and before.get(k) != run[k])
+        if changed:
+            raise ValueError(
+                f"--resume: the interrupted evaluation in {str(partial)!r} differs in {changed}; "
+                "run without --resume to start afresh"
+            )
+    else:
+        shutil.rmtree(partial, ignore_errors=True)  # an earlier interrupted evaluation's
+    partial.mkdir(parents=True, exist_ok=True)
+    params.write_text(json.dumps(run, indent=1) + "\n")
+    return partial
+
+
+def finished_row(task: EpisodeTask, agent: str) -> dict[str, Any] | None:
+    """The CSV row of an episode an interrupted evaluation finished (its log, checked to be
+    this agent's episode of these seeds), or None."""
+    path = Path(task.log_path)
+    if not path.is_file():
+        return None
+    try:
+        log = read_log(path)
+    except ValueError:
+        return None
+    m = log.meta
+    same = (m["agent"], m["episode"], m["seed"], m["suite"]) == (
+        agent,
+        task.episode,
+        task.seed,
+        task.suite,
+    )
+    return csv_row(log, log.metrics()) if same else None
+
+
+def publish(partial: Path, out: Path, marker: dict[str, Any]) -> list[Path]:
+    """Move a finished evaluation from ``partial`` into ``out``, replacing the outputs of an
+    earlier one (its ``logs/`` whole, so no other agent's logs stay) and keeping files that
+    are not evaluation outputs; the completion marker is removed first and written last."""
+    (out / COMPLETE_MARKER).unlink(missing_ok=True)
+    files = []
+    for name in OUTPUTS:
+        target = out / name
+        if target.is_dir():
+            shutil.rmtree(target)
+        elif target.exists():
+            target.unlink()
+        os.replace(partial / name, target)
+        files += sorted(target.rglob("*.npz")) if target.is_dir() else [target]
+    shutil.rmtree(partial)
+    tmp = out / (COMPLETE_MARKER + ".tmp")
+    tmp.write_text(json.dumps({"format": COMPLETE_FORMAT, **marker}, indent=1) + "\n")
+    os.replace(tmp, out / COMPLETE_MARKER)
+    return [*files, out / COMPLETE_MARKER]
+
+
+def is_complete(out: str | Path) -> bool:
+    """Whether ``out`` holds a finished evaluation (its completion marker)."""
+    return (Path(out) / COMPLETE_MARKER).is_file()
 
 
 def write_figures(out: Path, rows: Sequence[dict[str, Any]], agents: Sequence[str]) -> list[Path]:
@@ -537,7 +634,12 @@ def add_evaluate_arguments(parser: argparse.ArgumentParser) -> None:
         type=int,
         default=None,
         metavar="W",
-        help="worker processes (default min(2, cpu count))",
+        help=f"worker processes (default min(2, cpu count); at most {MAX_WORKERS})",
+    )
+    parser.add_argument(
+        "--resume",
+        action="store_true",
+        help=f"keep the episodes an interrupted evaluation into --out finished (in DIR/{PARTIAL})",
     )
 
 
@@ -553,10 +655,18 @@ def run_evaluate(args: argparse.Namespace) -> int:
             out_dir=args.out,
             vehicle=args.vehicle,
             workers=args.workers,
+            resume=args.resume,
         )
     except ValueError as e:
         print(f"park-bench: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print(
+            f"park-bench: interrupted: {args.out} is as it was; the finished episodes are in "
+            f"{args.out / PARTIAL} (--resume keeps them)",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
     except OSError as e:
         print(f"park-bench: error: cannot write output: {e}", file=sys.stderr)
         return EXIT_OUTPUT_ERROR

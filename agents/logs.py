@@ -26,6 +26,7 @@ Read a log with ``numpy.load(path)`` (no pickle needed) or :func:`read_log`;
 from __future__ import annotations
 
 import json
+import os
 import zipfile
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -119,12 +120,15 @@ def write_log(path: str | Path, log: TrajectoryLog) -> None:
     meta = json.dumps(json_ready(log.meta), sort_keys=True, allow_nan=False)
     arrays["meta"] = np.array(meta)
     # As numpy.savez_compressed, with a fixed time stamp: the same log gives the same bytes.
-    with zipfile.ZipFile(target, "w", compression=zipfile.ZIP_DEFLATED) as z:
+    # Written whole: a temporary file renamed, so no half-written log has the log's name.
+    tmp = target.with_name(target.name + ".tmp")
+    with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as z:
         for name, array in arrays.items():
             info = zipfile.ZipInfo(f"{name}.npy", date_time=ZIP_DATE)
             info.compress_type = zipfile.ZIP_DEFLATED
             with z.open(info, "w", force_zip64=True) as f:
                 np.lib.format.write_array(f, np.asanyarray(array), allow_pickle=False)
+    os.replace(tmp, target)
 
 
 def read_log(path: str | Path) -> TrajectoryLog:

@@ -64,8 +64,11 @@ def test_every_file_is_written(evaluation):
     out = evaluation.out_dir
     expected = [log_path(out, a, i) for a in AGENTS for i in range(EPISODES)]
     expected += [out / n for n in ("metrics.csv", "summary.md", "run.json")]
-    expected += [out / n for n in ("paths.png", "profiles.png", "outcomes.png")]
+    expected += [out / n for n in ("paths.png", "profiles.png", "outcomes.png", "complete.json")]
     assert sorted(evaluation.files) == sorted(expected)
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        {p.relative_to(out).parts[0] for p in expected}
+    )
     for path in expected:
         assert path.is_file() and path.stat().st_size > 0, path
     for name in ("paths.png", "profiles.png", "outcomes.png"):
