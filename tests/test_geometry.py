@@ -108,3 +108,29 @@ def test_vehicle_rejects_bad_values():
         ROMEO_4R.with_changes(length=float("nan"))
     with pytest.raises(ValueError, match="rear_overhang"):
         VehicleParams("x", 2.0, 1.0, 1.5, 0.6, 0.5, 0.3, 0.3, 0.1)
+
+
+# -- touching counts as a collision (docs/metrics.md) ---------------------------------------------
+def test_touching_a_box_or_a_line_is_a_collision():
+    from park_env.core.geometry import pose_collides
+
+    length, width, rear = 4.0, 2.0, 1.0
+    box = np.array([[3.0, 5.0, -1.0, 1.0]])  # the front face of the footprint at x = 3
+    far = 100.0
+
+    def hits(x: float, kerb: float = -50.0) -> bool:
+        return bool(pose_collides(x, 0.0, 0.0, box, kerb, far, length, width, rear))
+
+    assert hits(0.0)  # front bumper exactly on the box's face: touching
+    assert not hits(-1e-9)  # a gap, however small, is clear
+    assert hits(1e-9)  # overlap
+    assert bool(pose_collides(-20.0, 0.0, 0.0, box, -1.0, far, length, width, rear))  # on the kerb
+    assert not bool(pose_collides(-20.0, 0.0, 0.0, box, -1.0 - 1e-9, far, length, width, rear))
+
+
+def test_a_goal_touching_the_car_behind_is_not_a_valid_scene():
+    car = CAR
+    with pytest.raises(ValueError, match=r"must be > 0, got 0\.0: .* touching counts"):
+        build_scene(car, SceneParams(slot_length=1.5 * car.length, goal_rear_gap=0.0))
+    scene = build_scene(car, SceneParams(slot_length=1.5 * car.length, goal_rear_gap=1e-6))
+    assert not scene.collides(np.array(scene.goal_pose))

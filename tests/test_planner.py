@@ -26,7 +26,7 @@ def scenes(draw):
         street_width=lateral_offset + v.width / 2 + street_gap,
         start_x=draw(st.floats(-0.5, 2.5)) * v.length,
         kerb_gap=draw(st.floats(0.02, 0.3)) * v.width,
-        goal_rear_gap=draw(st.one_of(st.none(), st.floats(0.0, 0.15))),
+        goal_rear_gap=draw(st.one_of(st.none(), st.floats(0.0, 0.15, exclude_min=True))),
         parked_width=draw(st.floats(0.5, 1.2)) * v.width,
         parked_length=draw(st.floats(0.6, 1.3)) * v.length,
     )

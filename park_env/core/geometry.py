@@ -10,7 +10,9 @@ leading dimensions, so one call checks a sampled path of one scene, or one pose 
 batch of scenes (boxes of shape ``(N, K, 4)``, lines of shape ``(N,)``).
 
 The rectangle-against-box test is the separating-axis theorem on the four candidate axes, so it
-is exact: touching is not a collision, any overlap of positive area is.
+is exact. **Touching counts as a collision** (the contract's safe reading, ``docs/metrics.md``):
+the footprint is clear of a box only when a separating axis leaves a positive gap, and clear of
+a line only when it lies strictly on the free side.
 """
 
 from __future__ import annotations
@@ -134,13 +136,14 @@ def box_overlap(
     ac, as_ = abs(c), abs(s)
     dx, dy = bx - fx, by - fy
     # Separating axes: world x, world y, footprint long axis u, footprint lateral axis n.
-    if abs(dx) >= bhx + hl * ac + hw * as_:
+    # A gap of exactly 0 (touching) separates nothing: touching is a collision.
+    if abs(dx) > bhx + hl * ac + hw * as_:
         return False
-    if abs(dy) >= bhy + hl * as_ + hw * ac:
+    if abs(dy) > bhy + hl * as_ + hw * ac:
         return False
-    if abs(dx * c + dy * s) >= hl + bhx * ac + bhy * as_:
+    if abs(dx * c + dy * s) > hl + bhx * ac + bhy * as_:
         return False
-    return not abs(-dx * s + dy * c) >= hw + bhx * as_ + bhy * ac
+    return not abs(-dx * s + dy * c) > hw + bhx * as_ + bhy * ac
 
 
 @kernel
@@ -161,7 +164,7 @@ def pose_collides(
     fx, fy = x + mid * c, y + mid * s
     hl, hw = length / 2, width / 2
     half_height = length / 2 * abs(s) + width / 2 * abs(c)  # half extent along y
-    if fy - half_height < kerb_y or fy + half_height > far_y:
+    if fy - half_height <= kerb_y or fy + half_height >= far_y:  # on a line: touching
         return True
     for k in range(boxes.shape[0]):
         if box_overlap(fx, fy, c, s, hl, hw, boxes[k]):

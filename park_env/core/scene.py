@@ -225,8 +225,11 @@ def build_scene(vehicle: VehicleParams, params: SceneParams | None = None) -> Sc
     if rear_gap is None:
         rear_gap = max(0.0, min(0.1 * vehicle.length, free / 2))
     require_finite("goal_rear_gap", rear_gap)
-    if rear_gap < 0:
-        raise ValueError(f"goal_rear_gap must be >= 0, got {rear_gap!r}")
+    if rear_gap < 0 or (params.goal_rear_gap is not None and rear_gap == 0):
+        raise ValueError(
+            f"goal_rear_gap must be > 0, got {rear_gap!r}: at 0 the goal pose touches the car "
+            "behind, and touching counts as a collision"
+        )
     values["goal_rear_gap"] = float(rear_gap)
 
     start_x = params.start_x
