@@ -125,8 +125,28 @@ def plan_summary_line(plan: Plan) -> str:
     )
 
 
+PLOT_SUFFIXES = (".png", ".pdf", ".svg")  # what matplotlib writes as named
+
+
+def check_output_paths(args: argparse.Namespace) -> None:
+    """``ValueError`` naming a ``--json`` or ``--plot`` path that cannot be written as asked,
+    before any work (so nothing is written halfway)."""
+    if args.json is not None and not args.json.strip():
+        raise ValueError("--json needs a file path or '-' for stdout, got ''")
+    if args.plot is None:
+        return
+    plot = Path(args.plot)
+    if not args.plot.strip() or plot.is_dir():
+        raise ValueError(f"--plot must name an image file, got the folder {args.plot!r}")
+    if plot.suffix.lower() not in PLOT_SUFFIXES:
+        raise ValueError(
+            f"--plot {args.plot!r}: the file name must end in one of {list(PLOT_SUFFIXES)}"
+        )
+
+
 def cmd_plan(args: argparse.Namespace) -> int:
     try:
+        check_output_paths(args)
         vehicle = _vehicle(args)
         fields = [*SCENE_OPTIONS.values(), "start_heading"]
         params = SceneParams(**{field: getattr(args, field) for field in fields})

@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from park_env.core.geometry import FloatArray
+from park_env.core.path import MAX_SAMPLE_SPACING
 from park_env.core.vehicle import VehicleParams, vehicle_preset
 
 LONGITUDINAL_MODES = ("speed",)
@@ -185,6 +186,20 @@ class SuccessTolerance:
         return asdict(self)
 
 
+MAX_SUBSTEPS = 1000  # integration substeps of one env step (each <= 2 cm of travel)
+UPPER_BOUNDS: dict[str, float] = {
+    "policy_frequency": 1000.0,  # Hz
+    "substeps": MAX_SUBSTEPS,
+    "max_episode_steps": 1_000_000,
+    "max_speed": 20.0,  # m/s, far above any parking manoeuvre
+    "sensor_range": 100.0,  # m
+    "preview_points": 256,
+    "preview_spacing": 100.0,  # m
+    "render_width": 4096,  # px
+    "render_height": 4096,
+}
+
+
 @dataclass(frozen=True)
 class EnvConfig:
     """Everything an env is configured with (SI units; frequencies in Hz).
@@ -222,6 +237,11 @@ class EnvConfig:
     * ``reward``: :class:`RewardWeights`.
     * ``success``: :class:`SuccessTolerance`; ``None``: the suite's tolerance.
     * ``render_width``, ``render_height``: px, size of rendered frames.
+
+    Bounds on what sets the work of a step or an episode (:data:`UPPER_BOUNDS`): e.g.
+    ``policy_frequency`` <= 1000 Hz, ``max_speed`` <= 20 m/s, and at most
+    :data:`MAX_SUBSTEPS` substeps a step (``max_speed / policy_frequency / 2 cm``), each
+    ``ValueError`` naming the value.
     """
 
     vehicle: str = "romeo-4r"
@@ -265,6 +285,20 @@ class EnvConfig:
             value = getattr(self, name)
             if value is not None:
                 _require("EnvConfig", name, value, value > 0, "> 0")
+        # Upper bounds on what sets an env's work and memory per step and per episode.
+        for name, limit in UPPER_BOUNDS.items():
+            value = getattr(self, name)
+            if value is not None:
+                _require("EnvConfig", name, value, value <= limit, f"<= {limit}")
+        speed = self.vehicle_params.cruise_speed if self.max_speed is None else self.max_speed
+        substeps = math.ceil(speed / self.policy_frequency / MAX_SAMPLE_SPACING)
+        if max(substeps, self.substeps) > MAX_SUBSTEPS:
+            raise ValueError(
+                f"EnvConfig: max_speed {speed!r} m/s at policy_frequency "
+                f"{self.policy_frequency!r} Hz needs {substeps} substeps of <= "
+                f"{MAX_SAMPLE_SPACING} m a step; at most {MAX_SUBSTEPS} (raise policy_frequency "
+                "or lower max_speed)"
+            )
         low, high = self.start_share
         _require(
             "EnvConfig", "start_share", self.start_share, 0 <= low <= high < 1, "0 <= lo <= hi < 1"

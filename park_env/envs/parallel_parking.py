@@ -145,6 +145,7 @@ class ParallelParkingEnv(gym.Env[np.ndarray, np.ndarray]):
         )
         self.episode: EpisodeSpec | None = None
         self._trace: list[tuple[float, float]] = []
+        self._ended = False  # the episode terminated or was truncated: reset() comes next
         self._renderer: ParkingRenderer | None = None
 
     @property
@@ -162,6 +163,7 @@ class ParallelParkingEnv(gym.Env[np.ndarray, np.ndarray]):
         episode = draw_episode(self.np_random, self.config, options)
         self.episode = episode
         self.batch.reset(np.array([0]), [episode])
+        self._ended = False
         self._trace = [(episode.start_pose[0], episode.start_pose[1])]
         info = {"is_success": False, "episode": episode.to_dict(), "plan": episode.plan}
         return self.batch.observe()[0], info
@@ -169,8 +171,14 @@ class ParallelParkingEnv(gym.Env[np.ndarray, np.ndarray]):
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self.episode is None:
             raise RuntimeError("call reset() before step()")
+        if self._ended:  # a step past the end would pay the end's reward again
+            raise RuntimeError(
+                f"the episode ended (terminated or truncated) after {len(self._trace) - 1} "
+                "steps; call reset() before step()"
+            )
         a = check_action(action)
         out = self.batch.step(a[None, :])
+        self._ended = bool(out.terminated[0] or out.truncated[0])
         k = self.state.kin[0]
         self._trace.append((float(k[X]), float(k[Y])))
         info = self.batch.step_infos(out)[0]
