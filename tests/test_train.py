@@ -211,6 +211,14 @@ def test_track_error_limit_ends_an_episode_that_leaves_the_reference_path():
     assert done[0] and not free_done[0] and not infos[0]["is_success"]
     assert infos[0]["metrics"]["track_err_max"] > 0.05
     assert reward[0] == pytest.approx(free_reward[0] - 10.0)  # the collision penalty
+    # Reversing along the forward straight stays on the path but behind its progress point.
+    for e in (env, limited):
+        e.seed(3)
+        e.reset()
+    backwards = np.array([[-1.0, 0.0]], np.float32)
+    limited_ends = [bool(limited.step(backwards)[2][0]) for _ in range(30)]
+    free_ends = [bool(env.step(backwards)[2][0]) for _ in range(30)]
+    assert any(limited_ends) and not any(free_ends)
 
 
 def test_config_must_be_plain_yaml_data(tmp_path):

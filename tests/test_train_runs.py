@@ -33,13 +33,13 @@ def _config(*extra: str):
     return load_config(CONFIGS / "residual_ppo.yaml", [*TINY, *extra])
 
 
-def _terminate_after(seconds: float, stop: threading.Event) -> threading.Thread:
-    """SIGTERM this process ``seconds`` after train() installs its handler."""
+def _terminate_once(ready: Path, stop: threading.Event) -> threading.Thread:
+    """SIGTERM this process once ``ready`` exists (RL has begun, whatever the machine's load)."""
 
     def run() -> None:
-        while not stop.is_set() and signal.getsignal(signal.SIGTERM) is not _interrupt:
+        while not stop.is_set() and not ready.exists():
             time.sleep(0.02)
-        if not stop.wait(seconds):
+        if not stop.is_set():
             os.kill(os.getpid(), signal.SIGTERM)
 
     thread = threading.Thread(target=run)
@@ -50,7 +50,7 @@ def _terminate_after(seconds: float, stop: threading.Event) -> threading.Thread:
 def test_an_interrupted_run_ships_no_model_and_resume_finishes_it(tmp_path):
     config = _config("total_timesteps=10000000", "eval_freq=256", "eval_episodes=2", "eval_envs=2")
     stop = threading.Event()
-    thread = _terminate_after(4.0, stop)
+    thread = _terminate_once(checkpoint_dir(tmp_path / "residual_ppo_seed0") / "model.zip", stop)
     try:
         result = train(config, tmp_path, command=["test"], progress=False, checkpoint_every=512)
     finally:

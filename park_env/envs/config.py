@@ -224,10 +224,11 @@ class EnvConfig:
     * ``preview_spacing``: m, arc length between preview points; ``None``: 0.1 vehicle length.
     * ``terminate_on_collision``: end the episode at the first collision.
     * ``track_error_limit``: m, or ``None`` (the default: no limit). A training aid: an
-      episode whose lateral distance to the expert's reference path exceeds it ends there
-      (terminated, charged the collision penalty), so exploration far off the path costs a
-      few steps instead of the rest of the episode. Every env id (the free env's reference is
-      the same plan, never observed).
+      episode whose distance to its progress point on the expert's reference path (lateral
+      and along the path: off it, or behind or past the point, as when driving the wrong way
+      or overshooting a stop) exceeds it ends there (terminated, charged the collision
+      penalty), so exploration away from the path costs a few steps instead of the rest of
+      the episode. Every env id (the free env's reference is the same plan, never observed).
     * ``observe_curvature_gain``: append the odometry's curvature-gain estimate ĝ
       (:mod:`park_env.sim.odometry`) to the observation as ``10 (ĝ − 1)``, one entry (before
       the residual env's expert action).

@@ -189,7 +189,8 @@ def advance_rows(
             r -= shaping * track_error * dt
         if success:
             r += goal_bonus
-        off_track = track_error > track_error_limit and not success
+        # Off the path, or behind or past its progress point (driving the wrong way).
+        off_track = np.hypot(lateral, along) > track_error_limit and not success
         if hit or off_track:
             r -= collision_penalty
         reward[j] = r

@@ -1,0 +1,43 @@
+# Tracking RL from scratch, second stage: the first stage's final policy (PPO from scratch,
+# reverse curriculum from 90 % of the path back to 40 %, 13 M steps, stopped there while it
+# reversed along the forward straight: results/baselines/README.md) trained on from the
+# curriculum's point with track_error_limit measured along the path as well (driving the
+# wrong way along a piece ends the episode), advancing at 85 % training success.
+name: tracking_ppo_curriculum_continued
+algo: ppo
+env_id: park_env/ParallelParkingTrack-v0
+env_config:
+  suite: standard
+train_env_config:
+  track_error_limit: 0.25
+n_envs: 128
+vectorised: batched
+total_timesteps: 15000000
+seed: 0
+torch_threads: 1
+policy:
+  net_arch: [128, 128]
+  activation: tanh
+  log_std_init: -1.5
+hyperparams:
+  learning_rate: 3.0e-4
+  n_steps: 128
+  batch_size: 4096
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+eval_freq: 500000
+eval_episodes: 64
+eval_envs: 64
+select_by: success
+init_policy: results/baselines/runs/tracking_ppo_curriculum_seed0.final.zip
+curriculum:
+  start_share: [0.4, 0.97]
+  step: 0.05
+  advance_at: 0.85
+  min_episodes: 512
+  horizon: [590, 902]
