@@ -809,6 +809,9 @@ def warm_start_model(
     if config.init_policy is not None:
         start_from = Path(config.init_policy)  # weights only, no unpickling
         model.policy.load_state_dict(read_weights(start_from.read_bytes(), str(start_from)))
+        if config.init_log_std is not None:  # exploration restarts from these
+            with torch.no_grad():
+                model.policy.log_std.copy_(torch.tensor(config.init_log_std))
     if config.clone_regulariser is not None:
         assert isinstance(model, ClonePPO)
         model.hold_to_clone(config.clone_regulariser.weight, config.clone_regulariser.epochs)

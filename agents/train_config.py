@@ -24,6 +24,8 @@ A config file holds one mapping::
     bc: null                           # behaviour-cloning warm start, see BCConfig
     clone_regulariser: null            # PPO after bc: steps back towards the clone
     init_policy: null                  # start from this model file's policy (instead of bc)
+    init_log_std: null                 # PPO after init_policy: reset its log-std per action
+                                       # (exploration restarts), e.g. [-0.5, -1.5]
     curriculum: null                   # episode starts along the expert's path, see
                                        # CurriculumConfig
     select_by: mean_reward             # shipped checkpoint: best validation mean_reward, or
@@ -477,6 +479,7 @@ class TrainConfig:
     bc: BCConfig | None = None
     clone_regulariser: CloneRegulariserConfig | None = None
     init_policy: str | None = None
+    init_log_std: tuple[float, ...] | None = None
     curriculum: CurriculumConfig | None = None
     select_by: Literal["mean_reward", "success"] = "mean_reward"
     plan_bank_episodes: int = 0
@@ -554,6 +557,14 @@ class TrainConfig:
             )
         if self.init_policy is not None and self.bc is not None:
             raise ValueError("init_policy and bc both set the starting policy; keep one")
+        if self.init_log_std is not None:
+            if self.init_policy is None or self.algo != "ppo":
+                raise ValueError("init_log_std needs algo: ppo and an init_policy to reset")
+            if len(self.init_log_std) != ACTION_SIZE:
+                raise ValueError(
+                    f"init_log_std needs {ACTION_SIZE} entries (speed, steering rate), "
+                    f"got {list(self.init_log_std)!r}"
+                )
         if self.algo == "td3" and self.policy.log_std_init is not None:
             raise ValueError("policy.log_std_init does not apply to td3 (a deterministic actor)")
         if self.policy.frozen_actions and self.algo != "ppo":

@@ -5,6 +5,7 @@ level key reaches the envs, and the table's helpers score drivers on a level."""
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -185,3 +186,15 @@ def test_init_policy_starts_from_a_model_file_and_excludes_bc(tmp_path):
     np.testing.assert_allclose(after, before, atol=1e-5)  # a learning rate of 1e-12: unchanged
     with pytest.raises(ValueError, match="init_policy and bc both"):
         load_config(BASELINES / "free_bc_clone_ppo.yaml", [f"init_policy={source.policy}"])
+    # init_log_std resets the exploration noise and nothing else.
+    reset = train(
+        replace(config, init_log_std=(-0.5, -2.0), clone_regulariser=None, name="reset"),
+        tmp_path / "reset",
+        command=["test"],
+        progress=False,
+    )
+    model = ppo.load(reset.policy, device="cpu")
+    assert model.policy.log_std.detach().numpy() == pytest.approx([-0.5, -2.0], abs=1e-6)
+    np.testing.assert_allclose(model.predict(obs, deterministic=True)[0], before, atol=1e-5)
+    with pytest.raises(ValueError, match="init_log_std needs 2 entries"):
+        replace(config, init_log_std=(-0.5,))

@@ -128,6 +128,7 @@ def test_minimal_config_takes_the_defaults(tmp_path):
         (MINIMAL + "curriculum: {horizon: [300, 200]}\n", "curriculum.horizon"),
         (MINIMAL + "train_env_config: {track_error_limit: -1}\n", "track_error_limit"),
         (MINIMAL + "train_env_config: [1]\n", "train_env_config"),
+        (MINIMAL + "init_log_std: [0.0, 0.0]\n", "init_log_std needs algo: ppo and an init"),
         (MINIMAL + "curriculum: {horizon: [200]}\n", "curriculum.horizon"),
         (
             MINIMAL + "curriculum: {start_share: [0.0, 0.9], horizon: [200, 900]}\n",
