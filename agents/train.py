@@ -810,8 +810,10 @@ def warm_start_model(
         start_from = Path(config.init_policy)  # weights only, no unpickling
         model.policy.load_state_dict(read_weights(start_from.read_bytes(), str(start_from)))
         if config.init_log_std is not None:  # exploration restarts from these
+            log_std = model.policy.log_std
+            assert isinstance(log_std, torch.nn.Parameter)  # PPO's Gaussian policy
             with torch.no_grad():
-                model.policy.log_std.copy_(torch.tensor(config.init_log_std))
+                log_std.copy_(torch.tensor(config.init_log_std))
     if config.clone_regulariser is not None:
         assert isinstance(model, ClonePPO)
         model.hold_to_clone(config.clone_regulariser.weight, config.clone_regulariser.epochs)
