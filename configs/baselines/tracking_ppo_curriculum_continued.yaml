@@ -2,9 +2,9 @@
 # reverse curriculum from 90 % of the path back to 40 %, 13 M steps; it stalled there, driving
 # the forward straight in reverse: its speed log-std had fallen to -3.1, too little noise to
 # find the other gear; results/baselines/README.md) trained on with starts drawn from the
-# whole path (the forward straight included), the speed's exploration noise reset
-# (init_log_std), and track_error_limit measured along the path as well (driving the wrong
-# way along a piece ends the episode).
+# whole path (the forward straight included), the speed's exploration noise reset to
+# log-std 0 (init_log_std; -1 was not enough: runs/..._lownoise_seed0.run.json), and
+# track_error_limit measured along the path as well (driving the wrong way ends the episode).
 name: tracking_ppo_curriculum_continued
 algo: ppo
 env_id: park_env/ParallelParkingTrack-v0
@@ -37,7 +37,7 @@ eval_episodes: 64
 eval_envs: 64
 select_by: success
 init_policy: results/baselines/runs/tracking_ppo_curriculum_seed0.final.zip
-init_log_std: [-1.0, -2.0]
+init_log_std: [0.0, -2.0]
 curriculum:
   start_share: [0.0, 0.97]
   step: 0.05
