@@ -1,5 +1,5 @@
 # Tracking RL from scratch, second stage: the first stage's final policy (PPO from scratch,
-# reverse curriculum from 90 % of the path back to 40 %, 13 M steps; it stalled there, driving
+# reverse curriculum from 90 % of the path back to 40 % in 3.8 M steps, stopped at 17.7 M; it stalled there, driving
 # the forward straight in reverse: its speed log-std had fallen to -3.1, too little noise to
 # find the other gear; results/baselines/README.md) trained on with starts drawn from the
 # whole path (the forward straight included), the speed's exploration noise reset to
