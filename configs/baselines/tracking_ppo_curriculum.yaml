@@ -1,7 +1,10 @@
-# Tracking RL from scratch (no behaviour cloning): PPO on 128 batched scenes of the tracking
-# env (standard suite, default reward), with a reverse curriculum of training starts along the
-# expert's path (validation always from the scene's start pose). Baseline table row
-# "PPO + curriculum, tracking"; results/baselines/.
+# Tracking RL from scratch (no behaviour cloning), first stage: PPO on 128 batched scenes of
+# the tracking env (standard suite, default reward), with a reverse curriculum of training
+# starts along the expert's path (from 90-97 % driven back towards the start pose, advancing
+# at 90 % training success), a training horizon that grows with it, and training episodes
+# that end where the vehicle leaves the reference path (track_error_limit, training only).
+# Validation always from the scene's start pose. Continued by
+# tracking_ppo_curriculum_continued.yaml; results/baselines/README.md.
 name: tracking_ppo_curriculum
 algo: ppo
 env_id: park_env/ParallelParkingTrack-v0
