@@ -10,11 +10,21 @@
   level: start
   policies: [results/policies/tracking_ppo_bc_seed0.zip]
   records: [results/policies/tracking_ppo_bc_seed0.run.json]
-- algorithm: TQC + HER (20 k steps)
-  task: goal
-  level: near_goal
-  policies: [results/baselines/runs/goal_her_tqc_seed0.zip]
-  records: [results/baselines/runs/goal_her_tqc_seed0.run.json]
+- algorithm: PPO from scratch, reverse curriculum, stage 1 (final policy, stalled at 40 %)
+  task: tracking
+  level: start
+  policies: [results/baselines/runs/tracking_ppo_curriculum_seed0.final.zip]
+  records: [results/baselines/runs/tracking_ppo_curriculum_seed0.run.json]
+- algorithm: PPO from scratch, stage 2 (whole-path starts, speed noise reset), shipped
+  task: tracking
+  level: start
+  policies: [results/policies/tracking_ppo_curriculum_continued_seed0.zip]
+  records: [results/policies/tracking_ppo_curriculum_continued_seed0.run.json]
+- algorithm: the same stage 2, seed 1 (from the same stage 1)
+  task: tracking
+  level: start
+  policies: [results/baselines/runs/tracking_ppo_curriculum_continued_seed1.zip]
+  records: [results/baselines/runs/tracking_ppo_curriculum_continued_seed1.run.json]
 - algorithm: BC + DAgger residual clone, shipped (reference, 0 RL steps)
   task: residual
   level: start_disturbed
@@ -25,3 +35,18 @@
   level: start_disturbed
   policies: [results/policies/residual_bc_clone_ppo_seed0.zip]
   records: [results/policies/residual_bc_clone_ppo_seed0.run.json]
+- algorithm: BC + DAgger, then PPO held near the clone (demonstrations)
+  task: free
+  level: start
+  policies: [results/policies/free_bc_clone_ppo_seed0.zip]
+  records: [results/policies/free_bc_clone_ppo_seed0.run.json]
+- algorithm: the same, RL continued to 4 M steps in all (demonstrations)
+  task: free
+  level: start
+  policies: [results/policies/free_bc_clone_ppo_continued_seed0.zip]
+  records: [results/policies/free_bc_clone_ppo_continued_seed0.run.json]
+- algorithm: the same, 3 M more steps from demonstration states (backplay), shipped
+  task: free
+  level: start
+  policies: [results/policies/free_bc_clone_ppo_backplay_seed0.zip]
+  records: [results/policies/free_bc_clone_ppo_backplay_seed0.run.json]
