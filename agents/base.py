@@ -24,11 +24,13 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from park_env import ENV_IDS
+from park_env.core.path import PathSamples
 from park_env.core.vehicle import vehicle_preset
 from park_env.envs.config import EnvConfig
 from park_env.sim.kinematics import ActuatorParams, make_state
@@ -94,6 +96,25 @@ class Agent(ABC):
     @abstractmethod
     def act(self, observation: Any) -> np.ndarray:
         """The normalised action in [−1, 1]² for ``observation``."""
+
+    def driven_plans(self) -> list[DrivenPlan]:
+        """The plans the agent drove in the episode just run, when it plans itself (a
+        re-planning agent); none by default. The evaluation writes them to the log."""
+        return []
+
+
+@dataclass(frozen=True)
+class DrivenPlan:
+    """One plan an agent drove: from log row ``step`` on (the state it planned from), made
+    because of ``trigger`` (``initial``, ``tracking``, ``move_end``, ``correction``), of kind
+    ``kind`` (the planner's outcome, or ``direct``, ``one_shot``, ``multi_move``), its path and
+    speed (m/s)."""
+
+    step: int
+    trigger: str
+    kind: str
+    path: PathSamples
+    speed: float
 
 
 def state_from_observation(observation: Any, config: EnvConfig) -> np.ndarray:

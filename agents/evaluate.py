@@ -45,6 +45,7 @@ from agents.base import DEFAULT_VEHICLE, Agent
 from agents.discontinuous import DiscontinuousAgent
 from agents.expert import ExpertAgent
 from agents.logs import LOG_FORMAT, TrajectoryLog, json_ready, read_log, write_log
+from agents.replan import ReplanAgent
 from agents.report import by_outcome_table, means_table, paired_table
 from park_env.core.plan_file import VEHICLE_FIELDS
 from park_env.core.planner import plan_summary
@@ -56,6 +57,7 @@ BUILTIN_AGENTS = {
     "expert": ExpertAgent,
     "discontinuous": DiscontinuousAgent,
     "adaptive": AdaptiveExpertAgent,
+    "replan": ReplanAgent,
 }
 DEFAULT_AGENTS = ("expert", "discontinuous")
 POLICY_DIR = Path("results/policies")

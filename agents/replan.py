@@ -1,0 +1,298 @@
+"""The closed-loop expert: the seed's plan tracked, re-planned from the current pose when off it.
+
+Not the seed's method (the ``expert`` is, open loop) but what a parking assistant adds to it.
+The agent starts on the episode's plan and tracks it as the expert does; it re-plans from where
+it stands, stopped, when
+
+* **tracking**: the lateral or heading error to its current plan passes
+  :attr:`ReplanRules.lateral_error` (× W) or :attr:`ReplanRules.heading_error` while it drives;
+  it brakes to rest first, holding the steering;
+* **reach**: the rest of its plan asks for more curvature than the steering reaches with the
+  wheelbase the odometry now estimates (by more than :attr:`ReplanRules.reach_margin`); it
+  brakes to rest first;
+* **move end**: a move ends (the tracker at rest at a stop of the plan) farther from where the
+  plan put that stop than :attr:`ReplanRules.end_lateral_error` across the path or
+  :attr:`ReplanRules.end_along_error` along it (both × W; on a curve, a stop-and-steer
+  point, the lateral bound holds along it too), or turned by more than
+  :attr:`ReplanRules.end_heading_error` (an overshoot along a straight is left to the next
+  move: re-planning it would only move the stop back and forth; so is a stop on the driving
+  line, where the one-shot re-plan would be the plan it has);
+* **correction**: the plan is finished and the vehicle stopped outside the success tolerance.
+
+A re-plan (:func:`plan_from_pose`) is the one-shot plan from the driving line where the
+vehicle stands on it (within :data:`ON_LINE`), else the shortest direct S-curve and straight to
+the goal (:func:`park_env.core.correction.plan_direct`, at v_thr)
+where one is free, else the multi-move planner from the pose (at ``speed_share`` × v_ini, else
+at v_thr). It plans for a vehicle with the wheelbase the odometry estimates,
+``l / ĝ`` (the env's ``observe_curvature_gain`` entry), and tracks with it; it knows nothing
+else of the plant (no lags, no true wheelbase). Where no plan is found it drives on with the
+plan it has. At most :attr:`ReplanRules.max_replans` re-plans per episode.
+
+Every plan driven is recorded (:attr:`ReplanAgent.plans`: the control step it began at, what
+triggered it, its path and speed) and written to the trajectory log (``agent_plan_*`` arrays,
+``meta["agent_plans"]``; :mod:`agents.logs`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+from typing import Any
+
+import numpy as np
+
+from agents.base import DEFAULT_VEHICLE, DrivenPlan, actuator_of, state_from_observation
+from agents.expert import TrackingAgent
+from park_env.core.correction import plan_direct
+from park_env.core.multi_move import plan_multi_move
+from park_env.core.path import PathSamples
+from park_env.core.planner import Plan, PlannerConfig, plan_parking
+from park_env.core.scene import Scene, SceneParams, build_scene
+from park_env.envs.batch import CURVATURE_GAIN_SCALE
+from park_env.envs.config import EnvConfig
+from park_env.tracking import ReferenceBatch, TrackerParams, TrackerState, track
+
+# (× W, rad): a pose this near the driving line plans one shot from the line, as the expert
+# starts from a noisy start pose (the disturbed suite's noise std is 0.02 W, 1°).
+ON_LINE = (0.08, math.radians(3.0))
+
+
+@dataclass(frozen=True)
+class ReplanRules:
+    """When the closed-loop expert re-plans (lengths × the vehicle's width W, angles in rad)."""
+
+    lateral_error: float = 0.15  # × W: tracking error that stops the vehicle to re-plan
+    heading_error: float = math.radians(8.0)
+    end_lateral_error: float = 0.04  # × W: a move that ends this far across its path re-plans
+    end_along_error: float = 0.25  # × W: ... or this far along it where it stops on a straight
+    end_heading_error: float = math.radians(2.0)
+    speed_share: float = 0.7  # re-planned one-shot manoeuvres are driven at ≤ this × v_ini
+    # Re-plans are made for this × the estimated wheelbase: their curvature leaves the tracker's
+    # feedback that share of the steering's reach.
+    plan_margin: float = 1.05
+    reach_margin: float = 0.01  # share of κmax: plans this far beyond the steering's reach re-plan
+    max_replans: int = 12
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError(f"ReplanRules.{f.name} must be a number, got {value!r}")
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"ReplanRules.{f.name} must be finite and > 0, got {value!r}")
+
+
+def scene_at(scene: Scene, pose: tuple[float, float, float], wheelbase: float) -> Scene:
+    """``scene`` started at ``pose`` (stopped) for its vehicle with ``wheelbase`` (m)."""
+    params = SceneParams.from_dict(
+        {**scene.to_dict(), "start_x": pose[0], "start_y": pose[1], "start_heading": pose[2]}
+    )
+    return build_scene(scene.vehicle.with_changes(wheelbase=wheelbase), params)
+
+
+def plan_from_pose(
+    scene: Scene, pose: tuple[float, float, float], wheelbase: float, speed_share: float = 1.0
+) -> tuple[PathSamples, float, str] | None:
+    """A plan from ``pose`` to the goal of ``scene`` for a vehicle of ``wheelbase``: its path,
+    speed (m/s) and kind (``direct``, ``one_shot`` or ``multi_move``), or None (module
+    docstring); a one-shot plan's speed is capped at ``speed_share`` × v_ini (not below v_thr).
+    A pose that overlaps an obstacle has no plan."""
+    try:
+        here = scene_at(scene, pose, wheelbase)
+    except ValueError:  # the pose touches an obstacle: no planner starts there
+        return None
+    if near_line(scene, pose):
+        on_line = scene_at(scene, (pose[0], scene.lateral_offset, 0.0), wheelbase)
+        plan = plan_parking(on_line, PlannerConfig(multi_move=False))
+        if plan.feasible:
+            path, speed = _path_of(plan)
+            v = scene.vehicle
+            return path, min(speed, max(v.min_speed, speed_share * v.cruise_speed)), "one_shot"
+    direct = plan_direct(here)  # at v_thr: short moves, the least overshoot where they stop
+    if direct.feasible and direct.path is not None and direct.speed is not None:
+        return direct.path, direct.speed, "direct"
+    v = here.vehicle
+    for speed in dict.fromkeys((max(v.min_speed, speed_share * v.cruise_speed), v.min_speed)):
+        multi = plan_multi_move(here, speed)
+        if multi.feasible and multi.path is not None:
+            return multi.path, speed, "multi_move"
+    return None
+
+
+def near_line(scene: Scene, pose: tuple[float, float, float]) -> bool:
+    """Whether ``pose`` is within :data:`ON_LINE` of the driving line at heading 0."""
+    lateral, heading = ON_LINE
+    return bool(
+        abs(pose[1] - scene.lateral_offset) <= lateral * scene.vehicle.width
+        and abs(pose[2]) <= heading
+    )
+
+
+def suffix_reach(path: PathSamples) -> np.ndarray:
+    """The largest |curvature| of ``path`` from each sample to its end (m⁻¹)."""
+    return np.maximum.accumulate(np.abs(path.curvature)[::-1])[::-1].copy()
+
+
+def _path_of(plan: Plan) -> tuple[PathSamples, float]:
+    assert plan.path is not None and plan.speed is not None
+    return plan.path, plan.speed
+
+
+class ReplanAgent(TrackingAgent):
+    """The expert with closed-loop re-planning (module docstring)."""
+
+    name = "replan"
+
+    def __init__(
+        self,
+        vehicle: str = DEFAULT_VEHICLE,
+        rules: ReplanRules | None = None,
+        tracker: TrackerParams | None = None,
+    ) -> None:
+        super().__init__(vehicle, tracker)
+        self.rules = rules or ReplanRules()
+        self.plans: list[DrivenPlan] = []
+        self._scene: Scene | None = None
+        self._step = 0
+        self._attempts = 0  # re-plans tried this episode, found or not
+        self._stopping: str | None = None  # the trigger it brakes for
+        self._reach = np.zeros(1)  # the current plan's largest |κ| from each sample to its end
+
+    @property
+    def env_config(self) -> dict[str, Any]:
+        return {"observe_curvature_gain": True}
+
+    def wheelbase(self, observation: Any, config: EnvConfig) -> float:
+        gain = 1.0 + float(np.asarray(observation, dtype=float)[-1]) / CURVATURE_GAIN_SCALE
+        return config.vehicle_params.wheelbase / gain
+
+    def reset(self, observation: Any, info: dict[str, Any]) -> None:
+        super().reset(observation, info)
+        plan: Plan = info["plan"]
+        self._scene = plan.scene
+        self._step = 0
+        self._attempts = 0
+        self._stopping = None
+        path, speed = self.reference(plan)
+        kind = plan.outcome.value if plan.outcome else ""
+        self.plans = [DrivenPlan(0, "initial", kind, path, speed)]
+        self._reach = suffix_reach(path)
+
+    def driven_plans(self) -> list[DrivenPlan]:
+        return list(self.plans)
+
+    def act(self, observation: Any) -> np.ndarray:
+        if self._config is None or self._reference is None or self._scene is None:
+            raise RuntimeError(f"{self.name}: call reset() before act()")
+        self._step += 1
+        config = self._config
+        v = config.vehicle_params
+        state = state_from_observation(observation, config)
+        wheelbase = self.wheelbase(observation, config)
+        at_rest = abs(state[3]) < self.tracker_params.rest_speed
+        if self._stopping is not None:
+            if not at_rest:
+                return self._brake(config)
+            stopped_for = self._stopping
+            self._stopping = None
+            self._replan(state, wheelbase, stopped_for)
+        before = self._tracker
+        speed, rate, after, errors = track(
+            state[None, :],
+            self._reference,
+            before,
+            wheelbase,
+            v.max_steer,
+            v.max_steer_rate,
+            actuator_of(config).max_accel,
+            self.tracker_params,
+        )
+        rules, width = self.rules, v.width
+        can_replan = self._attempts < rules.max_replans
+        moving = not at_rest and not after.done[0]
+        reach = math.tan(v.max_steer) / wheelbase * (1 + rules.reach_margin)
+        if can_replan and moving:
+            if (
+                abs(errors.lateral[0]) > rules.lateral_error * width
+                or abs(errors.heading[0]) > rules.heading_error
+            ):
+                self._stopping = "tracking"
+            elif self._reach[int(after.index[0])] > reach:
+                self._stopping = "reach"
+            if self._stopping is not None:
+                return self._brake(config)
+        trigger = None
+        if after.piece[0] > before.piece[0] or (after.done[0] and not before.done[0]):
+            end = int(self._reference.piece_end[0, before.piece[0]])
+            pose = (float(state[0]), float(state[1]), float(state[2]))
+            if not after.done[0] and self._off_by(state, end) and not near_line(self._scene, pose):
+                trigger = "move_end"
+        if after.done[0] and not self._parked(state, config):
+            trigger = "correction"
+        if trigger is not None and can_replan and self._replan(state, wheelbase, trigger):
+            speed, rate, self._tracker, _ = track(
+                state[None, :],
+                self._reference,
+                self._tracker,
+                wheelbase,
+                v.max_steer,
+                v.max_steer_rate,
+                actuator_of(config).max_accel,
+                self.tracker_params,
+            )
+        else:
+            self._tracker = after
+        return self._action(speed[0], rate[0], config)
+
+    # -- helpers ----------------------------------------------------------------------------
+    def _brake(self, config: EnvConfig) -> np.ndarray:
+        return np.zeros(2)  # speed 0, hold the steering
+
+    def _action(self, speed: float, rate: float, config: EnvConfig) -> np.ndarray:
+        assert config.max_speed is not None
+        v = config.vehicle_params
+        action = np.array([speed / config.max_speed, rate / v.max_steer_rate])
+        return np.clip(action, -1.0, 1.0)
+
+    def _off_by(self, state: np.ndarray, sample: int) -> bool:
+        ref = self._reference
+        assert ref is not None and self._config is not None
+        dx, dy = state[0] - ref.x[0, sample], state[1] - ref.y[0, sample]
+        h = ref.heading[0, sample]
+        along, across = dx * math.cos(h) + dy * math.sin(h), -dx * math.sin(h) + dy * math.cos(h)
+        heading = abs((state[2] - h + np.pi) % (2 * np.pi) - np.pi)
+        width, rules = self._config.vehicle_params.width, self.rules
+        on_curve = abs(ref.curvature[0, sample]) > 1e-9
+        along_bound = rules.end_lateral_error if on_curve else rules.end_along_error
+        return bool(
+            abs(across) > rules.end_lateral_error * width
+            or abs(along) > along_bound * width
+            or heading > rules.end_heading_error
+        )
+
+    def _parked(self, state: np.ndarray, config: EnvConfig) -> bool:
+        tol = config.success  # the suite's tolerance (every suite keeps the contract's)
+        assert tol is not None  # resolved
+        heading = abs((state[2] + np.pi) % (2 * np.pi) - np.pi)
+        return bool(
+            abs(state[0]) <= tol.longitudinal
+            and abs(state[1]) <= tol.lateral
+            and heading <= tol.heading
+        )
+
+    def _replan(self, state: np.ndarray, wheelbase: float, trigger: str) -> bool:
+        """Re-plan from the stopped ``state``; False (the plan kept) where none is found."""
+        assert self._scene is not None
+        self._attempts += 1
+        pose = (float(state[0]), float(state[1]), float(state[2]))
+        found = plan_from_pose(
+            self._scene, pose, wheelbase * self.rules.plan_margin, self.rules.speed_share
+        )
+        if found is None:
+            return False
+        path, speed, kind = found
+        self._reference = ReferenceBatch.from_paths([path], [speed])
+        self._tracker = TrackerState.start(1)
+        self._reach = suffix_reach(path)
+        self.plans.append(DrivenPlan(self._step - 1, trigger, kind, path, speed))
+        return True
