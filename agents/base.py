@@ -107,14 +107,15 @@ class Agent(ABC):
 class DrivenPlan:
     """One plan an agent drove: from log row ``step`` on (the state it planned from), made
     because of ``trigger`` (``initial``, ``tracking``, ``move_end``, ``correction``), of kind
-    ``kind`` (the planner's outcome, or ``direct``, ``one_shot``, ``multi_move``), its path and
-    speed (m/s)."""
+    ``kind`` (the planner's outcome, or ``direct``, ``one_shot``, ``multi_move``), its path,
+    speed (m/s) and the wheelbase (m) of the vehicle it was planned for."""
 
     step: int
     trigger: str
     kind: str
     path: PathSamples
     speed: float
+    wheelbase: float
 
 
 def state_from_observation(observation: Any, config: EnvConfig) -> np.ndarray:

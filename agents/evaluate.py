@@ -44,7 +44,14 @@ from agents.adaptive import AdaptiveExpertAgent
 from agents.base import DEFAULT_VEHICLE, Agent
 from agents.discontinuous import DiscontinuousAgent
 from agents.expert import ExpertAgent
-from agents.logs import LOG_FORMAT, TrajectoryLog, json_ready, read_log, write_log
+from agents.logs import (
+    LOG_FORMAT,
+    TrajectoryLog,
+    join_agent_plans,
+    json_ready,
+    read_log,
+    write_log,
+)
 from agents.replan import ReplanAgent
 from agents.report import by_outcome_table, means_table, paired_table
 from park_env.core.plan_file import VEHICLE_FIELDS
@@ -158,6 +165,21 @@ def run_episode(
     config = base.config.resolved()  # type: ignore[attr-defined]
     env_metrics = info["metrics"]
     summary = plan_summary(plan)
+    records, agent_plans = join_agent_plans(
+        [
+            (
+                {
+                    "step": d.step,
+                    "trigger": d.trigger,
+                    "kind": d.kind,
+                    "speed": d.speed,
+                    "wheelbase": d.wheelbase,
+                },
+                d.path,
+            )
+            for d in agent.driven_plans()
+        ]
+    )
     meta = {
         "format": LOG_FORMAT,
         "agent": agent.name,
@@ -184,8 +206,9 @@ def run_episode(
             "time": float(env_metrics["time"]),
             "env_metrics": env_metrics,
         },
+        **({"agent_plans": records} if records else {}),
     }
-    return TrajectoryLog(columns, plan.path, json_ready(meta))
+    return TrajectoryLog(columns, plan.path, json_ready(meta), agent_plans)
 
 
 def metrics_agree(env_metrics: dict[str, Any], log_metrics: dict[str, float]) -> bool:

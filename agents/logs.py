@@ -18,6 +18,16 @@ rebuilds the scene), ``success_tolerance``, ``disturbance``, ``start_pose``, ``p
 (outcome, speed, δ, R1, R2, Lp) and ``outcome`` (terminated, truncated, steps, success,
 collision and the metrics the env reported).
 
+An agent that plans itself (the closed-loop ``replan`` expert) drives several plans in one
+episode; its log adds them (format ``/2``): the arrays ``agent_plan_x``, ``agent_plan_y``,
+``agent_plan_heading``, ``agent_plan_curvature``, ``agent_plan_s``, ``agent_plan_direction``
+(every plan's path, one after the other) and ``meta["agent_plans"]``, one record per plan in
+order: ``step`` (the log row it was planned from), ``trigger``, ``kind``, ``speed`` (m/s),
+``wheelbase`` (m, of the vehicle it was planned for), ``first`` and ``samples`` (its rows in the
+``agent_plan_*`` arrays). :meth:`TrajectoryLog.agent_plan_paths` splits them again and
+:func:`agent_plan_problems` re-checks each on the rebuilt scene. A log without them (every
+other agent's, and every ``/1`` log) reads the same.
+
 Read a log with ``numpy.load(path)`` (no pickle needed) or :func:`read_log`;
 :meth:`TrajectoryLog.metrics` recomputes every metric with
 :func:`park_env.metrics.metrics_from_log`.
@@ -28,7 +38,7 @@ from __future__ import annotations
 import json
 import zipfile
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -36,15 +46,18 @@ import numpy as np
 
 from park_env.core.path import PATH_FIELDS, PathSamples
 from park_env.core.plan_file import scene_of_plan_file
-from park_env.core.scene import Scene
+from park_env.core.scene import Scene, path_problem
 from park_env.envs.config import SuccessTolerance
 from park_env.metrics import LOG_COLUMNS, metrics_from_log
 
-LOG_FORMAT = "park_env.trajectory_log/1"
+LOG_FORMAT = "park_env.trajectory_log/2"
+READABLE_FORMATS = ("park_env.trajectory_log/1", LOG_FORMAT)  # /2 adds the agent's own plans
 ZIP_DATE = (1980, 1, 1, 0, 0, 0)  # the earliest a zip file can record
 ACTION_COLUMNS = ("action_speed", "action_steer")
 COLUMNS = (*LOG_COLUMNS, *ACTION_COLUMNS)
 REFERENCE_COLUMNS = tuple(f"reference_{f}" for f in PATH_FIELDS)
+AGENT_PLAN_COLUMNS = tuple(f"agent_plan_{f}" for f in PATH_FIELDS)
+AGENT_PLAN_KEYS = ("step", "trigger", "kind", "speed", "wheelbase", "first", "samples")
 META_KEYS = (
     "format",
     "agent",
@@ -70,6 +83,9 @@ class TrajectoryLog:
     columns: dict[str, np.ndarray]
     reference: PathSamples
     meta: dict[str, Any]
+    # The agent's own plans, one after the other (empty: it drove the episode's plan alone);
+    # meta["agent_plans"] says where each begins.
+    agent_plans: PathSamples | None = None
 
     def __post_init__(self) -> None:
         missing = [c for c in COLUMNS if c not in self.columns]
@@ -83,6 +99,24 @@ class TrajectoryLog:
         absent = [k for k in META_KEYS if k not in self.meta]
         if absent:
             raise ValueError(f"log metadata is missing key(s) {absent}")
+        records = self.meta.get("agent_plans", [])
+        total = sum(int(r["samples"]) for r in records)
+        have = 0 if self.agent_plans is None else len(self.agent_plans)
+        if total != have or any(set(AGENT_PLAN_KEYS) - set(r) for r in records):
+            raise ValueError(
+                f"the agent plans' records ({len(records)}, {total} samples, keys "
+                f"{list(AGENT_PLAN_KEYS)}) do not match the {have} agent_plan samples"
+            )
+
+    def agent_plan_paths(self) -> list[tuple[dict[str, Any], PathSamples]]:
+        """Each plan the agent drove: its record and its path (none for most agents)."""
+        out = []
+        for r in self.meta.get("agent_plans", []):
+            assert self.agent_plans is not None
+            rows = slice(int(r["first"]), int(r["first"]) + int(r["samples"]))
+            p = self.agent_plans
+            out.append((r, PathSamples(*(getattr(p, f)[rows] for f in PATH_FIELDS))))
+        return out
 
     def __len__(self) -> int:
         return len(self.columns["t"])
@@ -116,6 +150,8 @@ def write_log(path: str | Path, log: TrajectoryLog) -> None:
     arrays: dict[str, Any] = {c: np.asarray(log.columns[c], dtype=float) for c in COLUMNS}
     for name in PATH_FIELDS:
         arrays[f"reference_{name}"] = np.asarray(getattr(log.reference, name), dtype=float)
+        if log.agent_plans is not None:
+            arrays[f"agent_plan_{name}"] = np.asarray(getattr(log.agent_plans, name), dtype=float)
     meta = json.dumps(json_ready(log.meta), sort_keys=True, allow_nan=False)
     arrays["meta"] = np.array(meta)
     # As numpy.savez_compressed, with a fixed time stamp: the same log gives the same bytes.
@@ -137,15 +173,50 @@ def read_log(path: str | Path) -> TrajectoryLog:
     if "meta" not in arrays:
         raise ValueError(f"{str(path)!r} is not a trajectory log: no 'meta' entry")
     meta = json.loads(str(arrays["meta"]))
-    if meta.get("format") != LOG_FORMAT:
+    if meta.get("format") not in READABLE_FORMATS:
         raise ValueError(
-            f"{str(path)!r}: unknown log format {meta.get('format')!r}; expected {LOG_FORMAT!r}"
+            f"{str(path)!r}: unknown log format {meta.get('format')!r}; expected one of "
+            f"{list(READABLE_FORMATS)}"
         )
     missing = [c for c in (*COLUMNS, *REFERENCE_COLUMNS) if c not in arrays]
     if missing:
         raise ValueError(f"{str(path)!r} is missing column(s) {missing}")
     reference = PathSamples(**{f: arrays[f"reference_{f}"] for f in PATH_FIELDS})
-    return TrajectoryLog({c: arrays[c] for c in COLUMNS}, reference, meta)
+    plans = None
+    if all(c in arrays for c in AGENT_PLAN_COLUMNS):
+        plans = PathSamples(**{f: arrays[f"agent_plan_{f}"] for f in PATH_FIELDS})
+    return TrajectoryLog({c: arrays[c] for c in COLUMNS}, reference, meta, plans)
+
+
+def agent_plan_problems(log: TrajectoryLog) -> list[str | None]:
+    """Per agent plan of ``log``, why it fails the exact checks on the rebuilt scene (for the
+    vehicle it was planned for: collision-free at every sample, |κ| ≤ 1/Rmin, ending at the goal
+    pose), or None."""
+    scene = log.scene()
+    out: list[str | None] = []
+    for record, path in log.agent_plan_paths():
+        vehicle = scene.vehicle.with_changes(wheelbase=float(record["wheelbase"]))
+        problem = path_problem(replace(scene, vehicle=vehicle), path)
+        end = (path.x[-1], path.y[-1], path.heading[-1])
+        if problem is None and not np.allclose(end, scene.goal_pose, atol=1e-6, rtol=0):
+            problem = f"the plan ends at {end}, not at the goal pose"
+        out.append(problem)
+    return out
+
+
+def join_agent_plans(
+    plans: list[tuple[dict[str, Any], PathSamples]],
+) -> tuple[list[dict[str, Any]], PathSamples | None]:
+    """The ``meta["agent_plans"]`` records (with ``first`` and ``samples``) and the paths one
+    after the other, for :class:`TrajectoryLog`; (``[]``, None) for no plans."""
+    if not plans:
+        return [], None
+    records, first = [], 0
+    for record, path in plans:
+        records.append({**record, "first": first, "samples": len(path)})
+        first += len(path)
+    joined = PathSamples(*(np.concatenate([getattr(p, f) for _, p in plans]) for f in PATH_FIELDS))
+    return records, joined
 
 
 def json_ready(value: Any) -> Any:

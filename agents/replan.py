@@ -175,7 +175,8 @@ class ReplanAgent(TrackingAgent):
         self._stopping = None
         path, speed = self.reference(plan)
         kind = plan.outcome.value if plan.outcome else ""
-        self.plans = [DrivenPlan(0, "initial", kind, path, speed)]
+        wheelbase = plan.scene.vehicle.wheelbase
+        self.plans = [DrivenPlan(0, "initial", kind, path, speed, wheelbase)]
         self._reach = suffix_reach(path)
 
     def driven_plans(self) -> list[DrivenPlan]:
@@ -285,14 +286,13 @@ class ReplanAgent(TrackingAgent):
         assert self._scene is not None
         self._attempts += 1
         pose = (float(state[0]), float(state[1]), float(state[2]))
-        found = plan_from_pose(
-            self._scene, pose, wheelbase * self.rules.plan_margin, self.rules.speed_share
-        )
+        planned_for = wheelbase * self.rules.plan_margin
+        found = plan_from_pose(self._scene, pose, planned_for, self.rules.speed_share)
         if found is None:
             return False
         path, speed, kind = found
         self._reference = ReferenceBatch.from_paths([path], [speed])
         self._tracker = TrackerState.start(1)
         self._reach = suffix_reach(path)
-        self.plans.append(DrivenPlan(self._step - 1, trigger, kind, path, speed))
+        self.plans.append(DrivenPlan(self._step - 1, trigger, kind, path, speed, planned_for))
         return True
