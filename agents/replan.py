@@ -7,6 +7,9 @@ it stands, stopped, when
 * **tracking**: the lateral or heading error to its current plan passes
   :attr:`ReplanRules.lateral_error` (× W) or :attr:`ReplanRules.heading_error` while it drives;
   it brakes to rest first, holding the steering;
+* **clearance**: the footprint, carried along the next :attr:`ReplanRules.lookahead` (× L)
+  of the plan with the lateral error it has now, would touch an obstacle of the scene (the
+  vehicle sees the parked cars and the kerb); it brakes to rest first;
 * **reach**: the rest of its plan asks for more curvature than the steering reaches with the
   wheelbase the odometry now estimates (by more than :attr:`ReplanRules.reach_margin`); it
   brakes to rest first;
@@ -21,11 +24,12 @@ it stands, stopped, when
 
 A re-plan (:func:`plan_from_pose`) is the one-shot plan from the driving line where the
 vehicle stands on it (within :data:`ON_LINE`), else the shortest direct S-curve and straight to
-the goal (:func:`park_env.core.correction.plan_direct`, at v_thr)
-where one is free, else the multi-move planner from the pose (at ``speed_share`` × v_ini, else
-at v_thr). It plans for a vehicle with the wheelbase the odometry estimates,
-``l / ĝ`` (the env's ``observe_curvature_gain`` entry), and tracks with it; it knows nothing
-else of the plant (no lags, no true wheelbase). Where no plan is found it drives on with the
+the goal (:func:`park_env.core.correction.plan_direct`, at v_thr) where one is free, else the
+multi-move planner from the pose (at v_thr); one-shot re-plans are driven at most at
+:attr:`ReplanRules.speed_share` × v_ini. It plans for a vehicle with
+:attr:`ReplanRules.plan_margin` × the wheelbase the odometry estimates, ``l / ĝ`` (the env's
+``observe_curvature_gain`` entry), and tracks with ``l / ĝ``; it knows nothing else of the
+plant (no lags, no true wheelbase). Where no plan is found it drives on with the
 plan it has. At most :attr:`ReplanRules.max_replans` re-plans per episode.
 
 Every plan driven is recorded (:attr:`ReplanAgent.plans`: the control step it began at, what
@@ -70,6 +74,7 @@ class ReplanRules:
     # Re-plans are made for this × the estimated wheelbase: their curvature leaves the tracker's
     # feedback that share of the steering's reach.
     plan_margin: float = 1.05
+    lookahead: float = 0.3  # × L: how far along its plan the clearance trigger looks
     reach_margin: float = 0.01  # share of κmax: plans this far beyond the steering's reach re-plan
     max_replans: int = 12
 
@@ -111,11 +116,9 @@ def plan_from_pose(
     direct = plan_direct(here)  # at v_thr: short moves, the least overshoot where they stop
     if direct.feasible and direct.path is not None and direct.speed is not None:
         return direct.path, direct.speed, "direct"
-    v = here.vehicle
-    for speed in dict.fromkeys((max(v.min_speed, speed_share * v.cruise_speed), v.min_speed)):
-        multi = plan_multi_move(here, speed)
-        if multi.feasible and multi.path is not None:
-            return multi.path, speed, "multi_move"
+    multi = plan_multi_move(here)  # at v_thr: the least overshoot at its many stops
+    if multi.feasible and multi.path is not None and multi.speed is not None:
+        return multi.path, multi.speed, "multi_move"
     return None
 
 
@@ -220,6 +223,8 @@ class ReplanAgent(TrackingAgent):
                 self._stopping = "tracking"
             elif self._reach[int(after.index[0])] > reach:
                 self._stopping = "reach"
+            elif self._heading_for_contact(int(after.index[0]), float(errors.lateral[0])):
+                self._stopping = "clearance"
             if self._stopping is not None:
                 return self._brake(config)
         trigger = None
@@ -270,6 +275,24 @@ class ReplanAgent(TrackingAgent):
             or abs(along) > along_bound * width
             or heading > rules.end_heading_error
         )
+
+    def _heading_for_contact(self, index: int, lateral: float) -> bool:
+        """Whether the plan's next ``lookahead`` metres, shifted sideways by ``lateral`` (m, the
+        tracking error now), bring the footprint into contact with an obstacle."""
+        ref, scene = self._reference, self._scene
+        assert ref is not None and scene is not None
+        ahead = ref.s[0, index] + self.rules.lookahead * scene.vehicle.length
+        stop = int(np.searchsorted(ref.s[0], ahead, side="right"))
+        h = ref.heading[0, index:stop]
+        poses = np.stack(
+            [
+                ref.x[0, index:stop] - lateral * np.sin(h),
+                ref.y[0, index:stop] + lateral * np.cos(h),
+                h,
+            ],
+            axis=1,
+        )
+        return bool(len(poses)) and scene.path_collides(poses)
 
     def _parked(self, state: np.ndarray, config: EnvConfig) -> bool:
         tol = config.success  # the suite's tolerance (every suite keeps the contract's)

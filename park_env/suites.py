@@ -66,6 +66,9 @@ if TYPE_CHECKING:
     from park_env.core.planner import Plan
 
 Interval = tuple[float, float]
+PLAN_OUTCOMES = ("continuous", "reduced_speed", "discontinuous", "multi_move")
+SLOT_BASES = ("zero", "one_shot_limit", "below_one_shot_limit")
+BELOW_LIMIT_MARGIN = 0.01  # × L: "below_one_shot_limit" slots end this far below the limit
 
 # -- seeds -------------------------------------------------------------------------------------
 TRAIN_SEEDS = range(0, 1_000_000_000)
@@ -121,7 +124,9 @@ class SceneDistribution:
     """Uniform ranges for the scene parameters, in vehicle lengths L or widths W.
 
     * ``slot_length`` (× L): added to ``slot_base``, which is 0 (``"zero"``) or the planner's
-      one-shot limit (``"one_shot_limit"``).
+      one-shot limit (``"one_shot_limit"``); with ``"below_one_shot_limit"`` the range is
+      absolute and its upper end is capped :data:`BELOW_LIMIT_MARGIN` × L below the one-shot
+      limit (slots that need several moves).
     * ``lane_gap`` (× W): gap between the ego on its driving line and the parked cars' street
       side, so ``lateral_offset = parked_width + lane_gap·W``.
     * ``street_gap`` (× W): gap between the ego's street side on the driving line and the far
@@ -134,7 +139,7 @@ class SceneDistribution:
     """
 
     slot_length: Interval = (DEFAULT_SLOT_LENGTHS, DEFAULT_SLOT_LENGTHS)
-    slot_base: Literal["zero", "one_shot_limit"] = "zero"
+    slot_base: Literal["zero", "one_shot_limit", "below_one_shot_limit"] = "zero"
     lane_gap: Interval = (DEFAULT_LANE_GAP, DEFAULT_LANE_GAP)
     street_gap: Interval = (DEFAULT_STREET_GAP, DEFAULT_STREET_GAP)
     start_shift: Interval = (0.0, 0.0)
@@ -143,9 +148,9 @@ class SceneDistribution:
     parked_length: Interval = (1.0, 1.0)
 
     def __post_init__(self) -> None:
-        if self.slot_base not in ("zero", "one_shot_limit"):
+        if self.slot_base not in SLOT_BASES:
             raise ValueError(
-                f"SceneDistribution.slot_base must be 'zero' or 'one_shot_limit', "
+                f"SceneDistribution.slot_base must be one of {list(SLOT_BASES)}, "
                 f"got {self.slot_base!r}"
             )
         for f in fields(self):
@@ -154,7 +159,7 @@ class SceneDistribution:
             bound = None if f.name == "start_shift" else 0.0
             _check_interval("SceneDistribution", f.name, getattr(self, f.name), bound)
         positive = ["street_gap", "kerb_gap", "parked_width", "parked_length"]
-        if self.slot_base == "zero":  # an absolute slot length; above the limit it is an offset
+        if self.slot_base != "one_shot_limit":  # an absolute slot length, not an offset
             positive.append("slot_length")
         for name in positive:
             if getattr(self, name)[0] <= 0:
@@ -172,8 +177,18 @@ class SceneDistribution:
     def sample(self, rng: np.random.Generator, vehicle: VehicleParams) -> SceneParams:
         """Scene parameters for ``vehicle``; draws exactly seven numbers from ``rng``."""
         L, W = vehicle.length, vehicle.width
-        base = one_shot_limit(vehicle) if self.slot_base == "one_shot_limit" else 0.0
-        slot_length = base + _uniform(rng, self.slot_length) * L
+        if self.slot_base == "below_one_shot_limit":
+            low, high = self.slot_length
+            top = min(high * L, one_shot_limit(vehicle) - BELOW_LIMIT_MARGIN * L)
+            if top < low * L:
+                raise ValueError(
+                    f"{vehicle.name!r}: the one-shot limit ({one_shot_limit(vehicle) / L:.3f} L) "
+                    f"is below the slot range {self.slot_length} L"
+                )
+            slot_length = _uniform(rng, (low * L, top))
+        else:
+            base = one_shot_limit(vehicle) if self.slot_base == "one_shot_limit" else 0.0
+            slot_length = base + _uniform(rng, self.slot_length) * L
         parked_width = _uniform(rng, self.parked_width) * W
         parked_length = _uniform(rng, self.parked_length) * L
         lateral_offset = parked_width + _uniform(rng, self.lane_gap) * W
@@ -277,6 +292,8 @@ class Suite:
     """A named benchmark suite.
 
     ``time_budget`` (vehicle lengths) sets the episode time limit, see :meth:`time_limit`.
+    ``plan_outcome``: the expert plan's outcome every scene must have (``"multi_move"``: the
+    scenes are redrawn until the planner parks them in several moves); None: any.
     """
 
     name: str
@@ -285,8 +302,14 @@ class Suite:
     disturbance: DisturbanceDistribution = field(default_factory=DisturbanceDistribution)
     success: SuccessTolerance = field(default_factory=SuccessTolerance)
     time_budget: float = 12.0
+    plan_outcome: str | None = None
 
     def __post_init__(self) -> None:
+        if self.plan_outcome is not None and self.plan_outcome not in PLAN_OUTCOMES:
+            raise ValueError(
+                f"Suite.plan_outcome must be None or one of {list(PLAN_OUTCOMES)}, "
+                f"got {self.plan_outcome!r}"
+            )
         if not isinstance(self.name, str) or not self.name:
             raise ValueError(f"Suite.name must be a non-empty string, got {self.name!r}")
         budget = self.time_budget
@@ -314,28 +337,52 @@ STANDARD_SCENES = SceneDistribution(
     parked_length=(0.8, 1.2),
 )
 
+NARROW_TIME_BUDGET = 40.0  # vehicle lengths: multi-move plans are driven at v_thr
+NARROW_SLOT_LOW = 1.26  # × L: the multi-move planner's reach (1.244–1.256 L at the defaults)
+NARROW_SCENES = SceneDistribution(
+    slot_length=(NARROW_SLOT_LOW, 2.0),  # capped just below each preset's one-shot limit
+    slot_base="below_one_shot_limit",
+    lane_gap=(0.3, 0.7),
+    street_gap=(1.2, 2.0),  # street ≥ Δy + 1.7 W
+    start_shift=(-0.5, 0.0),
+    kerb_gap=(0.08, 0.12),
+    parked_width=(0.9, 1.1),
+    parked_length=(0.8, 1.2),
+)
+DISTURBANCES = DisturbanceDistribution(
+    steer_lag=(0.1, 0.3),
+    speed_lag=(0.1, 0.3),
+    wheelbase_scale=(0.92, 1.08),
+    pose_noise_std=(0.02, 0.02, math.radians(1.0)),
+)
+TIGHT_SCENES = SceneDistribution(
+    slot_length=(0.01, 0.05), slot_base="one_shot_limit", start_shift=(-0.25, 0.0)
+)
+
 SUITES: dict[str, Suite] = {
     s.name: s
     for s in (
         Suite("nominal", "the contract's default scene, no disturbance"),
         Suite("standard", "randomised scenes with room to spare, no disturbance", STANDARD_SCENES),
-        Suite(
-            "tight",
-            "slots just above the planner's one-shot limit, no disturbance",
-            SceneDistribution(
-                slot_length=(0.01, 0.05), slot_base="one_shot_limit", start_shift=(-0.25, 0.0)
-            ),
-        ),
+        Suite("tight", "slots just above the planner's one-shot limit, no disturbance", TIGHT_SCENES),
         Suite(
             "disturbed",
             "standard scenes; steering and speed lag, wheelbase mismatch, start-pose noise",
             STANDARD_SCENES,
-            DisturbanceDistribution(
-                steer_lag=(0.1, 0.3),
-                speed_lag=(0.1, 0.3),
-                wheelbase_scale=(0.92, 1.08),
-                pose_noise_std=(0.02, 0.02, math.radians(1.0)),
-            ),
+            DISTURBANCES,
+        ),
+        Suite(
+            "tight_disturbed",
+            "tight scenes with the disturbed suite's lags, wheelbase mismatch and start noise",
+            TIGHT_SCENES,
+            DISTURBANCES,
+        ),
+        Suite(
+            "narrow",
+            "slots below the one-shot limit, parked in several moves; no disturbance",
+            NARROW_SCENES,
+            time_budget=NARROW_TIME_BUDGET,
+            plan_outcome="multi_move",
         ),
     )
 }
@@ -517,11 +564,12 @@ def sample_episode(
     for _ in range(draws):
         scene = build_scene(v, s.scene.sample(rng, v))
         plan = plan_parking(scene)
-        if plan.feasible:
+        if plan.feasible and s.plan_outcome in (None, plan.outcome and plan.outcome.value):
             break
     else:
         raise ValueError(
-            f"suite {s.name!r}: no scene with a feasible plan for {v.name!r} in {draws} draw(s); "
+            f"suite {s.name!r}: no scene with a feasible "
+            f"{s.plan_outcome + ' ' if s.plan_outcome else ''}plan for {v.name!r} in {draws} draw(s); "
             f"last: {scene.to_dict()} ({plan.reason})"
         )
     disturbance = s.disturbance.sample(rng, v)
