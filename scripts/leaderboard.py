@@ -2,12 +2,14 @@
 
 Runs ``park-bench evaluate`` (:func:`agents.evaluate.evaluate`) for each suite with the same
 agents (default: the main command's — the expert, the stop-and-steer baseline and every policy
-under ``results/policies/`` — and the adaptive expert, :mod:`agents.adaptive`), each evaluation
+under ``results/policies/`` — the adaptive expert, :mod:`agents.adaptive`, and the closed-loop
+expert, :mod:`agents.replan`), each evaluation
 in ``<out>/<suite>/`` (its summary, CSV, figures and run record; the trajectory logs are not
 kept in git), and writes ``<out>/leaderboard.md``: per agent and suite the success rate [95 %
 Wilson interval], the collisions and the mean episode time [95 % t interval].
 
-    python scripts/leaderboard.py [--suites standard tight disturbed] [--episodes 50] \\
+    python scripts/leaderboard.py [--suites standard tight disturbed tight_disturbed narrow] \\
+        [--episodes 50] \\
         [--agents expert,discontinuous,...] [--out results/suites]
 """
 
@@ -22,7 +24,7 @@ from typing import Any
 from agents.evaluate import DEFAULT_AGENTS, default_agent_specs, evaluate, parse_agent_list
 from agents.report import t_interval, wilson_interval
 
-DEFAULT_SUITES = ("standard", "tight", "disturbed")
+DEFAULT_SUITES = ("standard", "tight", "disturbed", "tight_disturbed", "narrow")
 
 
 def cells(rows: Sequence[dict[str, Any]], agent: str) -> str:
@@ -63,9 +65,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("results/suites"))
     args = parser.parse_args(argv)
     try:
-        if args.agents is None:  # the main command's agents, and the adaptive expert
+        if args.agents is None:  # the main command's agents, the adaptive and closed-loop experts
             specs = default_agent_specs()
-            specs.insert(len(DEFAULT_AGENTS), "adaptive")
+            specs[len(DEFAULT_AGENTS) : len(DEFAULT_AGENTS)] = ["adaptive", "replan"]
         else:
             specs = parse_agent_list(args.agents)
         results, names = {}, []

@@ -31,7 +31,7 @@ from park_env.core.multi_move import (
     make_move,
     rate_ratios,
 )
-from park_env.core.path import PathSamples, concatenate, straight
+from park_env.core.path import PathSamples, arc, concatenate, straight
 from park_env.core.scene import Scene, infeasibility_reason
 from park_env.core.scene import path_problem as exact_problem
 
@@ -41,6 +41,7 @@ DIRECT_HEADINGS = (0.01, 0.02, 0.035, 0.05, 0.075, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5
 LINE_TOLERANCE = (0.01, math.radians(0.5))  # m, rad: on the centre line, a straight suffices
 MAX_DIRECT_LENGTHS = 3.0  # × vehicle length: the longest direct plan tried
 RATE_TOLERANCE = 1e-9
+ARC_SHARES = (1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3)  # × κmax: the stop-and-steer arcs tried
 
 
 def _candidates(scene: Scene, limits: TurnLimits) -> list[PathSamples]:
@@ -69,6 +70,41 @@ def _candidates(scene: Scene, limits: TurnLimits) -> list[PathSamples]:
             if abs(x1) > 1e-9:
                 parts.append(straight(x1, 0.0, 0.0, abs(x1), 1 if x1 < 0 else -1))
             out.append((total, concatenate(*parts) if len(parts) > 1 else parts[0]))
+    out.sort(key=lambda c: c[0])
+    return [p for _, p in out] + _arc_candidates(scene, cap)
+
+
+def _arc_candidates(scene: Scene, cap: float) -> list[PathSamples]:
+    """Stop-and-steer completions, shortest first: a straight along the start heading (either
+    way), an arc
+    of constant curvature (steered at rest) that turns the heading to 0 exactly on the centre
+    line, a straight along it to the goal; the two-arc manoeuvre's last arc, re-solved."""
+    x0, y0, h0 = scene.start_pose
+    if abs(h0) < 1e-6:
+        return []
+    out: list[tuple[float, PathSamples]] = []
+    k_max = scene.vehicle.max_curvature
+    for direction in (1, -1):
+        sign = -math.copysign(1.0, h0) * direction  # dθ/ds = direction · κ turns h0 to 0
+        for share in ARC_SHARES:
+            kappa = sign * share * k_max
+            length = abs(h0) / (share * k_max)
+            dy_arc = (math.cos(h0) - 1.0) / kappa  # the arc's lateral travel, h0 to 0
+            # The straight before it, forward or in reverse, puts the arc's end on y = 0.
+            signed_run = -(y0 + dy_arc) / math.sin(h0)
+            run, run_direction = abs(signed_run), 1 if signed_run >= 0 else -1
+            a = straight(x0, y0, h0, run, run_direction) if run > 1e-9 else None
+            sx = x0 + signed_run * math.cos(h0)
+            sy = y0 + signed_run * math.sin(h0)
+            turn = arc(sx, sy, h0, kappa, length, direction)
+            x1 = float(turn.x[-1])
+            total = run + length + abs(x1)
+            if total > cap:
+                continue
+            parts = [p for p in (a, turn) if p is not None]
+            if abs(x1) > 1e-9:
+                parts.append(straight(x1, 0.0, 0.0, abs(x1), 1 if x1 < 0 else -1))
+            out.append((total, concatenate(*parts)))
     out.sort(key=lambda c: c[0])
     return [p for _, p in out]
 
