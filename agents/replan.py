@@ -59,6 +59,8 @@ from park_env.tracking import ReferenceBatch, TrackerParams, TrackerState, track
 # (× W, rad): a pose this near the driving line plans one shot from the line, as the expert
 # starts from a noisy start pose (the disturbed suite's noise std is 0.02 W, 1°).
 ON_LINE = (0.08, math.radians(3.0))
+MIN_LAG_SIGNAL = 0.01  # Σ e² over the fit, × the command scale²: below it no lag is estimated
+LIMIT_SHARE = 0.99  # a step that changed the response by this share of its rate limit is left out
 
 
 @dataclass(frozen=True)
@@ -74,6 +76,9 @@ class ReplanRules:
     # Re-plans are made for this × the estimated wheelbase: their curvature leaves the tracker's
     # feedback that share of the steering's reach.
     plan_margin: float = 1.05
+    # × L: the speed is capped (not below v_thr) so that the vehicle drives at most this far in
+    # the longest time constant it has measured of its steering and speed response.
+    lag_travel: float = 0.05
     lookahead: float = 0.3  # × L: how far along its plan the clearance trigger looks
     reach_margin: float = 0.01  # share of κmax: plans this far beyond the steering's reach re-plan
     max_replans: int = 12
@@ -87,6 +92,29 @@ class ReplanRules:
                 raise ValueError(f"ReplanRules.{f.name} must be finite and > 0, got {value!r}")
 
 
+class LagEstimate:
+    """The first-order time constant τ of a response y to a command c held over each control
+    step, from the errors before and after the step: e_after = e^(−dt/τ) · e_before, fitted by
+    least squares over the steps where the response was not at a rate limit. 0 (no lag) until
+    the errors carry :data:`MIN_LAG_SIGNAL` of signal, and for a response that meets its command
+    within a step."""
+
+    def __init__(self, dt: float, scale: float) -> None:
+        self.dt, self.scale = dt, scale  # scale: a typical command size (rad, m/s)
+        self.cross = self.square = 0.0
+
+    def add(self, before: float, after: float) -> None:
+        self.cross += before * after
+        self.square += before * before
+
+    @property
+    def time_constant(self) -> float:
+        if self.square < MIN_LAG_SIGNAL * self.scale**2:
+            return 0.0
+        decay = min(max(self.cross / self.square, 0.0), 0.999)
+        return 0.0 if decay < 1e-6 else -self.dt / math.log(decay)
+
+
 def scene_at(scene: Scene, pose: tuple[float, float, float], wheelbase: float) -> Scene:
     """``scene`` started at ``pose`` (stopped) for its vehicle with ``wheelbase`` (m)."""
     params = SceneParams.from_dict(
@@ -96,7 +124,11 @@ def scene_at(scene: Scene, pose: tuple[float, float, float], wheelbase: float) -
 
 
 def plan_from_pose(
-    scene: Scene, pose: tuple[float, float, float], wheelbase: float, speed_share: float = 1.0
+    scene: Scene,
+    pose: tuple[float, float, float],
+    wheelbase: float,
+    speed_share: float = 1.0,
+    drive_speed: float | None = None,
 ) -> tuple[PathSamples, float, str] | None:
     """A plan from ``pose`` to the goal of ``scene`` for a vehicle of ``wheelbase``: its path,
     speed (m/s) and kind (``direct``, ``one_shot`` or ``multi_move``), or None (module
@@ -113,12 +145,17 @@ def plan_from_pose(
             path, speed = _path_of(plan)
             v = scene.vehicle
             return path, min(speed, max(v.min_speed, speed_share * v.cruise_speed)), "one_shot"
-    direct = plan_direct(here)  # at v_thr: short moves, the least overshoot where they stop
-    if direct.feasible and direct.path is not None and direct.speed is not None:
-        return direct.path, direct.speed, "direct"
-    multi = plan_multi_move(here)  # at v_thr: the least overshoot at its many stops
-    if multi.feasible and multi.path is not None and multi.speed is not None:
-        return multi.path, multi.speed, "multi_move"
+    v = here.vehicle
+    slow = v.min_speed  # the shortest clothoids, the least overshoot where a move stops
+    speeds = tuple(dict.fromkeys((min(v.cruise_speed, drive_speed or slow), slow)))
+    for speed in speeds:
+        direct = plan_direct(here, speed)
+        if direct.feasible and direct.path is not None:
+            return direct.path, speed, "direct"
+    for speed in speeds:
+        multi = plan_multi_move(here, speed)
+        if multi.feasible and multi.path is not None:
+            return multi.path, speed, "multi_move"
     return None
 
 
@@ -181,6 +218,12 @@ class ReplanAgent(TrackingAgent):
         wheelbase = plan.scene.vehicle.wheelbase
         self.plans = [DrivenPlan(0, "initial", kind, path, speed, wheelbase)]
         self._reach = suffix_reach(path)
+        self._plan_speed = speed
+        assert self._config is not None
+        v, dt = self._config.vehicle_params, self._config.dt
+        self._steer_lag = LagEstimate(dt, v.max_steer)
+        self._speed_lag = LagEstimate(dt, v.cruise_speed)
+        self._last: tuple[np.ndarray, float, float] | None = None  # state, speed cmd, angle cmd
 
     def driven_plans(self) -> list[DrivenPlan]:
         return list(self.plans)
@@ -192,11 +235,58 @@ class ReplanAgent(TrackingAgent):
         config = self._config
         v = config.vehicle_params
         state = state_from_observation(observation, config)
-        wheelbase = self.wheelbase(observation, config)
+        self._measure_lags(state)
+        speed, rate = self._decide(state, self.wheelbase(observation, config))
+        assert config.max_speed is not None
+        angle = float(
+            np.clip(self._angle_command(state) + rate * config.dt, -v.max_steer, v.max_steer)
+        )
+        self._last = (state, speed, angle)
+        action = np.array([speed / config.max_speed, rate / v.max_steer_rate])
+        return np.clip(action, -1.0, 1.0)
+
+    def lag_estimates(self) -> tuple[float, float]:
+        """s: the steering's and the speed's time constants measured so far this episode."""
+        return self._steer_lag.time_constant, self._speed_lag.time_constant
+
+    def drive_speed(self) -> float:
+        """m/s: the speed cap from the measured lags (v_ini without lag, never below v_thr)."""
+        assert self._config is not None
+        v = self._config.vehicle_params
+        lag = max(self.lag_estimates())
+        if lag <= 0:
+            return v.cruise_speed
+        return min(v.cruise_speed, max(v.min_speed, self.rules.lag_travel * v.length / lag))
+
+    def _angle_command(self, state: np.ndarray) -> float:
+        """rad: the commanded steering angle the last step ended with (the measured angle at
+        the start of the episode)."""
+        return float(state[4]) if self._last is None else self._last[2]
+
+    def _measure_lags(self, state: np.ndarray) -> None:
+        """Add the last step's responses to the lag estimates (steps at a rate limit left out)."""
+        if self._last is None:
+            return
+        assert self._config is not None
+        config = self._config
+        v, dt = config.vehicle_params, config.dt
+        before, speed_command, angle_command = self._last
+        if abs(state[4] - before[4]) < LIMIT_SHARE * v.max_steer_rate * dt:
+            self._steer_lag.add(angle_command - before[4], angle_command - state[4])
+        if abs(state[3] - before[3]) < LIMIT_SHARE * actuator_of(config).max_accel * dt:
+            self._speed_lag.add(speed_command - before[3], speed_command - state[3])
+
+    def _decide(self, state: np.ndarray, wheelbase: float) -> tuple[float, float]:
+        """The speed (m/s) and steering-rate (rad/s) commands for ``state``."""
+        assert self._config is not None and self._reference is not None
+        assert self._scene is not None
+        config = self._config
+        v = config.vehicle_params
         at_rest = abs(state[3]) < self.tracker_params.rest_speed
+        self._reference.speed[0] = min(self._plan_speed, self.drive_speed())
         if self._stopping is not None:
             if not at_rest:
-                return self._brake(config)
+                return 0.0, 0.0  # brake, holding the steering
             stopped_for = self._stopping
             self._stopping = None
             self._replan(state, wheelbase, stopped_for)
@@ -226,7 +316,7 @@ class ReplanAgent(TrackingAgent):
             elif self._heading_for_contact(int(after.index[0]), float(errors.lateral[0])):
                 self._stopping = "clearance"
             if self._stopping is not None:
-                return self._brake(config)
+                return 0.0, 0.0
         trigger = None
         if after.piece[0] > before.piece[0] or (after.done[0] and not before.done[0]):
             end = int(self._reference.piece_end[0, before.piece[0]])
@@ -236,7 +326,7 @@ class ReplanAgent(TrackingAgent):
         if after.done[0] and not self._parked(state, config):
             trigger = "correction"
         if trigger is not None and can_replan and self._replan(state, wheelbase, trigger):
-            speed, rate, self._tracker, _ = track(
+            speed, rate, self._tracker, errors = track(
                 state[None, :],
                 self._reference,
                 self._tracker,
@@ -248,18 +338,24 @@ class ReplanAgent(TrackingAgent):
             )
         else:
             self._tracker = after
-        return self._action(speed[0], rate[0], config)
+        return self._lead_stop(float(speed[0]), float(state[3]), float(errors.along[0])), float(
+            rate[0]
+        )
+
+    def _lead_stop(self, command: float, speed: float, along: float) -> float:
+        """``command``, or 0 where the vehicle, with the speed lag it has measured, would coast
+        to the end of the current piece: a first-order lag τ rolls on |v| · τ after the
+        command drops to 0, so the stop is commanded that far before the end."""
+        ref, tracker = self._reference, self._tracker
+        assert ref is not None
+        lag = self._speed_lag.time_constant
+        if command == 0 or lag <= 0:
+            return command
+        i, end = int(tracker.index[0]), int(ref.piece_end[0, tracker.piece[0]])
+        remaining = ref.s[0, end] - ref.s[0, i] - ref.direction[0, i] * along
+        return 0.0 if remaining <= abs(speed) * lag else command
 
     # -- helpers ----------------------------------------------------------------------------
-    def _brake(self, config: EnvConfig) -> np.ndarray:
-        return np.zeros(2)  # speed 0, hold the steering
-
-    def _action(self, speed: float, rate: float, config: EnvConfig) -> np.ndarray:
-        assert config.max_speed is not None
-        v = config.vehicle_params
-        action = np.array([speed / config.max_speed, rate / v.max_steer_rate])
-        return np.clip(action, -1.0, 1.0)
-
     def _off_by(self, state: np.ndarray, sample: int) -> bool:
         ref = self._reference
         assert ref is not None and self._config is not None
@@ -310,11 +406,14 @@ class ReplanAgent(TrackingAgent):
         self._attempts += 1
         pose = (float(state[0]), float(state[1]), float(state[2]))
         planned_for = wheelbase * self.rules.plan_margin
-        found = plan_from_pose(self._scene, pose, planned_for, self.rules.speed_share)
+        found = plan_from_pose(
+            self._scene, pose, planned_for, self.rules.speed_share, self.drive_speed()
+        )
         if found is None:
             return False
         path, speed, kind = found
-        self._reference = ReferenceBatch.from_paths([path], [speed])
+        self._plan_speed = speed
+        self._reference = ReferenceBatch.from_paths([path], [min(speed, self.drive_speed())])
         self._tracker = TrackerState.start(1)
         self._reach = suffix_reach(path)
         self.plans.append(DrivenPlan(self._step - 1, trigger, kind, path, speed, planned_for))
