@@ -8,8 +8,8 @@ it stands, stopped, when
   :attr:`ReplanRules.lateral_error` (× W) or :attr:`ReplanRules.heading_error` while it drives;
   it brakes to rest first, holding the steering;
 * **clearance**: the footprint, carried along the next :attr:`ReplanRules.lookahead` (× L)
-  of the plan with the lateral error it has now, would touch an obstacle of the scene (the
-  vehicle sees the parked cars and the kerb); it brakes to rest first;
+  of the plan with the lateral and heading error it has now, would touch an obstacle of the
+  scene (the vehicle sees the parked cars and the kerb); it brakes to rest first;
 * **reach**: the rest of its plan asks for more curvature than the steering reaches with the
   wheelbase the odometry now estimates (by more than :attr:`ReplanRules.reach_margin`); it
   brakes to rest first;
@@ -313,7 +313,9 @@ class ReplanAgent(TrackingAgent):
                 self._stopping = "tracking"
             elif self._reach[int(after.index[0])] > reach:
                 self._stopping = "reach"
-            elif self._heading_for_contact(int(after.index[0]), float(errors.lateral[0])):
+            elif self._heading_for_contact(
+                int(after.index[0]), float(errors.lateral[0]), float(errors.heading[0])
+            ):
                 self._stopping = "clearance"
             if self._stopping is not None:
                 return 0.0, 0.0
@@ -349,7 +351,8 @@ class ReplanAgent(TrackingAgent):
         ref, tracker = self._reference, self._tracker
         assert ref is not None
         lag = self._speed_lag.time_constant
-        if command == 0 or lag <= 0:
+        creep = self.tracker_params.creep_fraction * float(ref.speed[0])
+        if command == 0 or lag <= 0 or abs(speed) <= 2 * creep:  # creeping: a short coast
             return command
         i, end = int(tracker.index[0]), int(ref.piece_end[0, tracker.piece[0]])
         remaining = ref.s[0, end] - ref.s[0, i] - ref.direction[0, i] * along
@@ -372,23 +375,18 @@ class ReplanAgent(TrackingAgent):
             or heading > rules.end_heading_error
         )
 
-    def _heading_for_contact(self, index: int, lateral: float) -> bool:
-        """Whether the plan's next ``lookahead`` metres, shifted sideways by ``lateral`` (m, the
-        tracking error now), bring the footprint into contact with an obstacle."""
+    def _heading_for_contact(self, index: int, lateral: float, heading: float) -> bool:
+        """Whether the plan's next ``lookahead`` metres, carried with the pose error the vehicle
+        has now (``lateral`` m across the path, ``heading`` rad), bring the footprint into
+        contact with an obstacle."""
         ref, scene = self._reference, self._scene
         assert ref is not None and scene is not None
         ahead = ref.s[0, index] + self.rules.lookahead * scene.vehicle.length
         stop = int(np.searchsorted(ref.s[0], ahead, side="right"))
         h = ref.heading[0, index:stop]
-        poses = np.stack(
-            [
-                ref.x[0, index:stop] - lateral * np.sin(h),
-                ref.y[0, index:stop] + lateral * np.cos(h),
-                h,
-            ],
-            axis=1,
-        )
-        return bool(len(poses)) and scene.path_collides(poses)
+        x = ref.x[0, index:stop] - lateral * np.sin(h)
+        y = ref.y[0, index:stop] + lateral * np.cos(h)
+        return bool(len(h)) and scene.path_collides(np.stack([x, y, h + heading], axis=1))
 
     def _parked(self, state: np.ndarray, config: EnvConfig) -> bool:
         tol = config.success  # the suite's tolerance (every suite keeps the contract's)
