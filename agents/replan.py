@@ -22,13 +22,17 @@ it stands, stopped, when
   line, where the one-shot re-plan would be the plan it has);
 * **correction**: the plan is finished and the vehicle stopped outside the success tolerance.
 
-A re-plan (:func:`plan_from_pose`) is the one-shot plan from the driving line where the
-vehicle stands on it (within :data:`ON_LINE`), else the shortest direct S-curve and straight to
-the goal (:func:`park_env.core.correction.plan_direct`, at v_thr) where one is free, else the
-multi-move planner from the pose (at v_thr); one-shot re-plans are driven at most at
-:attr:`ReplanRules.speed_share` × v_ini. It plans for a vehicle with
-:attr:`ReplanRules.plan_margin` × the wheelbase the odometry estimates, ``l / ĝ`` (the env's
-``observe_curvature_gain`` entry), and tracks with ``l / ĝ``; it knows nothing else of the
+A re-plan (:func:`plan_from_pose`) is, in this order: the one-shot plan from the driving line
+where the vehicle stands on it (within :data:`ON_LINE`), driven at most at
+:attr:`ReplanRules.speed_share` × v_ini; the shortest direct S-curve and straight to the goal
+(:func:`park_env.core.correction.plan_direct`), or the multi-move planner from the pose, each
+planned at ``speed_share`` × v_ini (or the lag-capped speed, below) and else at v_thr; once a
+lag is measured, multi-move plans at v_thr only. A re-plan creeps into its stops at the
+tracker's creep share of v_thr whatever its speed: multi-move plans stop a centimetre or two
+from the parked cars, and a stop arrived at faster ends farther from where it was commanded.
+It plans for a vehicle with :attr:`ReplanRules.plan_margin` × the wheelbase the odometry
+estimates, ``l / ĝ`` (the env's ``observe_curvature_gain`` entry), and tracks with ``l / ĝ``;
+it knows nothing else of the
 plant (no lags, no true wheelbase). Where no plan is found it drives on with the
 plan it has. At most :attr:`ReplanRules.max_replans` re-plans per episode.
 
@@ -40,7 +44,7 @@ triggered it, its path and speed) and written to the trajectory log (``agent_pla
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from typing import Any
 
 import numpy as np
@@ -139,20 +143,24 @@ def plan_from_pose(
     except ValueError:  # the pose touches an obstacle: no planner starts there
         return None
     if near_line(scene, pose):
-        on_line = scene_at(scene, (pose[0], scene.lateral_offset, 0.0), wheelbase)
-        plan = plan_parking(on_line, PlannerConfig(multi_move=False))
+        on_line = scene_at(scene, (pose[0], scene.lateral_offset, 0.0), wheelbase)  # free:
+        plan = plan_parking(on_line, PlannerConfig(multi_move=False))  # the line clears the cars
         if plan.feasible:
             path, speed = _path_of(plan)
             v = scene.vehicle
             return path, min(speed, max(v.min_speed, speed_share * v.cruise_speed)), "one_shot"
     v = here.vehicle
-    slow = v.min_speed  # the shortest clothoids, the least overshoot where a move stops
-    speeds = tuple(dict.fromkeys((min(v.cruise_speed, drive_speed or slow), slow)))
+    slow = v.min_speed  # the shortest clothoids
+    fast = min(v.cruise_speed, speed_share * v.cruise_speed, drive_speed or slow)
+    speeds = tuple(dict.fromkeys((max(slow, fast), slow)))
     for speed in speeds:
         direct = plan_direct(here, speed)
         if direct.feasible and direct.path is not None:
             return direct.path, speed, "direct"
-    for speed in speeds:
+    # With a lag measured (drive_speed below v_ini), the stops a centimetre or two from the
+    # parked cars are arrived at from v_thr only.
+    lagged = drive_speed is not None and drive_speed < v.cruise_speed
+    for speed in (slow,) if lagged else speeds:
         multi = plan_multi_move(here, speed)
         if multi.feasible and multi.path is not None:
             return multi.path, speed, "multi_move"
@@ -284,6 +292,7 @@ class ReplanAgent(TrackingAgent):
         v = config.vehicle_params
         at_rest = abs(state[3]) < self.tracker_params.rest_speed
         self._reference.speed[0] = min(self._plan_speed, self.drive_speed())
+        params = self._params_now()
         if self._stopping is not None:
             if not at_rest:
                 return 0.0, 0.0  # brake, holding the steering
@@ -299,7 +308,7 @@ class ReplanAgent(TrackingAgent):
             v.max_steer,
             v.max_steer_rate,
             actuator_of(config).max_accel,
-            self.tracker_params,
+            params,
         )
         rules, width = self.rules, v.width
         can_replan = self._attempts < rules.max_replans
@@ -336,12 +345,26 @@ class ReplanAgent(TrackingAgent):
                 v.max_steer,
                 v.max_steer_rate,
                 actuator_of(config).max_accel,
-                self.tracker_params,
+                self._params_now(),
             )
         else:
             self._tracker = after
         return self._lead_stop(float(speed[0]), float(state[3]), float(errors.along[0])), float(
             rate[0]
+        )
+
+    def _params_now(self) -> TrackerParams:
+        """The tracker's parameters for the current plan: the episode's plan is tracked as the
+        expert tracks it; a re-plan creeps at the creep share of v_thr (see the module
+        docstring)."""
+        assert self._reference is not None and self._config is not None
+        if len(self.plans) == 1:
+            return self.tracker_params
+        share = self.tracker_params.creep_fraction
+        slow = self._config.vehicle_params.min_speed
+        return replace(
+            self.tracker_params,
+            creep_fraction=share * min(1.0, slow / float(self._reference.speed[0])),
         )
 
     def _lead_stop(self, command: float, speed: float, along: float) -> float:
@@ -351,7 +374,7 @@ class ReplanAgent(TrackingAgent):
         ref, tracker = self._reference, self._tracker
         assert ref is not None
         lag = self._speed_lag.time_constant
-        creep = self.tracker_params.creep_fraction * float(ref.speed[0])
+        creep = self._params_now().creep_fraction * float(ref.speed[0])
         if command == 0 or lag <= 0 or abs(speed) <= 2 * creep:  # creeping: a short coast
             return command
         i, end = int(tracker.index[0]), int(ref.piece_end[0, tracker.piece[0]])

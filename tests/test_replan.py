@@ -1,0 +1,138 @@
+"""The closed-loop expert (agents.replan): re-planning from the current pose, its lag estimates,
+the direct correction plans, and the logs of re-planned episodes."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from agents.evaluate import env_overrides, make_agent, run_episode
+from agents.expert import ExpertAgent
+from agents.logs import agent_plan_problems, read_log, write_log
+from agents.replan import LagEstimate, ReplanAgent, ReplanRules, plan_from_pose
+from park_env.core.correction import plan_direct
+from park_env.core.multi_move import path_problem
+from park_env.core.scene import SceneParams, build_scene
+from park_env.core.vehicle import vehicle_preset
+from park_env.suites import sample_episode, started_along_plan, train_seed
+
+
+def drive(agent, spec, suite="standard"):
+    env = gym.make(agent.env_id, config=env_overrides(agent, suite))
+    log = run_episode(agent, env, spec, suite, 0, 0)
+    env.close()
+    return log
+
+
+def perturbed_episode(preset: str, share: float, offset: tuple[float, float, float]):
+    """A standard training episode started stopped on its plan at ``share`` of the path,
+    displaced by ``offset`` (m across the path, m along it, rad) from the plan."""
+    spec = sample_episode(np.random.default_rng(train_seed(3)), preset, "standard")
+    on_path = started_along_plan(spec, share)
+    x, y, h = on_path.start_pose
+    across, along, turn = offset
+    pose = (
+        x + along * math.cos(h) - across * math.sin(h),
+        y + along * math.sin(h) + across * math.cos(h),
+        h + turn,
+    )
+    assert not spec.scene.collides(np.array(pose))
+    return replace(on_path, start_pose=pose)
+
+
+def test_it_is_a_builtin_agent_with_the_gain_entry():
+    agent = make_agent("replan", "car")
+    assert isinstance(agent, ReplanAgent) and agent.vehicle == "car"
+    assert agent.env_config == {"observe_curvature_gain": True}
+
+
+def test_bad_rules_are_named():
+    with pytest.raises(ValueError, match="ReplanRules.lateral_error"):
+        ReplanRules(lateral_error=-1.0)
+    with pytest.raises(ValueError, match="ReplanRules.max_replans"):
+        ReplanRules(max_replans=True)
+
+
+@pytest.mark.parametrize("preset", ["romeo-4r", "car"])
+def test_it_recovers_from_a_start_perturbed_off_its_plan(preset, tmp_path):
+    # Half way into the reverse manoeuvre, 0.35 W to the side and 6° off the plan: the plan the
+    # open-loop expert keeps tracking no longer parks; the closed loop stops and re-plans.
+    width = vehicle_preset(preset).width
+    spec = perturbed_episode(preset, 0.75, (0.35 * width, 0.0, math.radians(6.0)))
+    expert = drive(ExpertAgent(preset), spec).meta["outcome"]
+    agent = ReplanAgent(preset)
+    log = drive(agent, spec)
+    outcome = log.meta["outcome"]
+    assert outcome["success"] and not outcome["collision"]
+    assert not expert["success"]
+    assert len(agent.plans) >= 2 and agent.plans[0].trigger == "initial"
+    # The log holds every plan driven; each re-checks on the rebuilt scene, and the metrics
+    # recomputed from the log agree with the env's, as for every other log.
+    write_log(tmp_path / "episode.npz", log)
+    again = read_log(tmp_path / "episode.npz")
+    records = [r for r, _ in again.agent_plan_paths()]
+    assert [r["trigger"] for r in records] == [p.trigger for p in agent.plans]
+    assert [r["step"] for r in records] == [p.step for p in agent.plans]
+    assert agent_plan_problems(again) == [None] * len(records)
+    metrics = again.metrics()
+    assert bool(metrics["success"]) and not bool(metrics["collision"])
+
+
+def test_on_the_standard_suite_it_drives_the_experts_episode():
+    spec = sample_episode(np.random.default_rng(train_seed(5)), "romeo-4r", "standard")
+    expert, agent = drive(ExpertAgent(), spec), ReplanAgent()
+    replanned = drive(agent, spec)
+    assert [p.trigger for p in agent.plans] == ["initial"]
+    assert np.array_equal(expert.columns["x"], replanned.columns["x"])
+    assert agent.lag_estimates() == (0.0, 0.0)
+
+
+def test_lag_estimate_recovers_a_first_order_time_constant():
+    dt, tau = 0.1, 0.25
+    estimate = LagEstimate(dt, 1.0)
+    assert estimate.time_constant == 0.0  # no signal yet
+    y = 0.0
+    for command in (1.0, 1.0, 0.5, 0.5, -0.3, -0.3, 0.8):
+        after = command + (y - command) * math.exp(-dt / tau)
+        estimate.add(command - y, command - after)
+        y = after
+    assert estimate.time_constant == pytest.approx(tau, rel=1e-9)
+    instant = LagEstimate(dt, 1.0)
+    instant.add(1.0, 0.0)
+    assert instant.time_constant == 0.0
+
+
+@pytest.mark.parametrize("preset", ["romeo-3r", "romeo-4r", "car"])
+@pytest.mark.parametrize(
+    "pose",
+    [(0.15, 0.04, 0.0), (-0.12, -0.03, math.radians(3)), (0.3, 0.2, math.radians(-8))],
+)
+def test_direct_plans_end_at_the_goal_and_pass_the_exact_check(preset, pose):
+    vehicle = vehicle_preset(preset)
+    x, y, h = pose
+    params = SceneParams(slot_length=1.8 * vehicle.length, start_x=x, start_y=y, start_heading=h)
+    scene = build_scene(vehicle, params)
+    plan = plan_direct(scene)
+    assert plan.feasible, plan.reason
+    assert plan.path is not None and plan.speed == vehicle.min_speed
+    assert np.allclose(plan.path.poses[0], pose, atol=1e-9)
+    assert path_problem(scene, plan.path, plan.speed) is None
+    assert plan.moves <= 2
+
+
+def test_from_the_driving_line_a_replan_is_one_shot():
+    vehicle = vehicle_preset("romeo-4r")
+    scene = build_scene(vehicle)
+    found = plan_from_pose(scene, (scene.start_x + 0.5, scene.lateral_offset + 0.01, 0.01), 1.5)
+    assert found is not None and found[2] == "one_shot"
+    assert found[0].x[0] == pytest.approx(scene.start_x + 0.5)
+    assert found[0].y[0] == scene.lateral_offset  # snapped onto the line
+
+
+def test_a_pose_inside_an_obstacle_has_no_plan():
+    scene = build_scene(vehicle_preset("car"))
+    assert plan_from_pose(scene, (scene.slot_length, 0.0, 0.0), 2.7) is None
