@@ -13,23 +13,31 @@ Slot lengths are set relative to the planner's *one-shot limit* (:func:`one_shot
 differs much between presets (the shortest slot the expert parks in one manoeuvre is about
 1.4 L for ROMEO-3R and 1.7 L for ROMEO-4R), so a suite is equally hard for every preset.
 
-=============  ===================================================================================
-``nominal``    the contract's default scene (:func:`park_env.core.scene.build_scene` defaults),
-               no disturbance, no randomness
-``standard``   slot = limit + 0.05–0.40 L, lane gap 0.3–0.7 W, street gap 0.8–1.3 W, start shift
-               −0.5…0 L, parked cars 0.9–1.1 W × 0.8–1.2 L, kerb gap 0.08–0.12 W
-``tight``      slot = limit + 0.01–0.05 L, other parameters at their defaults, start shift
-               −0.25…0 L
-``disturbed``  ``standard`` scenes; steering lag 0.1–0.3 s, speed lag 0.1–0.3 s, plant wheelbase
-               0.92–1.08 × the planner's, start-pose noise std (0.02 L, 0.02 W, 1°)
-=============  ===================================================================================
+=====================  ===========================================================================
+``nominal``            the contract's default scene (:func:`park_env.core.scene.build_scene`
+                       defaults), no disturbance, no randomness
+``standard``           slot = limit + 0.05–0.40 L, lane gap 0.3–0.7 W, street gap 0.8–1.3 W, start
+                       shift −0.5…0 L, parked cars 0.9–1.1 W × 0.8–1.2 L, kerb gap 0.08–0.12 W
+``tight``              slot = limit + 0.01–0.05 L, other parameters at their defaults, start shift
+                       −0.25…0 L
+``disturbed``          ``standard`` scenes; steering lag 0.1–0.3 s, speed lag 0.1–0.3 s, plant
+                       wheelbase 0.92–1.08 × the planner's, start-pose noise std (0.02 L, 0.02 W,
+                       1°)
+``tight_disturbed``    ``tight`` scenes with ``disturbed``'s disturbances
+``narrow``             slot 1.26 L (:data:`NARROW_SLOT_LOW`, the multi-move planner's reach; the
+                       1.15 L asked for is not reached) up to 0.01 L below the one-shot limit,
+                       only scenes the planner parks in several moves (``plan_outcome``), lane
+                       gap 0.3–0.7 W, street gap 1.2–2.0 W (street ≥ Δy + 1.7 W), other ranges
+                       as ``standard``; time budget 40 L, no disturbance
+=====================  ===========================================================================
 
 Every suite requires an expert plan: :func:`sample_episode` redraws a scene until
 :func:`park_env.core.planner.plan_parking` finds a feasible one (so scenes follow the ranges
 conditioned on feasibility) and returns the plan with the episode. All suites use the contract's
 success tolerance (:class:`SuccessTolerance` defaults) and the time limit
 ``time_budget × L / cruise_speed + 4 × max_steer / max_steer_rate`` (driving plus two full
-lock-to-lock steering sweeps at rest), with ``time_budget = 12`` vehicle lengths.
+lock-to-lock steering sweeps at rest), with ``time_budget = 12`` vehicle lengths (40 for
+``narrow``, whose multi-move plans are driven at v_thr).
 
 The one-shot limit is the shortest slot for which the planner finds a feasible one-shot
 manoeuvre at the default values of every other parameter, found by bisection to 1 mm and cached
@@ -364,7 +372,9 @@ SUITES: dict[str, Suite] = {
     for s in (
         Suite("nominal", "the contract's default scene, no disturbance"),
         Suite("standard", "randomised scenes with room to spare, no disturbance", STANDARD_SCENES),
-        Suite("tight", "slots just above the planner's one-shot limit, no disturbance", TIGHT_SCENES),
+        Suite(
+            "tight", "slots just above the planner's one-shot limit, no disturbance", TIGHT_SCENES
+        ),
         Suite(
             "disturbed",
             "standard scenes; steering and speed lag, wheelbase mismatch, start-pose noise",
@@ -567,9 +577,10 @@ def sample_episode(
         if plan.feasible and s.plan_outcome in (None, plan.outcome and plan.outcome.value):
             break
     else:
+        kind = f" {s.plan_outcome}" if s.plan_outcome else ""
         raise ValueError(
-            f"suite {s.name!r}: no scene with a feasible "
-            f"{s.plan_outcome + ' ' if s.plan_outcome else ''}plan for {v.name!r} in {draws} draw(s); "
+            f"suite {s.name!r}: no scene with a feasible{kind} plan for {v.name!r} in "
+            f"{draws} draw(s); "
             f"last: {scene.to_dict()} ({plan.reason})"
         )
     disturbance = s.disturbance.sample(rng, v)

@@ -142,5 +142,11 @@ def test_episode_gif_script(tmp_path, load_script):
     assert script.main(["--vehicle", "car", "--every", "50", "--out", str(out)]) == 0
     with Image.open(out) as gif:
         assert gif.size == (600, 300) and gif.n_frames > 2
+    both = tmp_path / "both.gif"
+    argv = ["--vehicle", "car", "--every", "50", "--agent", "expert,replan", "--out", str(both)]
+    assert script.main(argv) == 0
+    with Image.open(both) as gif:
+        assert gif.size == (1200, 300)  # the two agents side by side
     assert script.main(["--agent", "nobody", "--out", str(out)]) == 2
+    assert script.main(["--agent", "expert,", "--out", str(out)]) == 2
     assert script.main(["--every", "0", "--out", str(out)]) == 2

@@ -51,18 +51,22 @@ def test_it_is_a_builtin_agent_with_the_gain_entry():
 
 
 def test_bad_rules_are_named():
-    with pytest.raises(ValueError, match="ReplanRules.lateral_error"):
+    with pytest.raises(ValueError, match=r"ReplanRules\.lateral_error"):
         ReplanRules(lateral_error=-1.0)
-    with pytest.raises(ValueError, match="ReplanRules.max_replans"):
+    with pytest.raises(ValueError, match=r"ReplanRules\.max_replans"):
         ReplanRules(max_replans=True)
 
 
-@pytest.mark.parametrize("preset", ["romeo-4r", "car"])
-def test_it_recovers_from_a_start_perturbed_off_its_plan(preset, tmp_path):
-    # Half way into the reverse manoeuvre, 0.35 W to the side and 6° off the plan: the plan the
-    # open-loop expert keeps tracking no longer parks; the closed loop stops and re-plans.
+@pytest.mark.parametrize(
+    ("preset", "share", "across", "turn"),
+    [("romeo-3r", 0.85, 0.5, 10.0), ("romeo-4r", 0.75, 0.5, 10.0), ("car", 0.6, -0.3, -6.0)],
+)
+def test_it_recovers_from_a_start_perturbed_off_its_plan(preset, share, across, turn, tmp_path):
+    # Inside the reverse manoeuvre, ``across`` W to the side and ``turn`` degrees off the plan:
+    # the plan the open-loop expert keeps tracking no longer parks (it misses or collides); the
+    # closed loop stops and re-plans.
     width = vehicle_preset(preset).width
-    spec = perturbed_episode(preset, 0.75, (0.35 * width, 0.0, math.radians(6.0)))
+    spec = perturbed_episode(preset, share, (across * width, 0.0, math.radians(turn)))
     expert = drive(ExpertAgent(preset), spec).meta["outcome"]
     agent = ReplanAgent(preset)
     log = drive(agent, spec)
@@ -87,7 +91,11 @@ def test_on_the_standard_suite_it_drives_the_experts_episode():
     expert, agent = drive(ExpertAgent(), spec), ReplanAgent()
     replanned = drive(agent, spec)
     assert [p.trigger for p in agent.plans] == ["initial"]
-    assert np.array_equal(expert.columns["x"], replanned.columns["x"])
+    # The same path and time; the tracker's wheelbase is the odometry's l / ĝ (ĝ = 1 up to
+    # the estimate's round-off here) instead of the model's l.
+    assert len(expert) == len(replanned)
+    for column in ("x", "y", "heading"):
+        assert np.allclose(expert.columns[column], replanned.columns[column], atol=1e-4)
     assert agent.lag_estimates() == (0.0, 0.0)
 
 
@@ -108,20 +116,34 @@ def test_lag_estimate_recovers_a_first_order_time_constant():
 
 @pytest.mark.parametrize("preset", ["romeo-3r", "romeo-4r", "car"])
 @pytest.mark.parametrize(
-    "pose",
-    [(0.15, 0.04, 0.0), (-0.12, -0.03, math.radians(3)), (0.3, 0.2, math.radians(-8))],
+    "offset",  # (× L, × W, degrees) from the goal pose
+    [(0.03, 0.03, 0.0), (-0.02, -0.02, 2.0), (0.05, 0.08, -4.0)],
 )
-def test_direct_plans_end_at_the_goal_and_pass_the_exact_check(preset, pose):
+def test_direct_plans_end_at_the_goal_and_pass_the_exact_check(preset, offset):
     vehicle = vehicle_preset(preset)
-    x, y, h = pose
-    params = SceneParams(slot_length=1.8 * vehicle.length, start_x=x, start_y=y, start_heading=h)
+    pose = (offset[0] * vehicle.length, offset[1] * vehicle.width, math.radians(offset[2]))
+    params = SceneParams(
+        slot_length=2.2 * vehicle.length, start_x=pose[0], start_y=pose[1], start_heading=pose[2]
+    )
     scene = build_scene(vehicle, params)
     plan = plan_direct(scene)
     assert plan.feasible, plan.reason
     assert plan.path is not None and plan.speed == vehicle.min_speed
     assert np.allclose(plan.path.poses[0], pose, atol=1e-9)
-    assert path_problem(scene, plan.path, plan.speed) is None
+    assert path_problem(scene, plan.path, plan.speed) is None  # exact check, start and goal
     assert plan.moves <= 2
+
+
+def test_a_direct_plan_that_has_no_room_is_infeasible_with_a_reason():
+    vehicle = vehicle_preset("car")
+    params = SceneParams(
+        slot_length=1.8 * vehicle.length,
+        start_x=0.1 * vehicle.length,
+        start_y=0.3 * vehicle.width,
+        start_heading=math.radians(10),
+    )
+    plan = plan_direct(build_scene(vehicle, params))
+    assert not plan.feasible and plan.path is None and "no direct" in plan.reason
 
 
 def test_from_the_driving_line_a_replan_is_one_shot():

@@ -12,11 +12,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from park_env.core.delta import Outcome
+from park_env.core.multi_move import path_problem as multi_move_path_problem
 from park_env.core.planner import PlannerConfig, plan_parking
 from park_env.core.scene import SceneParams, build_scene
 from park_env.core.vehicle import PRESETS, vehicle_preset
 from park_env.suites import (
+    BELOW_LIMIT_MARGIN,
     EVAL_SEEDS,
+    NARROW_SLOT_LOW,
     ONE_SHOT_TOLERANCE,
     SUITES,
     TRAIN_SEEDS,
@@ -156,6 +159,37 @@ def test_tight_slots_sit_just_above_the_limit():
         for _ in range(10):
             slot = sample_episode(rng, vehicle, "tight").scene.slot_length
             assert limit + 0.01 * vehicle.length <= slot <= limit + 0.05 * vehicle.length
+
+
+@pytest.mark.parametrize("preset", PRESET_NAMES)
+def test_narrow_scenes_are_below_the_one_shot_limit_and_park_in_several_moves(preset):
+    vehicle = vehicle_preset(preset)
+    L, W = vehicle.length, vehicle.width
+    limit = one_shot_limit(vehicle)
+    for i in range(6):
+        spec = sample_episode(np.random.default_rng(train_seed(i)), vehicle, "narrow")
+        scene, plan = spec.scene, spec.plan
+        assert NARROW_SLOT_LOW * L <= scene.slot_length <= limit - BELOW_LIMIT_MARGIN * L
+        assert scene.street_width >= scene.lateral_offset + 1.7 * W - 1e-9
+        assert plan.outcome is Outcome.MULTI_MOVE and plan.moves > 2
+        assert not plan_parking(scene, PlannerConfig(multi_move=False)).feasible
+        assert plan.path is not None and plan.speed is not None
+        assert multi_move_path_problem(scene, plan.path, plan.speed) is None  # exact check
+    assert get_suite("narrow").time_limit(vehicle) > get_suite("standard").time_limit(vehicle)
+
+
+def test_a_slot_range_above_the_limit_is_refused_below_it():
+    above = SceneDistribution(slot_length=(2.5, 3.0), slot_base="below_one_shot_limit")
+    with pytest.raises(ValueError, match="one-shot limit"):
+        above.sample(np.random.default_rng(0), vehicle_preset("car"))
+    with pytest.raises(ValueError, match="plan_outcome"):
+        Suite("x", "y", plan_outcome="parked")
+
+
+def test_tight_disturbed_is_tight_with_the_disturbances():
+    suite = get_suite("tight_disturbed")
+    assert suite.scene == get_suite("tight").scene
+    assert suite.disturbance == get_suite("disturbed").disturbance
 
 
 # -- definitions -------------------------------------------------------------------------------
