@@ -87,7 +87,7 @@ EXIT_OK, EXIT_OUTPUT_ERROR, EXIT_BAD_INPUT = 0, 1, 2
 
 # -- agents ------------------------------------------------------------------------------------
 def make_agent(spec: str, vehicle: str = DEFAULT_VEHICLE) -> Agent:
-    """``expert``, ``discontinuous`` or the path of an SB3 policy ``.zip`` as an agent."""
+    """A built-in agent (:data:`BUILTIN_AGENTS`) or the path of an SB3 policy ``.zip``."""
     if spec in BUILTIN_AGENTS:
         return BUILTIN_AGENTS[spec](vehicle)
     if spec.endswith(".zip") or os.sep in spec or Path(spec).exists():
@@ -515,8 +515,8 @@ def add_evaluate_arguments(parser: argparse.ArgumentParser) -> None:
         "--agents",
         default=None,
         metavar="LIST",
-        help="comma-separated agents: expert, discontinuous or paths of SB3 policy .zip files "
-        f"(default: {','.join(DEFAULT_AGENTS)} and every {POLICY_DIR}/*.zip)",
+        help=f"comma-separated agents: {', '.join(BUILTIN_AGENTS)} or paths of SB3 policy .zip "
+        f"files (default: {','.join(DEFAULT_AGENTS)} and every {POLICY_DIR}/*.zip)",
     )
     parser.add_argument(
         "--suite", default=DEFAULT_SUITE, help=f"scene suite (default {DEFAULT_SUITE})"
