@@ -75,5 +75,11 @@ class AdaptiveExpertAgent(TrackingAgent):
         return super().reference(plan)
 
     def wheelbase(self, observation: Any, config: EnvConfig) -> float:
-        gain = 1.0 + float(np.asarray(observation, dtype=float)[-1]) / CURVATURE_GAIN_SCALE
-        return config.vehicle_params.wheelbase / gain
+        return odometry_wheelbase(observation, config)
+
+
+def odometry_wheelbase(observation: Any, config: EnvConfig) -> float:
+    """m, the wheelbase the odometry estimates, ``l / ĝ``, from the observation's last entry
+    (the ``observe_curvature_gain`` entry, ``10 (ĝ − 1)``)."""
+    gain = 1.0 + float(np.asarray(observation, dtype=float)[-1]) / CURVATURE_GAIN_SCALE
+    return config.vehicle_params.wheelbase / gain

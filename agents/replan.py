@@ -49,6 +49,7 @@ from typing import Any
 
 import numpy as np
 
+from agents.adaptive import odometry_wheelbase
 from agents.base import DEFAULT_VEHICLE, DrivenPlan, actuator_of, state_from_observation
 from agents.expert import TrackingAgent
 from park_env.core.correction import plan_direct
@@ -56,7 +57,6 @@ from park_env.core.multi_move import plan_multi_move
 from park_env.core.path import PathSamples
 from park_env.core.planner import Plan, PlannerConfig, plan_parking
 from park_env.core.scene import Scene, SceneParams, build_scene
-from park_env.envs.batch import CURVATURE_GAIN_SCALE
 from park_env.envs.config import EnvConfig
 from park_env.tracking import ReferenceBatch, TrackerParams, TrackerState, track
 
@@ -211,8 +211,7 @@ class ReplanAgent(TrackingAgent):
         return {"observe_curvature_gain": True}
 
     def wheelbase(self, observation: Any, config: EnvConfig) -> float:
-        gain = 1.0 + float(np.asarray(observation, dtype=float)[-1]) / CURVATURE_GAIN_SCALE
-        return config.vehicle_params.wheelbase / gain
+        return odometry_wheelbase(observation, config)
 
     def reset(self, observation: Any, info: dict[str, Any]) -> None:
         super().reset(observation, info)
