@@ -6,12 +6,14 @@ point P2 = (Lp, Δy), then the plan's two-arc manoeuvre P2 → P1 → P0 (arcs o
 expert. The tracker stops wherever the curvature jumps (at P2, where the gear changes too, and
 at P1), steers at rest to the next arc's curvature and drives on: the seed's stop-and-steer
 manoeuvre (its Fig. 19(b)). Where the planner itself fell back to the two-arc manoeuvre, this
-agent and the expert drive the same path.
+agent and the expert drive the same path. Below the one-shot limit (the ``narrow`` suite) there
+is no two-arc manoeuvre; there it drives the plan's multi-move path, as the expert does.
 """
 
 from __future__ import annotations
 
 from agents.expert import TrackingAgent
+from park_env.core.delta import Outcome
 from park_env.core.path import PathSamples, concatenate
 from park_env.core.planner import Plan, approach_path
 
@@ -29,4 +31,6 @@ class DiscontinuousAgent(TrackingAgent):
     name = "discontinuous"
 
     def reference(self, plan: Plan) -> tuple[PathSamples, float]:
+        if plan.outcome is Outcome.MULTI_MOVE:  # no two-arc manoeuvre: the expert's path
+            return super().reference(plan)
         return two_arc_reference(plan), plan.scene.vehicle.cruise_speed

@@ -231,3 +231,14 @@ def test_off_policy_algorithms_are_detected(algo, tmp_path):
     obs, info = env.reset(seed=0)
     agent.reset(obs, info)
     assert np.all(np.abs(agent.act(obs)) <= 1.0)
+
+
+def test_below_the_one_shot_limit_the_baseline_drives_the_multi_move_plan():
+    from park_env.suites import sample_episode, train_seed
+
+    spec = sample_episode(np.random.default_rng(train_seed(0)), "car", "narrow")
+    assert spec.plan.outcome is Outcome.MULTI_MOVE
+    with pytest.raises(ValueError, match="no two-arc manoeuvre"):
+        two_arc_reference(spec.plan)
+    path, speed = DiscontinuousAgent("car").reference(spec.plan)
+    assert path is spec.plan.path and speed == spec.plan.speed
