@@ -9,19 +9,28 @@ kept in git), and writes ``<out>/leaderboard.md``: per agent and suite the succe
 Wilson interval], the collisions and the mean episode time [95 % t interval].
 
     python scripts/leaderboard.py [--suites standard tight disturbed tight_disturbed narrow] \\
-        [--episodes 50] \\
-        [--agents expert,discontinuous,...] [--out results/suites]
+        [--episodes 50] [--agents expert,discontinuous,...] [--out results/suites] [--reuse]
+
+``--reuse`` writes the table from evaluations already run (``park-bench evaluate --out
+<out>/<suite>``, e.g. one suite per process) instead of running them.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from agents.evaluate import DEFAULT_AGENTS, default_agent_specs, evaluate, parse_agent_list
+from agents.evaluate import (
+    DEFAULT_AGENTS,
+    default_agent_specs,
+    evaluate,
+    parse_agent_list,
+    read_csv,
+)
 from agents.report import t_interval, wilson_interval
 
 DEFAULT_SUITES = ("standard", "tight", "disturbed", "tight_disturbed", "narrow")
@@ -55,6 +64,23 @@ def leaderboard(
     return "\n".join(lines) + "\n"
 
 
+def reused_rows(folder: Path, suite: str, episodes: int, vehicle: str) -> list[dict[str, Any]]:
+    """The CSV rows of an evaluation already in ``folder``; ``ValueError`` unless its run
+    record is of ``suite``, ``vehicle`` and episodes 0 … ``episodes`` − 1."""
+    try:
+        run = json.loads((folder / "run.json").read_text())
+        rows = read_csv(folder / "metrics.csv")
+    except (OSError, ValueError) as e:
+        raise ValueError(f"no evaluation to reuse in {str(folder)!r}: {e}") from None
+    found = (run.get("suite"), run.get("vehicle"), run.get("episodes"), run.get("seed"))
+    if found != (suite, vehicle, episodes, 0):
+        raise ValueError(
+            f"{str(folder)!r} holds suite, vehicle, episodes, seed {found}, not "
+            f"{(suite, vehicle, episodes, 0)}"
+        )
+    return rows
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--suites", nargs="+", default=list(DEFAULT_SUITES))
@@ -63,6 +89,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--vehicle", default="romeo-4r")
     parser.add_argument("--workers", type=int, default=None)
     parser.add_argument("--out", type=Path, default=Path("results/suites"))
+    parser.add_argument(
+        "--reuse",
+        action="store_true",
+        help="build the table from the evaluations already in <out>/<suite>/ (metrics.csv, "
+        "run.json; written by park-bench evaluate --out <out>/<suite>) instead of running them",
+    )
     args = parser.parse_args(argv)
     try:
         if args.agents is None:  # the main command's agents, the adaptive and closed-loop experts
@@ -72,12 +104,22 @@ def main(argv: Sequence[str] | None = None) -> int:
             specs = parse_agent_list(args.agents)
         results, names = {}, []
         for suite in args.suites:
-            result = evaluate(
-                specs, suite, args.episodes, 0, args.out / suite, args.vehicle, args.workers, False
-            )
-            results[suite] = result.rows
-            names = list(dict.fromkeys(r["agent"] for r in result.rows))
-            print(f"evaluated {suite}", file=sys.stderr)
+            if args.reuse:
+                rows = reused_rows(args.out / suite, suite, args.episodes, args.vehicle)
+            else:
+                rows = evaluate(
+                    specs,
+                    suite,
+                    args.episodes,
+                    0,
+                    args.out / suite,
+                    args.vehicle,
+                    args.workers,
+                    False,
+                ).rows
+            results[suite] = rows
+            names = list(dict.fromkeys(r["agent"] for r in rows))
+            print(f"{'read' if args.reuse else 'evaluated'} {suite}", file=sys.stderr)
     except ValueError as e:  # a bad agent, suite, vehicle or count: named by the error
         print(e, file=sys.stderr)
         return 2

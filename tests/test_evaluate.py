@@ -252,4 +252,10 @@ def test_leaderboard_script(tmp_path, load_script):
     assert set(rows) >= {"expert", "discontinuous"}
     assert rows["expert"].count("(2/2)") == 2  # the expert parks both scenes of both suites
     assert (tmp_path / "tight" / "summary.md").is_file()
+    # --reuse: the same table from the evaluations on disk, none run again
+    first = (tmp_path / "leaderboard.md").read_text()
+    reuse = ["--episodes", "2", "--suites", "standard", "tight", "--reuse", "--out", str(tmp_path)]
+    assert script.main(reuse) == 0
+    assert (tmp_path / "leaderboard.md").read_text() == first
+    assert script.main([*reuse[:1], "3", *reuse[2:]]) == 2  # recorded with 2 episodes
     assert script.main([*argv, "--suites", "rainy", "--out", str(tmp_path)]) == 2
