@@ -46,8 +46,16 @@ from agents.adaptive import AdaptiveExpertAgent
 from agents.base import DEFAULT_VEHICLE, Agent
 from agents.discontinuous import DiscontinuousAgent
 from agents.expert import ExpertAgent
-from agents.logs import LOG_FORMAT, TrajectoryLog, json_ready, read_log, write_log
+from agents.logs import (
+    LOG_FORMAT,
+    TrajectoryLog,
+    join_agent_plans,
+    json_ready,
+    read_log,
+    write_log,
+)
 from agents.manifest import SHIPPED_MANIFEST, shipped_policies
+from agents.replan import ReplanAgent
 from agents.report import by_outcome_table, means_table, paired_table
 from park_env.core.plan_file import VEHICLE_FIELDS
 from park_env.core.planner import plan_summary
@@ -59,6 +67,7 @@ BUILTIN_AGENTS = {
     "expert": ExpertAgent,
     "discontinuous": DiscontinuousAgent,
     "adaptive": AdaptiveExpertAgent,
+    "replan": ReplanAgent,
 }
 DEFAULT_AGENTS = ("expert", "discontinuous")
 DEFAULT_SUITE = "standard"
@@ -96,7 +105,7 @@ AGENT_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.+-]{0,99}")  # a folder name u
 
 # -- agents ------------------------------------------------------------------------------------
 def make_agent(spec: str, vehicle: str = DEFAULT_VEHICLE) -> Agent:
-    """``expert``, ``discontinuous`` or the path of an SB3 policy ``.zip`` as an agent."""
+    """A built-in agent (:data:`BUILTIN_AGENTS`) or the path of an SB3 policy ``.zip``."""
     if spec in BUILTIN_AGENTS:
         return BUILTIN_AGENTS[spec](vehicle)
     if spec.endswith(".zip") or os.sep in spec or Path(spec).exists():
@@ -175,6 +184,21 @@ def run_episode(
     config = base.config.resolved()  # type: ignore[attr-defined]
     env_metrics = info["metrics"]
     summary = plan_summary(plan)
+    records, agent_plans = join_agent_plans(
+        [
+            (
+                {
+                    "step": d.step,
+                    "trigger": d.trigger,
+                    "kind": d.kind,
+                    "speed": d.speed,
+                    "wheelbase": d.wheelbase,
+                },
+                d.path,
+            )
+            for d in agent.driven_plans()
+        ]
+    )
     meta = {
         "format": LOG_FORMAT,
         "agent": agent.name,
@@ -201,8 +225,9 @@ def run_episode(
             "time": float(env_metrics["time"]),
             "env_metrics": env_metrics,
         },
+        **({"agent_plans": records} if records else {}),
     }
-    return TrajectoryLog(columns, plan.path, json_ready(meta))
+    return TrajectoryLog(columns, plan.path, json_ready(meta), agent_plans)
 
 
 def metrics_agree(env_metrics: dict[str, Any], log_metrics: dict[str, float]) -> bool:
@@ -596,7 +621,7 @@ def add_evaluate_arguments(parser: argparse.ArgumentParser) -> None:
         "--agents",
         default=None,
         metavar="LIST",
-        help="comma-separated agents: expert, discontinuous, adaptive or paths of SB3 policy "
+        help=f"comma-separated agents: {', '.join(BUILTIN_AGENTS)} or paths of SB3 policy "
         f".zip files (default: {','.join(DEFAULT_AGENTS)} and the policies listed, with their "
         "sha256, in the shipped results/policies/manifest.json). A policy named here that no "
         "manifest lists is loaded unverified: its weights are read without unpickling "
