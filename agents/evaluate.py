@@ -64,6 +64,7 @@ DEFAULT_AGENTS = ("expert", "discontinuous")
 DEFAULT_SUITE = "standard"
 DEFAULT_EPISODES = 50
 DEFAULT_OUT = Path("results/standard")
+BACKENDS = ("local", "ray")
 BASELINE = "discontinuous"
 CSV_COLUMNS = (
     "agent",
@@ -76,6 +77,7 @@ CSV_COLUMNS = (
 )
 FIGURE_EPISODES = 3  # episodes drawn: the first of each plan outcome, then the first others
 EXIT_OK, EXIT_OUTPUT_ERROR, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_EPISODES_FAILED = 3  # episodes that raised in their workers (after retries), named
 EXIT_INTERRUPTED = 130  # as a shell reports a command stopped by Ctrl-C
 MAX_WORKERS = 64  # processes; each holds its envs and, for a policy, torch
 PARTIAL = ".partial"  # where an evaluation is written until it is complete
@@ -251,15 +253,65 @@ def _init_worker(agents: list[Agent]) -> None:
     _WORKER_ENVS.clear()
 
 
-def _run_task(task: EpisodeTask) -> tuple[int, int, dict[str, Any]]:
+def episode_log(task: EpisodeTask) -> TrajectoryLog:
+    """The log of one episode task, driven by this worker's agents in its cached envs."""
     agent = _WORKER_AGENTS[task.agent_index]
     overrides = env_overrides(agent, task.suite)
     key = json.dumps([agent.env_id, overrides], sort_keys=True)
     if key not in _WORKER_ENVS:
         _WORKER_ENVS[key] = gym.make(agent.env_id, config=overrides)
-    log = run_episode(agent, _WORKER_ENVS[key], task.spec, task.suite, task.episode, task.seed)
+    return run_episode(agent, _WORKER_ENVS[key], task.spec, task.suite, task.episode, task.seed)
+
+
+def finish_task(task: EpisodeTask, log: TrajectoryLog) -> tuple[int, int, dict[str, Any]]:
+    """Write an episode's log where the task says and return its CSV row."""
     write_log(task.log_path, log)
     return task.agent_index, task.episode, csv_row(log, log.metrics())
+
+
+def _run_task(task: EpisodeTask) -> tuple[int, int, dict[str, Any]]:
+    return finish_task(task, episode_log(task))
+
+
+def ray_episode_log(agents: list[Agent], task: EpisodeTask) -> TrajectoryLog:
+    """In a Ray worker: the log of one episode (the log travels back; the driver writes it)."""
+    if _WORKER_AGENTS is not agents:  # the first task of this evaluation in this process
+        _init_worker(agents)
+    return episode_log(task)
+
+
+def run_on_ray(
+    agents: list[Agent],
+    tasks: Sequence[EpisodeTask],
+    workers: int | None,
+    address: str | None,
+    done: Any,
+) -> list[tuple[int, int, dict[str, Any]]]:
+    """Episodes as Ray tasks (:func:`agents.ray_backend.map_tasks`), each log written and
+    scored here as it comes back (``done()`` called); :class:`EpisodeFailures` names the
+    episodes that failed after the retries, once the others are written."""
+    from agents.ray_backend import map_tasks  # Ray only when asked for
+
+    results, failures = [], []
+    for task, log in map_tasks(ray_episode_log, agents, tasks, workers, address):
+        if isinstance(log, BaseException):
+            failures.append((agents[task.agent_index].name, task.episode, repr(log)))
+            continue
+        results.append(finish_task(task, log))
+        done()
+    if failures:
+        raise EpisodeFailures(sorted(failures))
+    return results
+
+
+class EpisodeFailures(RuntimeError):
+    """Episodes that failed in their workers (after retries); the others' logs are kept in
+    the evaluation's ``.partial`` folder, so ``resume`` runs only the failed ones again."""
+
+    def __init__(self, failures: Sequence[tuple[str, int, str]]) -> None:
+        self.failures = list(failures)  # (agent, episode, error)
+        listed = "; ".join(f"{a} episode {e}: {msg}" for a, e, msg in self.failures)
+        super().__init__(f"{len(self.failures)} episode(s) failed: {listed}")
 
 
 # -- the evaluation ----------------------------------------------------------------------------
@@ -432,6 +484,8 @@ def evaluate(
     workers: int | None = None,
     progress: bool = True,
     resume: bool = False,
+    backend: str = "local",
+    address: str | None = None,
 ) -> EvaluationResult:
     """Run every agent on ``episodes`` seeded episodes and write the results to ``out_dir``.
 
@@ -440,8 +494,15 @@ def evaluate(
     in this process). Everything is written into ``out_dir/.partial`` and moved into
     ``out_dir`` when complete, with the marker ``complete.json`` (:func:`publish`); an
     interruption leaves ``out_dir`` as it was. ``resume``: keep the episodes an interrupted
-    evaluation of the same agents finished. Bad input raises ``ValueError`` naming the value.
+    evaluation of the same agents finished. ``backend``: ``local`` (the process pool) or
+    ``ray`` (episodes as Ray tasks on ``workers`` CPUs of a local Ray, or of the cluster at
+    ``address``; :mod:`agents.ray_backend`), the same outputs for the same seeds. Bad input
+    raises ``ValueError`` naming the value.
     """
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {list(BACKENDS)}, got {backend!r}")
+    if address is not None and backend != "ray":
+        raise ValueError(f"an address ({address!r}) needs the ray backend")
     vehicle_preset(vehicle)
     get_suite(suite)
     episodes = _check_int("episodes", episodes, 1)
@@ -450,7 +511,8 @@ def evaluate(
         raise ValueError(
             f"seed + episodes must be at most {len(EVAL_SEEDS)}, got {seed} + {episodes}"
         )
-    workers = min(2, os.cpu_count() or 1) if workers is None else _check_int("workers", workers, 1)
+    requested = None if workers is None else _check_int("workers", workers, 1)
+    workers = min(2, os.cpu_count() or 1) if requested is None else requested
     if workers > MAX_WORKERS:
         raise ValueError(f"workers must be at most {MAX_WORKERS}, got {workers}")
     agent_list = _agents(agents, vehicle)
@@ -484,7 +546,11 @@ def evaluate(
     workers = min(workers, max(1, len(todo)))  # no idle processes for a short run
     bar = tqdm(total=len(tasks), desc="evaluate", unit="episode", disable=not progress)
     bar.update(len(results))
-    if workers == 1:
+    if backend == "ray" and todo:
+        # On a cluster every CPU it offers unless --workers caps the episodes in flight.
+        cap = requested if address is not None else workers
+        results += run_on_ray(agent_list, todo, cap, address, bar.update)
+    elif workers == 1:
         _init_worker(agent_list)
         for task in todo:
             results.append(_run_task(task))
@@ -641,6 +707,19 @@ def add_evaluate_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help=f"keep the episodes an interrupted evaluation into --out finished (in DIR/{PARTIAL})",
     )
+    parser.add_argument(
+        "--backend",
+        choices=BACKENDS,
+        default="local",
+        help="local: a process pool (default); ray: episodes as Ray tasks (pip install "
+        "'park_env[ray]'), on --workers CPUs of a local Ray or on the cluster at --address",
+    )
+    parser.add_argument(
+        "--address",
+        default=None,
+        metavar="ADDR",
+        help="a running Ray cluster (e.g. 10.0.0.1:6379 or 'auto'; with --backend ray)",
+    )
 
 
 def run_evaluate(args: argparse.Namespace) -> int:
@@ -656,6 +735,8 @@ def run_evaluate(args: argparse.Namespace) -> int:
             vehicle=args.vehicle,
             workers=args.workers,
             resume=args.resume,
+            backend=args.backend,
+            address=args.address,
         )
     except ValueError as e:
         print(f"park-bench: error: {e}", file=sys.stderr)
@@ -667,6 +748,13 @@ def run_evaluate(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return EXIT_INTERRUPTED
+    except EpisodeFailures as e:
+        print(
+            f"park-bench: error: {e}; {args.out} is as it was, the finished episodes are in "
+            f"{args.out / PARTIAL} (--resume runs the failed ones again)",
+            file=sys.stderr,
+        )
+        return EXIT_EPISODES_FAILED
     except OSError as e:
         print(f"park-bench: error: cannot write output: {e}", file=sys.stderr)
         return EXIT_OUTPUT_ERROR
