@@ -214,6 +214,25 @@ def cmd_train(args: argparse.Namespace) -> int:
     return run_train(args)
 
 
+def add_dataset_parser(subparsers: argparse._SubParsersAction) -> None:
+    from agents.dataset import add_dataset_arguments
+
+    p = subparsers.add_parser(
+        "dataset",
+        help="record an agent's episodes in the free env as a Minari dataset",
+        description="Record the expert's (or another built-in agent's) episodes in "
+        "park_env/ParallelParking-v0 as a Minari dataset, optionally with action noise.",
+    )
+    add_dataset_arguments(p)
+    p.set_defaults(func=cmd_dataset)
+
+
+def cmd_dataset(args: argparse.Namespace) -> int:
+    from agents.dataset import run_dataset
+
+    return run_dataset(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog=PROG,
@@ -223,6 +242,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_plan_parser(subparsers)
     add_evaluate_parser(subparsers)
     add_train_parser(subparsers)
+    add_dataset_parser(subparsers)
     return parser
 
 
