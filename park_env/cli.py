@@ -233,6 +233,25 @@ def cmd_dataset(args: argparse.Namespace) -> int:
     return run_dataset(args)
 
 
+def add_sweep_parser(subparsers: argparse._SubParsersAction) -> None:
+    from agents.sweep import add_sweep_arguments
+
+    p = subparsers.add_parser(
+        "sweep",
+        help="train a config over seeds and a grid, locally or on Ray, with a table and curves",
+        description="Train one YAML config over seeds and a grid of overrides, one after "
+        "another or as Ray tasks; a table across seeds (95%% intervals) and learning curves.",
+    )
+    add_sweep_arguments(p)
+    p.set_defaults(func=cmd_sweep)
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from agents.sweep import run_sweep
+
+    return run_sweep(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog=PROG,
@@ -243,6 +262,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_evaluate_parser(subparsers)
     add_train_parser(subparsers)
     add_dataset_parser(subparsers)
+    add_sweep_parser(subparsers)
     return parser
 
 

@@ -1,0 +1,356 @@
+"""Training sweeps: one config over seeds and a grid of overrides, run one after another or as
+Ray tasks, with a table across seeds and learning curves.
+
+    park-bench sweep --config CONFIG --seeds 0-2 [--grid KEY=V1,V2 ...] [--set KEY=VALUE ...]
+                     [--backend local|ray] [--workers W] [--address ADDR] [--out DIR]
+
+Each grid point is the config with its overrides (``--set`` first, then the point's) and the
+name ``<config name>__<key>-<value>...`` (the config's own name without a grid); each run is
+:func:`agents.train.train` of that config at one seed, writing its normal run record, sidecar
+and policy into ``DIR`` (default ``runs/sweep_<config name>``). With ``--backend ray`` every run
+is a Ray task of one CPU (:func:`agents.ray_backend.map_tasks`); it returns its record,
+sidecar and policy, which are written into ``DIR`` here when the worker's node does not share
+the folder (its run folder — TensorBoard logs, checkpoints — stays on that node).
+
+Written to ``DIR`` besides the runs: ``sweep.csv`` (one row per run), ``sweep.md`` (per grid
+point, means over the seeds with 95 % Student-t intervals of the best and the final
+validation success and collision rates, env steps and wall time), ``curves.png`` and
+``curves.csv`` (:func:`agents.curves.save_curves`) and ``sweep.json`` (the parameters).
+A run that fails is reported by name after the others finish (exit code 3).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import itertools
+import json
+import math
+import os
+import re
+import sys
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from agents.report import t_interval
+from agents.train_config import TrainConfig, load_config
+
+BACKENDS = ("local", "ray")
+EXIT_OK, EXIT_OUTPUT_ERROR, EXIT_BAD_INPUT, EXIT_RUNS_FAILED = 0, 1, 2, 3
+MAX_RUNS = 1000
+SEEDS = re.compile(r"(\d+)(?:-(\d+))?")
+COLUMNS = (
+    "point",
+    "run",
+    "seed",
+    "status",
+    "env_steps",
+    "best_success",
+    "best_collision",
+    "final_success",
+    "final_collision",
+    "wall_time_s",
+)
+
+
+# -- what to run -------------------------------------------------------------------------------
+def parse_seeds(text: str) -> list[int]:
+    """``0-2`` → [0, 1, 2]; ``0,3,5-6`` → [0, 3, 5, 6]."""
+    seeds: list[int] = []
+    for part in text.split(","):
+        m = SEEDS.fullmatch(part.strip())
+        if m is None or (m.group(2) is not None and int(m.group(2)) < int(m.group(1))):
+            raise ValueError(f"--seeds must look like 0-2 or 0,3,5-6, got {text!r}")
+        low, high = int(m.group(1)), int(m.group(2) or m.group(1))
+        seeds += range(low, high + 1)
+    if len(set(seeds)) != len(seeds):
+        raise ValueError(f"--seeds {text!r} names a seed twice")
+    return seeds
+
+
+def parse_grid(items: Sequence[str]) -> list[tuple[str, list[Any]]]:
+    """``key=v1,v2`` (values read as YAML, ``[64,64],[32,32]`` for lists) → (key, values)."""
+    grid: list[tuple[str, list[Any]]] = []
+    for text in items:
+        key, sep, raw = text.partition("=")
+        try:
+            values = yaml.safe_load(f"[{raw}]") if sep else None
+        except yaml.YAMLError:
+            values = None
+        if not key.strip() or not isinstance(values, list) or not values:
+            raise ValueError(f"--grid must look like key=v1,v2, got {text!r}")
+        if any(key.strip() == k for k, _ in grid):
+            raise ValueError(f"--grid names {key.strip()!r} twice")
+        grid.append((key.strip(), values))
+    return grid
+
+
+def _label(value: Any) -> str:
+    text = json.dumps(value, separators=(",", ":")) if isinstance(value, list) else str(value)
+    return re.sub(r"[^A-Za-z0-9.+-]+", "_", text).strip("_") or "x"
+
+
+@dataclass(frozen=True)
+class SweepRun:
+    point: str  # the grid point's name (the runs' config name)
+    config: TrainConfig
+    out_dir: str
+
+    @property
+    def name(self) -> str:
+        return f"{self.config.name}_seed{self.config.seed}"
+
+
+def plan_runs(
+    config_path: str | Path,
+    seeds: Sequence[int],
+    grid: Sequence[tuple[str, list[Any]]] = (),
+    overrides: Sequence[str] = (),
+    out_dir: str | Path = "runs",
+) -> list[SweepRun]:
+    """Every (grid point, seed) as a validated config, before anything runs."""
+    base = load_config(config_path, overrides)
+    runs = []
+    for values in itertools.product(*(v for _, v in grid)):
+        chosen = [(k, v) for (k, _), v in zip(grid, values, strict=True)]
+        point = [f"{k}={json.dumps(v)}" for k, v in chosen]  # JSON is YAML
+        name = base.name
+        if grid:
+            name += "__" + "_".join(f"{k.split('.')[-1]}-{_label(v)}" for k, v in chosen)
+        config = load_config(config_path, [*overrides, *point, f"name={name}"])
+        runs += [SweepRun(name, replace(config, seed=s), str(out_dir)) for s in seeds]
+    if len(runs) > MAX_RUNS:
+        raise ValueError(f"the sweep has {len(runs)} runs; at most {MAX_RUNS}")
+    return runs
+
+
+# -- one run -----------------------------------------------------------------------------------
+SHIPPED = (".run.json", ".json", ".zip")  # the files a run brings back
+
+
+def train_run(_: Any, run: SweepRun) -> dict[str, Any]:
+    """Train one run (in this process or a Ray worker); its record and shipped files."""
+    from agents.train import train  # SB3 and torch in the process that trains
+
+    result = train(run.config, run.out_dir, command=["park-bench", "sweep"], progress=False)
+    files = {}
+    for path in (result.record, result.sidecar, result.policy):
+        if path is not None:
+            files[path.name] = path.read_bytes()
+    return {"record": result.run, "files": files}
+
+
+def bring_back(out: Path, files: dict[str, bytes]) -> None:
+    """Write a run's returned files into ``out`` where they are missing or differ (a worker
+    on a node that does not share ``out``)."""
+    for name, content in files.items():
+        path = out / name
+        if not path.is_file() or path.read_bytes() != content:
+            tmp = path.with_name(name + ".tmp")
+            tmp.write_bytes(content)
+            os.replace(tmp, path)
+
+
+# -- the table ---------------------------------------------------------------------------------
+def run_row(run: SweepRun, record: dict[str, Any]) -> dict[str, Any]:
+    evaluations = record.get("evaluations") or []
+    best = record.get("best_evaluation") or {}
+    final = evaluations[-1] if evaluations else {}
+    wall = record.get("wall_time_s") or {}
+    return {
+        "point": run.point,
+        "run": run.name,
+        "seed": run.config.seed,
+        "status": record.get("status"),
+        "env_steps": record.get("env_steps"),
+        "best_success": best.get("success_rate"),
+        "best_collision": best.get("collision_rate"),
+        "final_success": final.get("success_rate"),
+        "final_collision": final.get("collision_rate"),
+        "wall_time_s": wall.get("total") if isinstance(wall, dict) else wall,
+    }
+
+
+def _estimate(values: Sequence[Any]) -> str:
+    est = t_interval([math.nan if v is None else float(v) for v in values])
+    if est.n == 0:
+        return "–"
+    if est.n == 1:
+        return f"{est.mean:.3g} (n = 1)"
+    return f"{est.mean:.3g} [{est.low:.3g}, {est.high:.3g}]"
+
+
+def sweep_markdown(rows: Sequence[dict[str, Any]], config_path: str, seeds: Sequence[int]) -> str:
+    metrics = [c for c in COLUMNS if c not in ("point", "run", "seed", "status")]
+    lines = [
+        f"# Sweep of `{config_path}` over seeds {', '.join(map(str, seeds))}",
+        "",
+        "Per grid point: mean over its seeds [95 % Student-t interval] of the best and the "
+        "final validation (deterministic policy on the validation scenes), the env steps and "
+        "the wall time (s); `runs` counts the completed runs of the point.",
+        "",
+        "| point | runs | " + " | ".join(metrics) + " |",
+        "|---|---|" + "---|" * len(metrics),
+    ]
+    for point in dict.fromkeys(r["point"] for r in rows):
+        mine = [r for r in rows if r["point"] == point and r["status"] == "completed"]
+        cells = [_estimate([r[m] for r in mine]) for m in metrics]
+        lines.append(f"| `{point}` | {len(mine)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    rows: list[dict[str, Any]]
+    failures: list[tuple[str, str]]  # (run, error)
+    out_dir: Path
+    summary: str
+
+
+def sweep(
+    config_path: str | Path,
+    seeds: Sequence[int],
+    grid: Sequence[tuple[str, list[Any]]] = (),
+    overrides: Sequence[str] = (),
+    out_dir: str | Path | None = None,
+    backend: str = "local",
+    workers: int | None = None,
+    address: str | None = None,
+) -> SweepResult:
+    """Train every run of :func:`plan_runs` and write the table and the curves (see the
+    module docstring). ``workers``: Ray tasks at once (default ``min(2, cpu count)`` on a
+    local Ray, every CPU of the cluster at ``address``)."""
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {list(BACKENDS)}, got {backend!r}")
+    if address is not None and backend != "ray":
+        raise ValueError(f"an address ({address!r}) needs the ray backend")
+    if workers is not None and (isinstance(workers, bool) or workers < 1):
+        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    probe = load_config(config_path, overrides)
+    out = Path(out_dir) if out_dir is not None else Path("runs") / f"sweep_{probe.name}"
+    runs = plan_runs(config_path, seeds, grid, overrides, out)
+    out.mkdir(parents=True, exist_ok=True)
+    started = time.monotonic()
+    outcomes: list[tuple[SweepRun, Any]] = []
+    if backend == "ray":
+        from agents.ray_backend import map_tasks  # Ray only when asked for
+
+        local = workers if workers is not None else min(2, os.cpu_count() or 1)
+        cap = workers if address is not None else local
+        for run, outcome in map_tasks(train_run, None, runs, cap, address, False):
+            print(f"sweep: {run.name} done", file=sys.stderr)
+            outcomes.append((run, outcome))
+    else:
+        for run in runs:
+            try:
+                outcomes.append((run, train_run(None, run)))
+            except Exception as e:  # reported by run, like a failed Ray task
+                outcomes.append((run, e))
+            print(f"sweep: {run.name} done", file=sys.stderr)
+    order = {run.name: i for i, run in enumerate(runs)}
+    outcomes.sort(key=lambda x: order[x[0].name])
+    rows, failures = [], []
+    for run, outcome in outcomes:
+        if isinstance(outcome, BaseException):
+            failures.append((run.name, repr(outcome)))
+            continue
+        bring_back(out, outcome["files"])
+        rows.append(run_row(run, outcome["record"]))
+    with (out / "sweep.csv").open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(COLUMNS), lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+    summary = sweep_markdown(rows, str(config_path), seeds)
+    (out / "sweep.md").write_text(summary)
+    if rows:
+        from agents.curves import save_curves  # matplotlib only here
+
+        records = [out / f"{r['run']}.run.json" for r in rows]
+        save_curves(records, out / "curves.png", f"sweep of {Path(config_path).name}")
+    params = {
+        "config": str(config_path),
+        "seeds": list(seeds),
+        "grid": [[k, v] for k, v in grid],
+        "overrides": list(overrides),
+        "backend": backend,
+        "workers": workers,
+        "address": address,
+        "runs": [run.name for run in runs],
+        "failures": failures,
+        "wall_time_s": round(time.monotonic() - started, 1),
+    }
+    (out / "sweep.json").write_text(json.dumps(params, indent=1) + "\n")
+    return SweepResult(rows, failures, out, summary)
+
+
+# -- the command -------------------------------------------------------------------------------
+def add_sweep_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``park-bench sweep`` (pair with :func:`run_sweep`)."""
+    parser.add_argument("--config", required=True, type=Path, help="YAML training config")
+    parser.add_argument(
+        "--seeds", required=True, metavar="LIST", help="run seeds, e.g. 0-2 or 0,3,5-6"
+    )
+    parser.add_argument(
+        "--grid",
+        action="append",
+        default=[],
+        metavar="KEY=V1,V2",
+        help="a config entry over values (read as YAML; repeat for a product grid), e.g. "
+        "--grid hyperparams.learning_rate=1e-4,3e-4",
+    )
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a config entry in every run (as park-bench train --set)",
+    )
+    parser.add_argument("--backend", choices=BACKENDS, default="local", help="(default local)")
+    parser.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="W",
+        help="runs at once with --backend ray (default min(2, cpu count) on a local Ray; "
+        "every CPU of a cluster)",
+    )
+    parser.add_argument(
+        "--address", default=None, metavar="ADDR", help="a running Ray cluster (--backend ray)"
+    )
+    parser.add_argument(
+        "--out", type=Path, default=None, metavar="DIR", help="(default runs/sweep_<name>)"
+    )
+
+
+def run_sweep(args: argparse.Namespace) -> int:
+    """Run ``park-bench sweep``; 0 ok, 1 output error, 2 bad input, 3 runs failed."""
+    try:
+        result = sweep(
+            args.config,
+            parse_seeds(args.seeds),
+            parse_grid(args.grid),
+            args.overrides,
+            args.out,
+            args.backend,
+            args.workers,
+            args.address,
+        )
+    except ValueError as e:
+        print(f"park-bench: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as e:
+        print(f"park-bench: error: cannot write output: {e}", file=sys.stderr)
+        return EXIT_OUTPUT_ERROR
+    print(result.summary)
+    if result.failures:
+        listed = "; ".join(f"{name}: {error}" for name, error in result.failures)
+        print(f"park-bench: error: {len(result.failures)} run(s) failed: {listed}", file=sys.stderr)
+        return EXIT_RUNS_FAILED
+    print(f"wrote {len(result.rows)} runs and the table to {result.out_dir}", file=sys.stderr)
+    return EXIT_OK

@@ -1,0 +1,79 @@
+"""Training sweeps: seeds and grids parsed with clear errors, one run per (grid point, seed)
+with its normal files, a table across seeds and curves; the same runs on a local Ray."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from agents.sweep import parse_grid, parse_seeds, plan_runs, sweep
+
+RESIDUAL = Path(__file__).resolve().parents[1] / "configs" / "residual_ppo.yaml"
+TINY = (
+    "env_config.vehicle=car",
+    "n_envs=4",
+    "eval_freq=128",
+    "eval_episodes=2",
+    "eval_envs=2",
+    "hyperparams.n_steps=64",
+    "hyperparams.batch_size=64",
+    "hyperparams.n_epochs=1",
+    "total_timesteps=128",
+)
+
+
+def test_seeds_and_grids_parse_or_name_the_bad_text():
+    assert parse_seeds("0-2") == [0, 1, 2]
+    assert parse_seeds("0,3,5-6") == [0, 3, 5, 6]
+    for bad in ("2-0", "a", "0,0", ""):
+        with pytest.raises(ValueError, match="--seeds"):
+            parse_seeds(bad)
+    assert parse_grid(["policy.net_arch=[64,64],[32]", "gamma=0.9,0.99"]) == [
+        ("policy.net_arch", [[64, 64], [32]]),
+        ("gamma", [0.9, 0.99]),
+    ]
+    for bad in ("gamma", "=1,2", "gamma="):
+        with pytest.raises(ValueError, match="--grid must look like key=v1,v2"):
+            parse_grid([bad])
+
+
+def test_runs_are_the_product_of_points_and_seeds_with_the_points_named():
+    runs = plan_runs(RESIDUAL, [0, 1], parse_grid(["hyperparams.gamma=0.9,0.99"]), TINY)
+    assert [r.name for r in runs] == [
+        "residual_ppo__gamma-0.9_seed0",
+        "residual_ppo__gamma-0.9_seed1",
+        "residual_ppo__gamma-0.99_seed0",
+        "residual_ppo__gamma-0.99_seed1",
+    ]
+    assert runs[2].config.hyperparams.gamma == 0.99 and runs[2].config.n_envs == 4
+    with pytest.raises(ValueError, match="gamma"):  # a bad value is found before any run
+        plan_runs(RESIDUAL, [0], parse_grid(["hyperparams.gamma=2.0"]), TINY)
+
+
+def _check_sweep(out, backend, **kwargs):
+    result = sweep(RESIDUAL, [0, 1], (), TINY, out, backend, **kwargs)
+    assert not result.failures
+    assert [r["run"] for r in result.rows] == ["residual_ppo_seed0", "residual_ppo_seed1"]
+    for row in result.rows:
+        assert row["status"] == "completed" and row["env_steps"] >= 128
+        for suffix in (".zip", ".json", ".run.json"):
+            assert (out / f"{row['run']}{suffix}").is_file()
+    assert "| `residual_ppo` | 2 |" in (out / "sweep.md").read_text()
+    assert (out / "curves.png").stat().st_size > 0
+    assert json.loads((out / "sweep.json").read_text())["backend"] == backend
+    return result
+
+
+def test_a_two_run_sweep_runs_one_after_another(tmp_path):
+    _check_sweep(tmp_path / "local", "local")
+
+
+def test_a_two_run_sweep_runs_on_a_local_ray(tmp_path):
+    pytest.importorskip("ray")
+    result = _check_sweep(tmp_path / "ray", "ray", workers=2)
+    records = [
+        json.loads((tmp_path / "ray" / f"{r['run']}.run.json").read_text()) for r in result.rows
+    ]
+    assert [r["seed"] for r in records] == [0, 1]
