@@ -46,7 +46,15 @@ from agents.adaptive import AdaptiveExpertAgent
 from agents.base import DEFAULT_VEHICLE, Agent
 from agents.discontinuous import DiscontinuousAgent
 from agents.expert import ExpertAgent
-from agents.logs import LOG_FORMAT, TrajectoryLog, json_ready, read_log, write_log
+from agents.logs import (
+    LOG_FORMAT,
+    TrajectoryLog,
+    json_ready,
+    log_bytes,
+    read_log,
+    write_file,
+    write_log,
+)
 from agents.manifest import SHIPPED_MANIFEST, shipped_policies
 from agents.report import by_outcome_table, means_table, paired_table
 from park_env.core.plan_file import VEHICLE_FIELDS
@@ -263,21 +271,19 @@ def episode_log(task: EpisodeTask) -> TrajectoryLog:
     return run_episode(agent, _WORKER_ENVS[key], task.spec, task.suite, task.episode, task.seed)
 
 
-def finish_task(task: EpisodeTask, log: TrajectoryLog) -> tuple[int, int, dict[str, Any]]:
-    """Write an episode's log where the task says and return its CSV row."""
+def _run_task(task: EpisodeTask) -> tuple[int, int, dict[str, Any]]:
+    log = episode_log(task)
     write_log(task.log_path, log)
     return task.agent_index, task.episode, csv_row(log, log.metrics())
 
 
-def _run_task(task: EpisodeTask) -> tuple[int, int, dict[str, Any]]:
-    return finish_task(task, episode_log(task))
-
-
-def ray_episode_log(agents: list[Agent], task: EpisodeTask) -> TrajectoryLog:
-    """In a Ray worker: the log of one episode (the log travels back; the driver writes it)."""
+def ray_episode(agents: list[Agent], task: EpisodeTask) -> tuple[dict[str, Any], bytes]:
+    """In a Ray worker: one episode's CSV row and log file; the file travels back and the
+    driver writes it (so no node but the driver's needs the output folder)."""
     if _WORKER_AGENTS is not agents:  # the first task of this evaluation in this process
         _init_worker(agents)
-    return episode_log(task)
+    log = episode_log(task)
+    return csv_row(log, log.metrics()), log_bytes(log)
 
 
 def run_on_ray(
@@ -287,17 +293,19 @@ def run_on_ray(
     address: str | None,
     done: Any,
 ) -> list[tuple[int, int, dict[str, Any]]]:
-    """Episodes as Ray tasks (:func:`agents.ray_backend.map_tasks`), each log written and
-    scored here as it comes back (``done()`` called); :class:`EpisodeFailures` names the
-    episodes that failed after the retries, once the others are written."""
+    """Episodes as Ray tasks (:func:`agents.ray_backend.map_tasks`), each log written here
+    as it comes back (``done()`` called); :class:`EpisodeFailures` names the episodes that
+    failed after the retries, once the others are written."""
     from agents.ray_backend import map_tasks  # Ray only when asked for
 
     results, failures = [], []
-    for task, log in map_tasks(ray_episode_log, agents, tasks, workers, address):
-        if isinstance(log, BaseException):
-            failures.append((agents[task.agent_index].name, task.episode, repr(log)))
+    for task, outcome in map_tasks(ray_episode, agents, tasks, workers, address):
+        if isinstance(outcome, BaseException):
+            failures.append((agents[task.agent_index].name, task.episode, repr(outcome)))
             continue
-        results.append(finish_task(task, log))
+        row, content = outcome
+        write_file(task.log_path, content)
+        results.append((task.agent_index, task.episode, row))
         done()
     if failures:
         raise EpisodeFailures(sorted(failures))

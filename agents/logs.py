@@ -25,6 +25,7 @@ Read a log with ``numpy.load(path)`` (no pickle needed) or :func:`read_log`;
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import zipfile
@@ -110,25 +111,37 @@ class TrajectoryLog:
         return np.stack([self.reference.x, self.reference.y], axis=1)
 
 
-def write_log(path: str | Path, log: TrajectoryLog) -> None:
-    """Write ``log`` to ``path`` (a ``.npz`` file; parent directories are created)."""
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
+def log_bytes(log: TrajectoryLog) -> bytes:
+    """The ``.npz`` file of ``log``: as ``numpy.savez_compressed``, with a fixed time stamp, so
+    the same log gives the same bytes."""
     arrays: dict[str, Any] = {c: np.asarray(log.columns[c], dtype=float) for c in COLUMNS}
     for name in PATH_FIELDS:
         arrays[f"reference_{name}"] = np.asarray(getattr(log.reference, name), dtype=float)
     meta = json.dumps(json_ready(log.meta), sort_keys=True, allow_nan=False)
     arrays["meta"] = np.array(meta)
-    # As numpy.savez_compressed, with a fixed time stamp: the same log gives the same bytes.
-    # Written whole: a temporary file renamed, so no half-written log has the log's name.
-    tmp = target.with_name(target.name + ".tmp")
-    with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as z:
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", compression=zipfile.ZIP_DEFLATED) as z:
         for name, array in arrays.items():
             info = zipfile.ZipInfo(f"{name}.npy", date_time=ZIP_DATE)
             info.compress_type = zipfile.ZIP_DEFLATED
             with z.open(info, "w", force_zip64=True) as f:
                 np.lib.format.write_array(f, np.asanyarray(array), allow_pickle=False)
+    return buffer.getvalue()
+
+
+def write_file(path: str | Path, content: bytes) -> None:
+    """Write ``content`` to ``path`` whole (parent directories are created): a temporary
+    file renamed, so no half-written file has the name."""
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = target.with_name(target.name + ".tmp")
+    tmp.write_bytes(content)
     os.replace(tmp, target)
+
+
+def write_log(path: str | Path, log: TrajectoryLog) -> None:
+    """Write ``log`` to ``path`` (a ``.npz`` file, :func:`log_bytes`) whole."""
+    write_file(path, log_bytes(log))
 
 
 def read_log(path: str | Path) -> TrajectoryLog:

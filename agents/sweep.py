@@ -233,7 +233,7 @@ def sweep(
         raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
     probe = load_config(config_path, overrides)
     out = Path(out_dir) if out_dir is not None else Path("runs") / f"sweep_{probe.name}"
-    runs = plan_runs(config_path, seeds, grid, overrides, out)
+    runs = plan_runs(config_path, seeds, grid, overrides, out.resolve())  # for any worker cwd
     out.mkdir(parents=True, exist_ok=True)
     started = time.monotonic()
     outcomes: list[tuple[SweepRun, Any]] = []
