@@ -40,6 +40,7 @@ import numpy as np
 
 import park_env  # noqa: F401  (registers the env ids)
 from agents.base import DEFAULT_VEHICLE, FREE_ENV_ID, Agent
+from agents.command import EXIT_OK, guarded
 from agents.evaluate import BUILTIN_AGENTS, check_action, make_agent
 from park_env.core.vehicle import vehicle_preset
 from park_env.suites import TRAIN_SEEDS, get_suite, train_seed
@@ -49,7 +50,6 @@ DATA_FORMAT = "arrow"  # pyarrow comes with minari; HDF5 would need h5py (minari
 # Episodes are recorded into Minari's episode buffers directly: its DataCollector wrapper
 # would need jax (minari[create]) to append steps.
 MAX_NOISE = 2.0  # the action box is [-1, 1]: more noise is a random policy
-EXIT_OK, EXIT_OUTPUT_ERROR, EXIT_BAD_INPUT = 0, 1, 2
 
 
 @dataclass(frozen=True)
@@ -253,17 +253,17 @@ def add_dataset_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run_dataset(args: argparse.Namespace) -> int:
     """Run ``park-bench dataset``; returns the exit code (0 ok, 1 output error, 2 bad input)."""
-    try:
+
+    def work() -> tuple[DatasetSpec, dict[str, Any]]:
         spec = DatasetSpec(
             args.agent, args.suite, args.episodes, args.seed, args.noise, args.vehicle
         )
-        _, facts = write_dataset(spec, args.out)
-    except ValueError as e:
-        print(f"park-bench: error: {e}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except OSError as e:
-        print(f"park-bench: error: cannot write output: {e}", file=sys.stderr)
-        return EXIT_OUTPUT_ERROR
+        return spec, write_dataset(spec, args.out)[1]
+
+    code, done = guarded(work)
+    if done is None:
+        return code
+    spec, facts = done
     print(
         f"wrote {args.out / spec.dataset_id}: {facts['episodes']} episodes, {facts['steps']} "
         f"steps, success {facts['success_share']:.3f}; load it with "

@@ -37,11 +37,12 @@ from typing import Any
 
 import yaml
 
+from agents.command import EXIT_OK, guarded
 from agents.report import t_interval
 from agents.train_config import TrainConfig, load_config
 
 BACKENDS = ("local", "ray")
-EXIT_OK, EXIT_OUTPUT_ERROR, EXIT_BAD_INPUT, EXIT_RUNS_FAILED = 0, 1, 2, 3
+EXIT_RUNS_FAILED = 3
 MAX_RUNS = 1000
 SEEDS = re.compile(r"(\d+)(?:-(\d+))?")
 COLUMNS = (
@@ -330,8 +331,8 @@ def add_sweep_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run_sweep(args: argparse.Namespace) -> int:
     """Run ``park-bench sweep``; 0 ok, 1 output error, 2 bad input, 3 runs failed."""
-    try:
-        result = sweep(
+    code, result = guarded(
+        lambda: sweep(
             args.config,
             parse_seeds(args.seeds),
             parse_grid(args.grid),
@@ -341,12 +342,9 @@ def run_sweep(args: argparse.Namespace) -> int:
             args.workers,
             args.address,
         )
-    except ValueError as e:
-        print(f"park-bench: error: {e}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except OSError as e:
-        print(f"park-bench: error: cannot write output: {e}", file=sys.stderr)
-        return EXIT_OUTPUT_ERROR
+    )
+    if result is None:
+        return code
     print(result.summary)
     if result.failures:
         listed = "; ".join(f"{name}: {error}" for name, error in result.failures)

@@ -52,3 +52,11 @@ def test_an_existing_dataset_and_bad_noise_are_refused_naming_them(tmp_path):
     write_dataset(spec, tmp_path)
     with pytest.raises(ValueError, match="expert-v0' exists"):
         write_dataset(spec, tmp_path)
+
+
+def test_the_command_exits_2_naming_bad_noise(tmp_path, capsys):
+    from park_env.cli import main
+
+    assert main(["dataset", "--out", str(tmp_path), "--noise", "5"]) == 2
+    assert "noise must be a number in [0, 2.0], got 5.0" in capsys.readouterr().err
+    assert not any(tmp_path.iterdir())  # nothing written

@@ -77,3 +77,10 @@ def test_a_two_run_sweep_runs_on_a_local_ray(tmp_path):
         json.loads((tmp_path / "ray" / f"{r['run']}.run.json").read_text()) for r in result.rows
     ]
     assert [r["seed"] for r in records] == [0, 1]
+
+
+def test_the_command_exits_2_naming_bad_seeds(capsys):
+    from park_env.cli import main
+
+    assert main(["sweep", "--config", str(RESIDUAL), "--seeds", "2-1"]) == 2
+    assert "--seeds must look like 0-2 or 0,3,5-6, got '2-1'" in capsys.readouterr().err
