@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import csv
 import json
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -54,3 +54,44 @@ def save_curves(
             writer.writeheader()
             writer.writerows(rows)
     return rows
+
+
+def mean_curves(records: Sequence[Path]) -> list[dict[str, Any]]:
+    """Validation success over runs at each env-step count their validations share: mean and
+    95 % Student-t interval (:func:`agents.report.t_interval`) and the number of runs."""
+    from agents.report import t_interval
+
+    by_step: dict[int, list[float]] = {}
+    for record in records:
+        for p in curve_points(record):
+            if p["success_rate"] is not None:
+                by_step.setdefault(p["env_steps"], []).append(float(p["success_rate"]))
+    rows = []
+    for steps in sorted(by_step):
+        est = t_interval(by_step[steps])
+        rows.append({"env_steps": steps, "mean": est.mean, "low": est.low, "high": est.high})
+        rows[-1]["runs"] = est.n
+    return rows
+
+
+def save_mean_curves(groups: Mapping[str, Sequence[Path]], out: Path, title: str) -> None:
+    """One line per group of runs (e.g. a sweep's grid point over its seeds): the mean
+    validation success against env steps with its 95 % interval shaded."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    for label, records in groups.items():
+        rows = mean_curves(records)
+        steps = [r["env_steps"] / 1e6 for r in rows]
+        ax.plot(steps, [r["mean"] for r in rows], marker=".", label=label)
+        ax.fill_between(steps, [r["low"] for r in rows], [r["high"] for r in rows], alpha=0.2)
+    ax.set_xlabel("env steps (M)")
+    ax.set_ylabel("validation success rate (mean over seeds, 95 % CI)")
+    ax.set_ylim(-0.02, 1.02)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)

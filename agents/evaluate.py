@@ -5,7 +5,8 @@ eval_seed(S + i)), vehicle, suite)``; every agent drives it through
 ``env.reset(options={"episode": spec})`` in its own env (``agent.env_id`` with the evaluation's
 vehicle and suite and the agent's ``env_config``). Episodes run in parallel worker processes;
 each result depends only on the agent and the episode, so the output does not depend on the
-number of workers.
+number of workers. With ``backend="ray"`` (``--backend ray``) the episodes are Ray tasks
+instead (:func:`run_on_ray`, on a local Ray or a cluster), with the same outputs.
 
 Written to ``out_dir``:
 
@@ -33,7 +34,7 @@ import os
 import re
 import shutil
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -291,7 +292,7 @@ def run_on_ray(
     tasks: Sequence[EpisodeTask],
     workers: int | None,
     address: str | None,
-    done: Any,
+    done: Callable[[], Any],
 ) -> list[tuple[int, int, dict[str, Any]]]:
     """Episodes as Ray tasks (:func:`agents.ray_backend.map_tasks`), each log written here
     as it comes back (``done()`` called); :class:`EpisodeFailures` names the episodes that

@@ -15,7 +15,9 @@ the folder (its run folder — TensorBoard logs, checkpoints — stays on that n
 Written to ``DIR`` besides the runs: ``sweep.csv`` (one row per run), ``sweep.md`` (per grid
 point, means over the seeds with 95 % Student-t intervals of the best and the final
 validation success and collision rates, env steps and wall time), ``curves.png`` and
-``curves.csv`` (:func:`agents.curves.save_curves`) and ``sweep.json`` (the parameters).
+``curves.csv`` (:func:`agents.curves.save_curves`, one line per run), ``curves_mean.png``
+(per grid point the mean over its seeds with the 95 % interval shaded) and ``sweep.json``
+(the parameters).
 A run that fails is reported by name after the others finish (exit code 3).
 """
 
@@ -269,10 +271,15 @@ def sweep(
     summary = sweep_markdown(rows, str(config_path), seeds)
     (out / "sweep.md").write_text(summary)
     if rows:
-        from agents.curves import save_curves  # matplotlib only here
+        from agents.curves import save_curves, save_mean_curves  # matplotlib only here
 
+        title = f"sweep of {Path(config_path).name}"
         records = [out / f"{r['run']}.run.json" for r in rows]
-        save_curves(records, out / "curves.png", f"sweep of {Path(config_path).name}")
+        save_curves(records, out / "curves.png", title)
+        groups: dict[str, list[Path]] = {}
+        for r, record in zip(rows, records, strict=True):
+            groups.setdefault(r["point"], []).append(record)
+        save_mean_curves(groups, out / "curves_mean.png", f"{title}: over seeds {list(seeds)}")
     params = {
         "config": str(config_path),
         "seeds": list(seeds),

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from agents.curves import mean_curves
 from agents.sweep import parse_grid, parse_seeds, plan_runs, sweep
 
 RESIDUAL = Path(__file__).resolve().parents[1] / "configs" / "residual_ppo.yaml"
@@ -22,6 +23,17 @@ TINY = (
     "hyperparams.n_epochs=1",
     "total_timesteps=128",
 )
+
+
+def test_mean_curves_average_the_runs_at_each_validation(tmp_path):
+    records = []
+    for i, rates in enumerate(([0.0, 0.5], [0.2, 1.0])):
+        evaluations = [{"timesteps": 100 * k, "success_rate": r} for k, r in enumerate(rates)]
+        records.append(tmp_path / f"r{i}.run.json")
+        records[-1].write_text(json.dumps({"evaluations": evaluations}))
+    rows = mean_curves(records)
+    assert [(r["env_steps"], r["mean"], r["runs"]) for r in rows] == [(0, 0.1, 2), (100, 0.75, 2)]
+    assert rows[1]["low"] < 0.75 < rows[1]["high"]
 
 
 def test_seeds_and_grids_parse_or_name_the_bad_text():
@@ -61,7 +73,7 @@ def _check_sweep(out, backend, **kwargs):
         for suffix in (".zip", ".json", ".run.json"):
             assert (out / f"{row['run']}{suffix}").is_file()
     assert "| `residual_ppo` | 2 |" in (out / "sweep.md").read_text()
-    assert (out / "curves.png").stat().st_size > 0
+    assert (out / "curves.png").stat().st_size > 0 and (out / "curves_mean.png").is_file()
     assert json.loads((out / "sweep.json").read_text())["backend"] == backend
     return result
 
