@@ -103,6 +103,7 @@ class SweepRun:
     point: str  # the grid point's name (the runs' config name)
     config: TrainConfig
     out_dir: str
+    overwrite: bool = False  # remove an earlier run's files of this name first
 
     @property
     def name(self) -> str:
@@ -115,6 +116,7 @@ def plan_runs(
     grid: Sequence[tuple[str, list[Any]]] = (),
     overrides: Sequence[str] = (),
     out_dir: str | Path = "runs",
+    overwrite: bool = False,
 ) -> list[SweepRun]:
     """Every (grid point, seed) as a validated config, before anything runs."""
     base = load_config(config_path, overrides)
@@ -126,7 +128,7 @@ def plan_runs(
         if grid:
             name += "__" + "_".join(f"{k.split('.')[-1]}-{_label(v)}" for k, v in chosen)
         config = load_config(config_path, [*overrides, *point, f"name={name}"])
-        runs += [SweepRun(name, replace(config, seed=s), str(out_dir)) for s in seeds]
+        runs += [SweepRun(name, replace(config, seed=s), str(out_dir), overwrite) for s in seeds]
     if len(runs) > MAX_RUNS:
         raise ValueError(f"the sweep has {len(runs)} runs; at most {MAX_RUNS}")
     return runs
@@ -140,7 +142,8 @@ def train_run(_: Any, run: SweepRun) -> dict[str, Any]:
     """Train one run (in this process or a Ray worker); its record and shipped files."""
     from agents.train import train  # SB3 and torch in the process that trains
 
-    result = train(run.config, run.out_dir, command=["park-bench", "sweep"], progress=False)
+    command = ["park-bench", "sweep"]
+    result = train(run.config, run.out_dir, command, progress=False, overwrite=run.overwrite)
     files = {}
     for path in (result.record, result.sidecar, result.policy):
         if path is not None:
@@ -207,6 +210,11 @@ def sweep_markdown(rows: Sequence[dict[str, Any]], config_path: str, seeds: Sequ
     return "\n".join(lines) + "\n"
 
 
+def _progress(run: SweepRun, outcome: Any, done: int, total: int) -> None:
+    state = "failed" if isinstance(outcome, BaseException) else "done"
+    print(f"sweep: {done}/{total} {run.name} {state}", file=sys.stderr)
+
+
 @dataclass(frozen=True)
 class SweepResult:
     rows: list[dict[str, Any]]
@@ -224,6 +232,7 @@ def sweep(
     backend: str = "local",
     workers: int | None = None,
     address: str | None = None,
+    overwrite: bool = False,
 ) -> SweepResult:
     """Train every run of :func:`plan_runs` and write the table and the curves (see the
     module docstring). ``workers``: Ray tasks at once (default ``min(2, cpu count)`` on a
@@ -236,7 +245,8 @@ def sweep(
         raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
     probe = load_config(config_path, overrides)
     out = Path(out_dir) if out_dir is not None else Path("runs") / f"sweep_{probe.name}"
-    runs = plan_runs(config_path, seeds, grid, overrides, out.resolve())  # for any worker cwd
+    # An absolute folder, whatever the working directory of a worker.
+    runs = plan_runs(config_path, seeds, grid, overrides, out.resolve(), overwrite)
     out.mkdir(parents=True, exist_ok=True)
     started = time.monotonic()
     outcomes: list[tuple[SweepRun, Any]] = []
@@ -246,15 +256,15 @@ def sweep(
         local = workers if workers is not None else min(2, os.cpu_count() or 1)
         cap = workers if address is not None else local
         for run, outcome in map_tasks(train_run, None, runs, cap, address, False):
-            print(f"sweep: {run.name} done", file=sys.stderr)
             outcomes.append((run, outcome))
+            _progress(run, outcome, len(outcomes), len(runs))
     else:
         for run in runs:
             try:
                 outcomes.append((run, train_run(None, run)))
             except Exception as e:  # reported by run, like a failed Ray task
                 outcomes.append((run, e))
-            print(f"sweep: {run.name} done", file=sys.stderr)
+            _progress(run, outcomes[-1][1], len(outcomes), len(runs))
     order = {run.name: i for i, run in enumerate(runs)}
     outcomes.sort(key=lambda x: order[x[0].name])
     rows, failures = [], []
@@ -264,22 +274,23 @@ def sweep(
             continue
         bring_back(out, outcome["files"])
         rows.append(run_row(run, outcome["record"]))
+    summary = sweep_markdown(rows, str(config_path), seeds)
+    if not rows:  # nothing ran: an earlier sweep's table in ``out`` stays as it was
+        return SweepResult(rows, failures, out, summary)
     with (out / "sweep.csv").open("w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(COLUMNS), lineterminator="\n")
         writer.writeheader()
         writer.writerows(rows)
-    summary = sweep_markdown(rows, str(config_path), seeds)
     (out / "sweep.md").write_text(summary)
-    if rows:
-        from agents.curves import save_curves, save_mean_curves  # matplotlib only here
+    from agents.curves import save_curves, save_mean_curves  # matplotlib only here
 
-        title = f"sweep of {Path(config_path).name}"
-        records = [out / f"{r['run']}.run.json" for r in rows]
-        save_curves(records, out / "curves.png", title)
-        groups: dict[str, list[Path]] = {}
-        for r, record in zip(rows, records, strict=True):
-            groups.setdefault(r["point"], []).append(record)
-        save_mean_curves(groups, out / "curves_mean.png", f"{title}: over seeds {list(seeds)}")
+    title = f"sweep of {Path(config_path).name}"
+    records = [out / f"{r['run']}.run.json" for r in rows]
+    save_curves(records, out / "curves.png", title)
+    groups: dict[str, list[Path]] = {}
+    for r, record in zip(rows, records, strict=True):
+        groups.setdefault(r["point"], []).append(record)
+    save_mean_curves(groups, out / "curves_mean.png", f"{title}: over seeds {list(seeds)}")
     params = {
         "config": str(config_path),
         "seeds": list(seeds),
@@ -334,6 +345,11 @@ def add_sweep_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--out", type=Path, default=None, metavar="DIR", help="(default runs/sweep_<name>)"
     )
+    parser.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="remove earlier runs' files of the same names in DIR first (else they are refused)",
+    )
 
 
 def run_sweep(args: argparse.Namespace) -> int:
@@ -348,6 +364,7 @@ def run_sweep(args: argparse.Namespace) -> int:
             args.backend,
             args.workers,
             args.address,
+            args.overwrite,
         )
     )
     if result is None:

@@ -4,7 +4,9 @@ Subcommands are registered in :func:`build_parser`, one ``add_<name>_parser`` an
 ``cmd_<name>`` function each; ``cmd_<name>(args) -> int`` returns the exit code.
 
 ``park-bench evaluate`` scores agents on a suite (:mod:`agents.evaluate`); ``park-bench train``
-trains an SB3 policy from a YAML config (:mod:`agents.train`).
+trains an SB3 policy from a YAML config (:mod:`agents.train`); ``park-bench sweep`` trains one
+over seeds and a grid, locally or on Ray (:mod:`agents.sweep`); ``park-bench dataset`` records
+the expert's episodes as a Minari dataset (:mod:`agents.dataset`).
 
 ``park-bench plan`` plans a parallel-parking manoeuvre for one scene and writes the plan file
 of the benchmark contract (``--json PATH``, ``-`` for stdout) and, with ``--plot``, a figure:

@@ -80,6 +80,11 @@ def _check_sweep(out, backend, **kwargs):
 
 def test_a_two_run_sweep_runs_one_after_another(tmp_path):
     _check_sweep(tmp_path / "local", "local")
+    # Run again into the same folder: each run refuses the earlier one's files, named.
+    again = sweep(RESIDUAL, [0, 1], (), TINY, tmp_path / "local")
+    assert [name for name, _ in again.failures] == ["residual_ppo_seed0", "residual_ppo_seed1"]
+    assert "already has files" in again.failures[0][1] and not again.rows
+    assert "| `residual_ppo` | 2 |" in (tmp_path / "local" / "sweep.md").read_text()  # kept
 
 
 def test_a_two_run_sweep_runs_on_a_local_ray(tmp_path):
