@@ -7,22 +7,14 @@ import json
 from pathlib import Path
 
 import pytest
+from test_train import TINY as TRAIN_TINY
+from test_train import TINY_BY_ALGO
 
 from agents.curves import mean_curves
 from agents.sweep import parse_grid, parse_seeds, plan_runs, sweep
 
 RESIDUAL = Path(__file__).resolve().parents[1] / "configs" / "residual_ppo.yaml"
-TINY = (
-    "env_config.vehicle=car",
-    "n_envs=4",
-    "eval_freq=128",
-    "eval_episodes=2",
-    "eval_envs=2",
-    "hyperparams.n_steps=64",
-    "hyperparams.batch_size=64",
-    "hyperparams.n_epochs=1",
-    "total_timesteps=128",
-)
+TINY = (*TRAIN_TINY, *TINY_BY_ALGO["ppo"], "total_timesteps=128")  # a few seconds per run
 
 
 def test_mean_curves_average_the_runs_at_each_validation(tmp_path):
