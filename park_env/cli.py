@@ -4,7 +4,9 @@ Subcommands are registered in :func:`build_parser`, one ``add_<name>_parser`` an
 ``cmd_<name>`` function each; ``cmd_<name>(args) -> int`` returns the exit code.
 
 ``park-bench evaluate`` scores agents on a suite (:mod:`agents.evaluate`); ``park-bench train``
-trains an SB3 policy from a YAML config (:mod:`agents.train`).
+trains an SB3 policy from a YAML config (:mod:`agents.train`); ``park-bench sweep`` trains one
+over seeds and a grid, locally or on Ray (:mod:`agents.sweep`); ``park-bench dataset`` records
+the expert's episodes as a Minari dataset (:mod:`agents.dataset`).
 
 ``park-bench plan`` plans a parallel-parking manoeuvre for one scene and writes the plan file
 of the benchmark contract (``--json PATH``, ``-`` for stdout) and, with ``--plot``, a figure:
@@ -214,6 +216,44 @@ def cmd_train(args: argparse.Namespace) -> int:
     return run_train(args)
 
 
+def add_dataset_parser(subparsers: argparse._SubParsersAction) -> None:
+    from agents.dataset import add_dataset_arguments
+
+    p = subparsers.add_parser(
+        "dataset",
+        help="record an agent's episodes in the free env as a Minari dataset",
+        description="Record the expert's (or another built-in agent's) episodes in "
+        "park_env/ParallelParking-v0 as a Minari dataset, optionally with action noise.",
+    )
+    add_dataset_arguments(p)
+    p.set_defaults(func=cmd_dataset)
+
+
+def cmd_dataset(args: argparse.Namespace) -> int:
+    from agents.dataset import run_dataset
+
+    return run_dataset(args)
+
+
+def add_sweep_parser(subparsers: argparse._SubParsersAction) -> None:
+    from agents.sweep import add_sweep_arguments
+
+    p = subparsers.add_parser(
+        "sweep",
+        help="train a config over seeds and a grid, locally or on Ray, with a table and curves",
+        description="Train one YAML config over seeds and a grid of overrides, one after "
+        "another or as Ray tasks; a table across seeds (95%% intervals) and learning curves.",
+    )
+    add_sweep_arguments(p)
+    p.set_defaults(func=cmd_sweep)
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from agents.sweep import run_sweep
+
+    return run_sweep(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog=PROG,
@@ -223,6 +263,8 @@ def build_parser() -> argparse.ArgumentParser:
     add_plan_parser(subparsers)
     add_evaluate_parser(subparsers)
     add_train_parser(subparsers)
+    add_dataset_parser(subparsers)
+    add_sweep_parser(subparsers)
     return parser
 
 
