@@ -40,7 +40,18 @@ VECTOR_ENTRY_POINTS = {
     "park_env/ParallelParkingTrackGoal-v0": "park_env.envs.vector:track_goal_vector_env",
 }
 
+# gym.make gives the goal ids unwrapped: gymnasium 1.x wrappers do not forward
+# compute_reward, which SB3's check_env and HER users call on the env they made. The env
+# enforces the call order itself (step or render before reset raises); the passive checker
+# stays one argument away (gym.make(id, disable_env_checker=False)). docs/envs.md#goal-envs.
+GOAL_IDS = ("park_env/ParallelParkingGoal-v0", "park_env/ParallelParkingTrackGoal-v0")
+
 for _env_id, _entry_point in ENV_IDS.items():
+    _goal = _env_id in GOAL_IDS
     register(
-        id=_env_id, entry_point=_entry_point, vector_entry_point=VECTOR_ENTRY_POINTS[_env_id]
+        id=_env_id,
+        entry_point=_entry_point,
+        vector_entry_point=VECTOR_ENTRY_POINTS[_env_id],
+        order_enforce=not _goal,
+        disable_env_checker=_goal,
     )

@@ -1,6 +1,7 @@
 """Properties of every plan: verified, admissible, exact at the ends, outcome as bounds imply."""
 
 import math
+from dataclasses import fields, replace
 
 import numpy as np
 import pytest
@@ -12,6 +13,7 @@ from park_env.core.path import MAX_SAMPLE_SPACING
 from park_env.core.planner import SPLINE_CLEARANCE, PlannerConfig, plan_parking
 from park_env.core.scene import SceneParams, build_scene
 from park_env.core.vehicle import PRESETS
+from park_env.suites import SUITES, SceneDistribution
 
 
 @st.composite
@@ -220,3 +222,48 @@ def test_bad_planner_options():
         PlannerConfig(r1_ladder=(0.5,))
     with pytest.raises(ValueError, match="'bezier'"):
         PlannerConfig(spline="bezier")
+
+
+# -- every scene parameter of every suite --------------------------------------------------------
+SUITE_RANGES = tuple(f.name for f in fields(SceneDistribution) if f.name != "slot_base")
+
+
+@st.composite
+def suite_scenes(draw):
+    """A scene of any suite for any preset: each of the suite's scene parameters drawn from its
+    range (ends included) and built by the suite's own sampler."""
+    suite = SUITES[draw(st.sampled_from(sorted(SUITES)))]
+    v = PRESETS[draw(st.sampled_from(sorted(PRESETS)))]
+    points = {}
+    for name in SUITE_RANGES:
+        low, high = getattr(suite.scene, name)
+        x = draw(st.floats(low, high))
+        points[name] = (x, x)
+    params = replace(suite.scene, **points).sample(np.random.default_rng(0), v)
+    return build_scene(v, params)  # a ValueError here: the suite draws an invalid scene
+
+
+def check_suite_plan(scene, selector, spline, multi_move):
+    """Feasible: collision-free, within the curvature and steering-rate bounds (check_plan);
+    infeasible: a reason."""
+    check_plan(plan_parking(scene, PlannerConfig(selector, spline=spline, multi_move=multi_move)))
+
+
+PLANNER_OPTIONS = (
+    st.sampled_from(["fuzzy", "clearance"]),
+    st.sampled_from(["clothoid", "arcs"]),
+    st.booleans(),
+)
+
+
+@settings(max_examples=40, deadline=None)
+@given(suite_scenes(), *PLANNER_OPTIONS)
+def test_plans_over_every_suite_parameter(scene, selector, spline, multi_move):
+    check_suite_plan(scene, selector, spline, multi_move)
+
+
+@pytest.mark.slow
+@settings(max_examples=600, deadline=None)
+@given(suite_scenes(), *PLANNER_OPTIONS)
+def test_plans_over_every_suite_parameter_at_length(scene, selector, spline, multi_move):
+    check_suite_plan(scene, selector, spline, multi_move)

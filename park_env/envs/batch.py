@@ -564,6 +564,33 @@ class ParkingBatch:
             size += 1
         return size + (2 if self.variant.expert_drives else 0)
 
+    def observation_bounds(self) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+        """(low, high) of every observation entry (module docstring): [−1, 1] for cosines,
+        sines, speed and steering over their limits, curvatures × Rmin, directions and the
+        expert's steering rate; ± cruise speed / ``max_speed`` (at least 1) for the reference
+        speed and the expert's speed, which follow the plan's speed; [0, 1] for the range
+        readings; [0, ∞) for the scene's lengths; unbounded where the state is (position,
+        tracking errors, lengths along the reference, the curvature-gain estimate)."""
+        task, inf = self.task, np.inf
+        plan_speed = max(1.0, task.vehicle.cruise_speed / task.max_speed)
+        low: list[float] = [-inf, -inf, -1, -1, -1, -1] + [0.0] * SCENE_FEATURES
+        high: list[float] = [inf, inf, 1, 1, 1, 1] + [inf] * SCENE_FEATURES
+        low += [0.0] * task.sensors.size
+        high += [1.0] * task.sensors.size
+        if self.variant.reference_observation:
+            k = task.preview_points
+            bound = [inf, 1, 1, plan_speed, inf, inf, 1, 1] + [1.0] * (2 * k)
+            low += [-b for b in bound]
+            high += bound
+        if task.observe_curvature_gain:
+            low.append(-inf)
+            high.append(inf)
+        if self.variant.expert_drives:
+            low += [-plan_speed, -1.0]
+            high += [plan_speed, 1.0]
+        assert len(low) == len(high) == self.observation_size
+        return np.array(low, np.float32), np.array(high, np.float32)
+
     def reset(self, index: NDArray[np.int64], episodes: list[EpisodeSpec]) -> None:
         reset_scenes(self.state, self.task, index, episodes)
         if self.variant.expert_drives:  # the other scenes' expert actions stand

@@ -19,9 +19,11 @@ steering-rate command (rad/s). The actuator saturates at its physical limits (re
 
 Observation space
 -----------------
-``Box(-inf, inf, (12 + S,), float32)``: ego pose relative to the goal, speed, steering angle,
-six scene features and S range-sensor readings (layout in :mod:`park_env.sim.sensors`); the
-exact list is in :mod:`park_env.envs.batch`. With ``config["observe_curvature_gain"]`` one
+``Box((12 + S,), float32)``: ego pose relative to the goal, speed, steering angle, six scene
+features and S range-sensor readings (layout in :mod:`park_env.sim.sensors`); the exact list
+is in :mod:`park_env.envs.batch`. Bounds: cos θ, sin θ, speed and steering (over their
+limits) in [−1, 1], scene features in [0, ∞), range readings in [0, 1], the position
+unbounded. With ``config["observe_curvature_gain"]`` one
 more entry: the odometry's estimate of the plant's curvature gain
 (:mod:`park_env.sim.odometry`), which tells a wheelbase mismatch once the vehicle turns.
 
@@ -61,15 +63,20 @@ Version history
 ---------------
 * v0: initial version; the opt-in ``observe_curvature_gain`` entry came later (off by
   default: the default observation is unchanged).
+* v0, later: the observation space declares finite bounds where they are known
+  (:meth:`park_env.envs.batch.ParkingBatch.observation_bounds`); the observations are unchanged,
+  so the id keeps its version (docs/reliability.md#observation-bounds).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from gymnasium.envs.registration import EnvSpec
 
 from park_env.envs.batch import FREE, BatchState, ParkingBatch, TaskParams, Variant
 from park_env.envs.config import EnvConfig
@@ -124,6 +131,12 @@ def draw_episode(
     return episode
 
 
+def with_episode_limit(spec: EnvSpec | None, steps: int) -> EnvSpec | None:
+    """``spec`` saying ``max_episode_steps = steps``: the limit an env truncates at itself,
+    which its config sets (suite, vehicle, policy frequency), not its id."""
+    return None if spec is None else dataclasses.replace(spec, max_episode_steps=steps)
+
+
 class ParallelParkingEnv(gym.Env[np.ndarray, np.ndarray]):
     """Free parallel parking (see the module docstring)."""
 
@@ -140,13 +153,20 @@ class ParallelParkingEnv(gym.Env[np.ndarray, np.ndarray]):
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": round(self.config.policy_frequency)}
         self.action_space = spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
-        self.observation_space = spaces.Box(
-            -np.inf, np.inf, (self.batch.observation_size,), dtype=np.float32
-        )
+        self.observation_space = spaces.Box(*self.batch.observation_bounds(), dtype=np.float32)
         self.episode: EpisodeSpec | None = None
         self._trace: list[tuple[float, float]] = []
         self._ended = False  # the episode terminated or was truncated: reset() comes next
         self._renderer: ParkingRenderer | None = None
+
+    @property
+    def spec(self) -> EnvSpec | None:
+        """The spec ``gym.make`` set, with ``max_episode_steps`` this env's episode limit."""
+        return with_episode_limit(self.__dict__.get("_spec"), self.task.max_episode_steps)
+
+    @spec.setter
+    def spec(self, spec: EnvSpec | None) -> None:
+        self.__dict__["_spec"] = spec
 
     @property
     def task(self) -> TaskParams:

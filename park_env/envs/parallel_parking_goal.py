@@ -6,7 +6,12 @@ Description
 The free and the tracking tasks with a ``Dict`` observation in gymnasium-robotics style:
 ``observation`` (the underlying env's vector), ``achieved_goal`` (the ego pose as
 ``x/L, y/L, cos θ, sin θ``) and ``desired_goal`` (the goal pose in the same form, always
-``(0, 0, 1, 0)`` in the scene frame; HER relabels it with poses reached later).
+``(0, 0, 1, 0)`` in the scene frame; HER relabels it with poses reached later). Both goals
+share one box: the position unbounded, cos θ and sin θ in [−1, 1].
+
+``gym.make`` returns these ids without wrappers (registered with ``order_enforce=False`` and
+``disable_env_checker=True``): gymnasium 1.x wrappers do not forward ``compute_reward``, which
+SB3's ``check_env`` calls on the env it is given. The env enforces reset-before-step itself.
 
 Rewards
 -------
@@ -27,6 +32,9 @@ As in the underlying env.
 Version history
 ---------------
 * v0: initial version.
+* v0, later: the observation space declares finite bounds where they are known
+  (:meth:`park_env.envs.batch.ParkingBatch.observation_bounds`); the observations are unchanged,
+  so the id keeps its version (docs/reliability.md#observation-bounds).
 """
 
 from __future__ import annotations
@@ -56,11 +64,7 @@ class GoalConditionedMixin:
 
     def __init__(self, config: dict[str, Any] | None = None, render_mode: str | None = None):
         super().__init__(config, render_mode)  # type: ignore[call-arg]
-        inner = self.observation_space
-        goal = spaces.Box(-np.inf, np.inf, (GOAL_SIZE,), dtype=np.float32)
-        self.observation_space = spaces.Dict(
-            {"observation": inner, "achieved_goal": goal, "desired_goal": goal}
-        )
+        self.observation_space = goal_observation_space(self.observation_space)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> Any:
         obs, info = super().reset(seed=seed, options=options)  # type: ignore[misc]
@@ -117,6 +121,18 @@ def goal_reward(achieved: Any, desired: Any, collided: Any, params: np.ndarray) 
     )
     reward = out.reshape(lead)
     return reward if reward.ndim else float(reward)
+
+
+def goal_observation_space(inner: spaces.Space[Any]) -> spaces.Dict:
+    """The ``Dict`` space over the observation space ``inner``; both goals share one box
+    (HER puts achieved goals in ``desired_goal``): position unbounded, cos θ and sin θ in
+    [−1, 1]."""
+    goal = spaces.Box(
+        np.array([-np.inf, -np.inf, -1, -1], np.float32),
+        np.array([np.inf, np.inf, 1, 1], np.float32),
+        dtype=np.float32,
+    )
+    return spaces.Dict({"observation": inner, "achieved_goal": goal, "desired_goal": goal})
 
 
 # The desired goal: the goal pose (0, 0, 0) as x/L, y/L, cos θ, sin θ.

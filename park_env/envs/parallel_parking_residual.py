@@ -12,7 +12,8 @@ Action space
 ``clip(a_expert + residual_bound · r, −1, 1)`` (``residual_bound`` from the config, default
 0.25 of the action half-range), mapped to target speed and steering rate as in the free env.
 ``info["residual_clipped"]`` says when the sum reached the bounds of the action range, and
-``info["expert_action"]`` holds ``a_expert``. The observation ends with ``a_expert`` (2 entries).
+``info["expert_action"]`` holds ``a_expert``. The observation ends with ``a_expert`` (2
+entries; bounds: speed within ± cruise speed / v_max, at least 1, steering rate in [−1, 1]).
 
 Rewards, episode end, info
 --------------------------
@@ -21,6 +22,9 @@ As in ``park_env/ParallelParkingTrack-v0``.
 Version history
 ---------------
 * v0: initial version.
+* v0, later: the observation space declares finite bounds where they are known
+  (:meth:`park_env.envs.batch.ParkingBatch.observation_bounds`); the observations are unchanged,
+  so the id keeps its version (docs/reliability.md#observation-bounds).
 """
 
 from __future__ import annotations

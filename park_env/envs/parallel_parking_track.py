@@ -9,7 +9,7 @@ stop-and-steer two-arc manoeuvre) into the slot.
 
 Observation space
 -----------------
-``Box(-inf, inf, (12 + S + 8 + 2K,), float32)``: the free env's observation, then the lateral
+``Box((12 + S + 8 + 2K,), float32)``: the free env's observation, then the lateral
 error to the reference (``e_y / W``), ``sin e_θ``, ``cos e_θ``, the reference speed
 ``v_ref / v_max`` (signed by the direction of travel), the current piece's length driven so
 far ``q / L`` and remaining ``r / L`` to its stop, the next piece's initial curvature
@@ -17,7 +17,8 @@ far ``q / L`` and remaining ``r / L`` to its stop, the next piece's initial curv
 K = ``preview_points`` points ahead along the reference, ``preview_spacing`` metres apart, the
 reference curvature ``κ · Rmin`` and direction (±1). Progress along the reference moves to the
 next piece (after a gear change or a stop-and-steer point) once the vehicle drives in that
-piece's direction.
+piece's direction. Bounds: sines, cosines, curvatures × Rmin and directions in [−1, 1], the
+reference speed within ± cruise speed / v_max (at least 1), errors and lengths unbounded.
 
 Rewards
 -------
@@ -29,6 +30,9 @@ Version history
 ---------------
 * v0: initial version; the four piece entries (driven and remaining length, next
   curvature and direction) were added to the observation before the first release.
+* v0, later: the observation space declares finite bounds where they are known
+  (:meth:`park_env.envs.batch.ParkingBatch.observation_bounds`); the observations are unchanged,
+  so the id keeps its version (docs/reliability.md#observation-bounds).
 """
 
 from __future__ import annotations

@@ -28,15 +28,16 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from gymnasium.envs.registration import EnvSpec
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
 from park_env.envs.batch import FREE, RESIDUAL, TRACK, BatchStep, ParkingBatch, Variant
-from park_env.envs.parallel_parking import check_action, draw_episode
+from park_env.envs.parallel_parking import check_action, draw_episode, with_episode_limit
 from park_env.envs.parallel_parking_goal import (
-    GOAL_SIZE,
     goal_observation,
+    goal_observation_space,
     goal_reward,
     goal_reward_params,
 )
@@ -114,9 +115,7 @@ class BatchedScenes:
         self.use_plan_bank(plan_bank)
         self.reset_seconds = 0.0  # wall time spent starting episodes (drawing and resetting)
         self.resets = 0  # episodes started
-        self.observation_space = gym.spaces.Box(
-            -np.inf, np.inf, (self.batch.observation_size,), dtype=np.float32
-        )
+        self.observation_space = gym.spaces.Box(*self.batch.observation_bounds(), dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
 
     @property
@@ -350,6 +349,17 @@ class ParkingVectorEnv(VectorEnv):
         self.metadata = {"render_modes": ["rgb_array"], "autoreset_mode": self.autoreset_mode}
         self.render_mode = render_mode
 
+    @property
+    def spec(self) -> EnvSpec | None:
+        """The spec ``gym.make_vec`` set, with ``max_episode_steps`` the scenes' episode limit
+        (a curriculum's :meth:`BatchedScenes.set_episode_limit` included)."""
+        limit = self.scenes.batch.task.max_episode_steps
+        return with_episode_limit(self.__dict__.get("_spec"), limit)
+
+    @spec.setter
+    def spec(self, spec: EnvSpec | None) -> None:
+        self.__dict__["_spec"] = spec
+
     def reset(
         self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
@@ -472,14 +482,7 @@ class ParkingGoalVectorEnv(ParkingVectorEnv):
             autoreset_mode,
         )
         self.env_id = env_id
-        goal = gym.spaces.Box(-np.inf, np.inf, (GOAL_SIZE,), dtype=np.float32)
-        self.single_observation_space = gym.spaces.Dict(
-            {
-                "observation": self.scenes.observation_space,
-                "achieved_goal": goal,
-                "desired_goal": goal,
-            }
-        )
+        self.single_observation_space = goal_observation_space(self.scenes.observation_space)
         self.observation_space = gym.vector.utils.batch_space(
             self.single_observation_space, num_envs
         )
@@ -513,12 +516,24 @@ def make_vector_env(
     env_id: str,
     num_envs: int = 1,
     autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+    max_episode_steps: int | None = None,
     **kwargs: Any,
 ) -> ParkingVectorEnv:
     """The batched gymnasium vector env of any registered id, what ``gym.make_vec`` builds:
     by default in gymnasium's default autoreset mode (next step, as ``SyncVectorEnv``), which
     every wrapper of ``gymnasium.wrappers.vector`` accepts; ``kwargs`` are those of
-    :class:`ParkingVectorEnv` (``config``, ``render_mode``, ``render_index``, ``plan_bank``)."""
+    :class:`ParkingVectorEnv` (``config``, ``render_mode``, ``render_index``, ``plan_bank``).
+    ``max_episode_steps`` (what ``gym.make_vec`` passes from a spec that has it, e.g. an env's
+    own ``spec``) is the config's, which must not say otherwise."""
+    if max_episode_steps is not None:
+        config = dict(kwargs.get("config") or {})
+        given = config.setdefault("max_episode_steps", max_episode_steps)
+        if given != max_episode_steps:
+            raise ValueError(
+                f"max_episode_steps={max_episode_steps!r} disagrees with "
+                f"config['max_episode_steps']={given!r}"
+            )
+        kwargs["config"] = config
     cls = ParkingGoalVectorEnv if env_id in GOAL_BASES else ParkingVectorEnv
     return cls(env_id, num_envs, autoreset_mode=autoreset_mode, **kwargs)
 
