@@ -93,11 +93,7 @@ def rollout(case: GoldenCase, steps: int = STEPS, stride: int = STRIDE) -> dict[
 
 def golden_arrays(cases: tuple[GoldenCase, ...] = CASES) -> dict[str, np.ndarray]:
     """Every case's rollout, keyed ``"<case key>/<array>"`` as the golden file stores them."""
-    return {
-        f"{case.key}/{name}": array
-        for case in cases
-        for name, array in rollout(case).items()
-    }
+    return {f"{case.key}/{name}": array for case in cases for name, array in rollout(case).items()}
 
 
 def write_golden(path: Path = GOLDEN_FILE) -> Path:
