@@ -43,7 +43,8 @@ VECTOR_ENTRY_POINTS = {
 # gym.make gives the goal ids unwrapped: gymnasium 1.x wrappers do not forward
 # compute_reward, which SB3's check_env and HER users call on the env they made. The env
 # enforces the call order itself (step or render before reset raises); the passive checker
-# stays one argument away (gym.make(id, disable_env_checker=False)). docs/envs.md#goal-envs.
+# stays one argument away (gym.make(id, disable_env_checker=False)).
+# docs/reliability.md#the-gymnasium-interface
 GOAL_IDS = ("park_env/ParallelParkingGoal-v0", "park_env/ParallelParkingTrackGoal-v0")
 
 for _env_id, _entry_point in ENV_IDS.items():

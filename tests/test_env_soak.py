@@ -10,34 +10,18 @@ from __future__ import annotations
 import itertools
 import math
 import time
-from collections.abc import Iterator
 from typing import Any
 
 import gymnasium as gym
-import numpy as np
 import pytest
 
 import park_env
+from park_env.envs.soak import numbers
 from park_env.suites import SUITES, train_seed
 
 VEHICLES = ("romeo-3r", "romeo-4r", "car")
 TOTAL_STEPS = 100_000
 MAY_BE_UNDEFINED = {"max_curv_rate", "steer_rate_sat"}
-
-
-def numbers(value: Any, path: str = "") -> Iterator[tuple[str, float]]:
-    """Every number inside nested dicts, lists and arrays, with its path."""
-    if isinstance(value, dict):
-        for key, item in value.items():
-            yield from numbers(item, f"{path}.{key}" if path else str(key))
-    elif isinstance(value, (list, tuple)):
-        for k, item in enumerate(value):
-            yield from numbers(item, f"{path}[{k}]")
-    elif isinstance(value, np.ndarray) and value.dtype.kind in "fiub":
-        for k, item in enumerate(value.ravel().tolist()):
-            yield f"{path}[{k}]", float(item)
-    elif isinstance(value, (bool, int, float, np.number)):
-        yield path, float(value)
 
 
 def check_finite(what: str, value: Any, undefined_allowed: bool = False) -> None:

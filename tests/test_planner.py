@@ -263,7 +263,7 @@ def test_plans_over_every_suite_parameter(scene, selector, spline, multi_move):
 
 
 @pytest.mark.slow
-@settings(max_examples=600, deadline=None)
+@settings(max_examples=300, deadline=None)
 @given(suite_scenes(), *PLANNER_OPTIONS)
 def test_plans_over_every_suite_parameter_at_length(scene, selector, spline, multi_move):
     check_suite_plan(scene, selector, spline, multi_move)

@@ -25,6 +25,7 @@ along the reference (never behind the progress) the curvature ``κ · Rmin`` and
 ``curvature gain`` (1 entry, with ``observe_curvature_gain``): ``10 (ĝ − 1)``, the odometry's
 estimate of the plant's curvature gain (:mod:`park_env.sim.odometry`). The residual task ends
 with the expert's normalised action (2 entries).
+:meth:`ParkingBatch.observation_bounds` gives every entry's declared bounds.
 The piece entries are what a memoryless driver needs to stop at a piece end, steer at rest where
 the curvature jumps and set off in the next gear; progress and pieces are those of
 :func:`park_env.tracking.follow_progress`.
