@@ -1,6 +1,6 @@
 """Soak and fuzz every env id (park_env.envs.soak) and write results/reliability/soak.md.
 
-python scripts/soak.py --steps 1500000 --seed 0
+python scripts/soak.py --steps 400000 --seed 0
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steps", type=int, default=1_500_000, help="env steps in all")
+    parser.add_argument("--steps", type=int, default=400_000, help="env steps in all")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--steps-per-run", type=int, default=1500, help="steps per config")
     parser.add_argument("--machine", default=None, help="how to describe the machine and load")

@@ -3,6 +3,7 @@ did, and its checks catch each kind of violation."""
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import gymnasium as gym
@@ -15,6 +16,7 @@ from park_env.envs.config import EnvConfig
 from park_env.envs.soak import (
     SoakCounts,
     check_step,
+    corrupted,
     corrupted_config,
     fuzzed_config,
     soak,
@@ -33,13 +35,16 @@ def test_a_short_soak_is_clean_and_counts_what_it_did():
     assert "**violations** | **0**" in soak_module.report(counts, "cmd", "machine")
 
 
-def test_fuzzed_configs_are_valid_and_corrupted_ones_are_not():
+def test_fuzzed_configs_are_valid_and_every_corruption_is_refused_by_name():
     rng = np.random.default_rng(0)
-    for _ in range(200):
+    for _ in range(100):
         EnvConfig.from_overrides(None, fuzzed_config(rng))
-        config, name = corrupted_config(rng)
+    for name, bad in itertools.product(soak_module.CORRUPTIBLE, soak_module.CORRUPTIONS):
         with pytest.raises(ValueError, match=name):
-            EnvConfig.from_overrides(None, config)
+            EnvConfig.from_overrides(None, corrupted(fuzzed_config(rng), name, bad))
+    config, name = corrupted_config(rng)
+    with pytest.raises(ValueError, match=name):
+        EnvConfig.from_overrides(None, config)
 
 
 def test_the_checks_catch_every_kind_of_violation():

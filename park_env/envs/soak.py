@@ -103,21 +103,30 @@ NONE_MEANS_DEFAULT = (
 CORRUPTIONS: tuple[Any, ...] = (-1.0, 0.0, math.nan, math.inf, 1e12, "fast", True, None, [1, 2])
 
 
-def corrupted_config(rng: np.random.Generator) -> tuple[dict[str, Any], str]:
-    """A config with one key given a bad value (or an unknown key), and that key's name."""
-    config = fuzzed_config(rng)
-    names = [
-        "policy_frequency", "max_speed", "substeps", "sensor_range", "preview_points",
-        "preview_spacing", "residual_bound", "track_error_limit", "max_episode_steps",
-        "render_width", "suite", "vehicle", "start_share",
-    ]  # fmt: skip
-    if rng.integers(8) == 0:
-        return {**config, "max_sped": 1.0}, "max_sped"
-    name = str(rng.choice(names))
-    bad = CORRUPTIONS[int(rng.integers(len(CORRUPTIONS)))]
+CORRUPTIBLE = (
+    "policy_frequency", "max_speed", "substeps", "sensor_range", "preview_points",
+    "preview_spacing", "residual_bound", "track_error_limit", "max_episode_steps",
+    "render_width", "suite", "vehicle", "start_share",
+)  # fmt: skip
+
+
+def corrupted(config: dict[str, Any], name: str, bad: Any) -> dict[str, Any]:
+    """``config`` with ``name`` given the bad value ``bad`` (one that is valid for that key,
+    such as ``None`` where it means the default, replaced by a negative number)."""
     if bad is None and name in NONE_MEANS_DEFAULT:
         bad = 0 if name == "max_episode_steps" else -1.0
-    return {**config, name: bad}, name
+    if bad == 1e12 and name == "track_error_limit":
+        bad = -1.0  # no upper bound there: a huge limit is no limit, and sets no work
+    return {**config, name: bad}
+
+
+def corrupted_config(rng: np.random.Generator) -> tuple[dict[str, Any], str]:
+    """A fuzzed config with one key given a bad value (or an unknown key), and that key."""
+    config = fuzzed_config(rng)
+    if rng.integers(8) == 0:
+        return {**config, "max_sped": 1.0}, "max_sped"
+    name = str(rng.choice(CORRUPTIBLE))
+    return corrupted(config, name, CORRUPTIONS[int(rng.integers(len(CORRUPTIONS)))]), name
 
 
 BAD_ACTIONS: tuple[Any, ...] = (
