@@ -25,6 +25,7 @@ along the reference (never behind the progress) the curvature ``κ · Rmin`` and
 ``curvature gain`` (1 entry, with ``observe_curvature_gain``): ``10 (ĝ − 1)``, the odometry's
 estimate of the plant's curvature gain (:mod:`park_env.sim.odometry`). The residual task ends
 with the expert's normalised action (2 entries).
+:meth:`ParkingBatch.observation_bounds` gives every entry's declared bounds.
 The piece entries are what a memoryless driver needs to stop at a piece end, steer at rest where
 the curvature jumps and set off in the next gear; progress and pieces are those of
 :func:`park_env.tracking.follow_progress`.
@@ -563,6 +564,33 @@ class ParkingBatch:
         if self.task.observe_curvature_gain:
             size += 1
         return size + (2 if self.variant.expert_drives else 0)
+
+    def observation_bounds(self) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+        """(low, high) of every observation entry (module docstring): [−1, 1] for cosines,
+        sines, speed and steering over their limits, curvatures × Rmin, directions and the
+        expert's steering rate; ± cruise speed / ``max_speed`` (at least 1) for the reference
+        speed and the expert's speed, which follow the plan's speed; [0, 1] for the range
+        readings; [0, ∞) for the scene's lengths; unbounded where the state is (position,
+        tracking errors, lengths along the reference, the curvature-gain estimate)."""
+        task, inf = self.task, np.inf
+        plan_speed = max(1.0, task.vehicle.cruise_speed / task.max_speed)
+        low: list[float] = [-inf, -inf, -1, -1, -1, -1] + [0.0] * SCENE_FEATURES
+        high: list[float] = [inf, inf, 1, 1, 1, 1] + [inf] * SCENE_FEATURES
+        low += [0.0] * task.sensors.size
+        high += [1.0] * task.sensors.size
+        if self.variant.reference_observation:
+            k = task.preview_points
+            bound = [inf, 1, 1, plan_speed, inf, inf, 1, 1] + [1.0] * (2 * k)
+            low += [-b for b in bound]
+            high += bound
+        if task.observe_curvature_gain:
+            low.append(-inf)
+            high.append(inf)
+        if self.variant.expert_drives:
+            low += [-plan_speed, -1.0]
+            high += [plan_speed, 1.0]
+        assert len(low) == len(high) == self.observation_size
+        return np.array(low, np.float32), np.array(high, np.float32)
 
     def reset(self, index: NDArray[np.int64], episodes: list[EpisodeSpec]) -> None:
         reset_scenes(self.state, self.task, index, episodes)
