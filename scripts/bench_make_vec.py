@@ -41,7 +41,7 @@ def section(rows: list[Row], args: argparse.Namespace) -> str:
         "mode, uniform random actions, autoresets included, the first reset not timed.",
         "",
         "| env id | N | `gym.make_vec(id, num_envs=N)`, env steps/s | "
-        "`vectorization_mode=\"sync\"` (SyncVectorEnv), env steps/s | batched / sync |",
+        '`vectorization_mode="sync"` (SyncVectorEnv), env steps/s | batched / sync |',
         "|---|---:|---:|---:|---:|",
     ]
     for env_id, n, batched, sync in rows:

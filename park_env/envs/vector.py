@@ -478,7 +478,12 @@ class ParkingGoalVectorEnv(ParkingVectorEnv):
         if env_id not in GOAL_BASES:
             raise ValueError(f"no goal-conditioned {env_id!r}; choose one of {sorted(GOAL_BASES)}")
         super().__init__(
-            GOAL_BASES[env_id], num_envs, config, render_mode, render_index, plan_bank,
+            GOAL_BASES[env_id],
+            num_envs,
+            config,
+            render_mode,
+            render_index,
+            plan_bank,
             autoreset_mode,
         )
         self.env_id = env_id
