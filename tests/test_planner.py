@@ -13,7 +13,7 @@ from park_env.core.path import MAX_SAMPLE_SPACING
 from park_env.core.planner import SPLINE_CLEARANCE, PlannerConfig, plan_parking
 from park_env.core.scene import SceneParams, build_scene
 from park_env.core.vehicle import PRESETS
-from park_env.suites import SUITES, SceneDistribution
+from park_env.suites import BELOW_LIMIT_MARGIN, SUITES, SceneDistribution, one_shot_limit
 
 
 @st.composite
@@ -237,6 +237,9 @@ def suite_scenes(draw):
     points = {}
     for name in SUITE_RANGES:
         low, high = getattr(suite.scene, name)
+        if name == "slot_length" and suite.scene.slot_base == "below_one_shot_limit":
+            # the range's top is capped by the preset's one-shot limit (SceneDistribution.sample)
+            high = min(high, (one_shot_limit(v) - BELOW_LIMIT_MARGIN * v.length) / v.length)
         x = draw(st.floats(low, high))
         points[name] = (x, x)
     params = replace(suite.scene, **points).sample(np.random.default_rng(0), v)
