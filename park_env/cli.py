@@ -23,6 +23,8 @@ import argparse
 import json
 import sys
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from importlib import import_module
 from pathlib import Path
 
 from park_env.core.delta import Outcome
@@ -178,80 +180,54 @@ def cmd_plan(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> None:
-    from agents.evaluate import add_evaluate_arguments  # agents pull in gymnasium and torch
+@dataclass(frozen=True)
+class AgentsCommand:
+    """A subcommand implemented in ``agents/``, imported only when it is chosen or described
+    (agents pull in gymnasium, torch and SB3): the module has ``add_<name>_arguments(parser)``
+    and ``run_<name>(args) -> int``."""
 
-    p = subparsers.add_parser(
+    name: str
+    module: str
+    help: str
+    description: str
+
+    def add(self, subparsers: argparse._SubParsersAction) -> None:
+        module = import_module(self.module)
+        p = subparsers.add_parser(self.name, help=self.help, description=self.description)
+        getattr(module, f"add_{self.name}_arguments")(p)
+        p.set_defaults(func=getattr(module, f"run_{self.name}"))
+
+
+AGENTS_COMMANDS = (
+    AgentsCommand(
         "evaluate",
-        help="score agents on a suite: trajectory logs, metrics CSV, tables and figures",
-        description="Run each agent on the same seeded scenes of a suite and write trajectory "
-        "logs, per-episode metrics, a table of means with 95%% confidence intervals and figures.",
-    )
-    add_evaluate_arguments(p)
-    p.set_defaults(func=cmd_evaluate)
-
-
-def cmd_evaluate(args: argparse.Namespace) -> int:
-    from agents.evaluate import run_evaluate
-
-    return run_evaluate(args)
-
-
-def add_train_parser(subparsers: argparse._SubParsersAction) -> None:
-    from agents.train import add_train_arguments  # SB3 and torch load on demand
-
-    p = subparsers.add_parser(
+        "agents.evaluate",
+        "score agents on a suite: trajectory logs, metrics CSV, tables and figures",
+        "Run each agent on the same seeded scenes of a suite and write trajectory logs, "
+        "per-episode metrics, a table of means with 95%% confidence intervals and figures.",
+    ),
+    AgentsCommand(
         "train",
-        help="train an SB3 policy from a YAML config, with evaluations and a run record",
-        description="Train a Stable-Baselines3 policy on a park_env environment from a YAML "
-        "config (configs/), with periodic evaluation on held-out scenes and a run record.",
-    )
-    add_train_arguments(p)
-    p.set_defaults(func=cmd_train)
-
-
-def cmd_train(args: argparse.Namespace) -> int:
-    from agents.train import run_train
-
-    return run_train(args)
-
-
-def add_dataset_parser(subparsers: argparse._SubParsersAction) -> None:
-    from agents.dataset import add_dataset_arguments
-
-    p = subparsers.add_parser(
+        "agents.train",
+        "train an SB3 policy from a YAML config, with evaluations and a run record",
+        "Train a Stable-Baselines3 policy on a park_env environment from a YAML config "
+        "(configs/), with periodic evaluation on held-out scenes and a run record.",
+    ),
+    AgentsCommand(
         "dataset",
-        help="record an agent's episodes in the free env as a Minari dataset",
-        description="Record the expert's (or another built-in agent's) episodes in "
+        "agents.dataset",
+        "record an agent's episodes in the free env as a Minari dataset",
+        "Record the expert's (or another built-in agent's) episodes in "
         "park_env/ParallelParking-v0 as a Minari dataset, optionally with action noise.",
-    )
-    add_dataset_arguments(p)
-    p.set_defaults(func=cmd_dataset)
-
-
-def cmd_dataset(args: argparse.Namespace) -> int:
-    from agents.dataset import run_dataset
-
-    return run_dataset(args)
-
-
-def add_sweep_parser(subparsers: argparse._SubParsersAction) -> None:
-    from agents.sweep import add_sweep_arguments
-
-    p = subparsers.add_parser(
+    ),
+    AgentsCommand(
         "sweep",
-        help="train a config over seeds and a grid, locally or on Ray, with a table and curves",
-        description="Train one YAML config over seeds and a grid of overrides, one after "
-        "another or as Ray tasks; a table across seeds (95%% intervals) and learning curves.",
-    )
-    add_sweep_arguments(p)
-    p.set_defaults(func=cmd_sweep)
-
-
-def cmd_sweep(args: argparse.Namespace) -> int:
-    from agents.sweep import run_sweep
-
-    return run_sweep(args)
+        "agents.sweep",
+        "train a config over seeds and a grid, locally or on Ray, with a table and curves",
+        "Train one YAML config over seeds and a grid of overrides, one after another or as "
+        "Ray tasks; a table across seeds (95%% intervals) and learning curves.",
+    ),
+)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -261,10 +237,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     add_plan_parser(subparsers)
-    add_evaluate_parser(subparsers)
-    add_train_parser(subparsers)
-    add_dataset_parser(subparsers)
-    add_sweep_parser(subparsers)
+    for command in AGENTS_COMMANDS:
+        command.add(subparsers)
     return parser
 
 
