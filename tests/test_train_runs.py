@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from stable_baselines3 import PPO
 
-from agents.checkpoint import checkpoint_dir, read_state
+from agents.checkpoint import MODEL, checkpoint_dir, read_state
 from agents.policy_file import read_weights
 from agents.train import _interrupt, add_train_arguments, run_train, train
 from agents.train_config import load_config
@@ -50,7 +50,7 @@ def _terminate_once(ready: Path, stop: threading.Event) -> threading.Thread:
 def test_an_interrupted_run_ships_no_model_and_resume_finishes_it(tmp_path):
     config = _config("total_timesteps=10000000", "eval_freq=256", "eval_episodes=2", "eval_envs=2")
     stop = threading.Event()
-    thread = _terminate_once(checkpoint_dir(tmp_path / "residual_ppo_seed0") / "model.zip", stop)
+    thread = _terminate_once(checkpoint_dir(tmp_path / "residual_ppo_seed0") / MODEL, stop)
     try:
         result = train(config, tmp_path, command=["test"], progress=False, checkpoint_every=512)
     finally:
@@ -67,7 +67,7 @@ def test_an_interrupted_run_ships_no_model_and_resume_finishes_it(tmp_path):
     assert 0 < steps < config.total_timesteps
     state = read_state(result.run_dir)
     assert state["env_steps"] == steps and run["checkpoints"][-1] == steps
-    saved = read_weights((checkpoint_dir(result.run_dir) / "model.zip").read_bytes(), "ckpt")
+    saved = read_weights((checkpoint_dir(result.run_dir) / MODEL).read_bytes(), "ckpt")
     final = PPO.load(result.run_dir / "final_model.zip", device="cpu").policy.state_dict()
     assert all(np.array_equal(saved[k].numpy(), final[k].numpy()) for k in final)
 
