@@ -66,7 +66,7 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalCallback
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.noise import NormalActionNoise
-from stable_baselines3.common.utils import set_random_seed
+from stable_baselines3.common.utils import LinearSchedule, set_random_seed
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecMonitor
 from tqdm import tqdm
 
@@ -155,6 +155,8 @@ def build_model(config: TrainConfig, env: VecEnv, tensorboard_dir: Path | None) 
     }
     kwargs: dict[str, Any] = dict(vars(config.hyperparams))
     if config.algo == "ppo":
+        if kwargs.pop("learning_rate_schedule") == "linear":  # SB3: progress 1 → 0
+            kwargs["learning_rate"] = LinearSchedule(kwargs["learning_rate"], 0.0, 1.0)
         kwargs["batch_size"] = min(kwargs["batch_size"], kwargs["n_steps"] * env.num_envs)
         if p.log_std_init is not None:
             policy_kwargs["log_std_init"] = p.log_std_init
@@ -806,8 +808,8 @@ def warm_start_model(
             validation_seed(0),
         )
     bc_time = time.monotonic() - t0 if config.bc is not None else 0.0
-    if config.init_policy is not None:
-        start_from = Path(config.init_policy)  # weights only, no unpickling
+    start_from = config.init_policy_path()
+    if start_from is not None:  # weights only, no unpickling
         model.policy.load_state_dict(read_weights(start_from.read_bytes(), str(start_from)))
         if config.init_log_std is not None:  # exploration restarts from these
             log_std = model.policy.log_std

@@ -23,7 +23,9 @@ A config file holds one mapping::
     eval_envs: 16
     bc: null                           # behaviour-cloning warm start, see BCConfig
     clone_regulariser: null            # PPO after bc: steps back towards the clone
-    init_policy: null                  # start from this model file's policy (instead of bc)
+    init_policy: null                  # start from this model file's policy (instead of bc);
+                                       # "{seed}" in it stands for the run's seed (a sweep's
+                                       # second stage starts each seed from its own first)
     init_log_std: null                 # PPO after init_policy: reset its log-std per action
                                        # (exploration restarts), e.g. [-0.5, -1.5]
     curriculum: null                   # episode starts along the expert's path, see
@@ -188,6 +190,10 @@ class PolicyConfig:
             raise ValueError("policy.frozen_actions must leave at least one action free")
 
 
+LEARNING_RATE_SCHEDULES = ("constant", "linear")
+SEED_FIELD = "{seed}"
+
+
 @dataclass(frozen=True)
 class PPOParams:
     """PPO's hyper-parameters (SB3 names and meanings)."""
@@ -203,9 +209,16 @@ class PPOParams:
     vf_coef: float = 0.5
     max_grad_norm: float = 0.5
     target_kl: float | None = None
+    # "linear": learning_rate falls linearly to 0 over the run (rl-zoo's ``lin_<lr>``)
+    learning_rate_schedule: Literal["constant", "linear"] = "constant"
 
     def __post_init__(self) -> None:
         _check_fields(self, "hyperparams")
+        if self.learning_rate_schedule not in LEARNING_RATE_SCHEDULES:
+            raise ValueError(
+                "hyperparams.learning_rate_schedule must be one of "
+                f"{list(LEARNING_RATE_SCHEDULES)}, got {self.learning_rate_schedule!r}"
+            )
         _positive(self, "hyperparams", ("learning_rate", "n_steps", "batch_size", "n_epochs"))
         _positive(self, "hyperparams", ("clip_range", "max_grad_norm", "target_kl"))
         _positive(self, "hyperparams", ("ent_coef", "vf_coef"), strict=False)
@@ -557,6 +570,13 @@ class TrainConfig:
             )
         if self.init_policy is not None and self.bc is not None:
             raise ValueError("init_policy and bc both set the starting policy; keep one")
+        if self.init_policy is not None:
+            rest = self.init_policy.replace(SEED_FIELD, "")
+            if "{" in rest or "}" in rest:
+                raise ValueError(
+                    f"config.init_policy may hold {SEED_FIELD} and no other braces, "
+                    f"got {self.init_policy!r}"
+                )
         if self.init_log_std is not None:
             if self.init_policy is None or self.algo != "ppo":
                 raise ValueError("init_log_std needs algo: ppo and an init_policy to reset")
@@ -569,6 +589,12 @@ class TrainConfig:
             raise ValueError("policy.log_std_init does not apply to td3 (a deterministic actor)")
         if self.policy.frozen_actions and self.algo != "ppo":
             raise ValueError(f"policy.frozen_actions is implemented for ppo only, not {self.algo}")
+
+    def init_policy_path(self) -> Path | None:
+        """``init_policy`` with ``{seed}`` replaced by this run's seed."""
+        if self.init_policy is None:
+            return None
+        return Path(self.init_policy.replace(SEED_FIELD, str(self.seed)))
 
     def task_env_config(self) -> dict[str, Any]:
         """The env overrides of training and validation: the level's, then ``env_config``."""

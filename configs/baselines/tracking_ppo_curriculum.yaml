@@ -4,7 +4,10 @@
 # at 90 % training success), a training horizon that grows with it, and training episodes
 # that end where the vehicle leaves the reference path (track_error_limit, training only).
 # Validation always from the scene's start pose. Continued by
-# tracking_ppo_curriculum_continued.yaml; results/baselines/README.md.
+# tracking_ppo_curriculum_continued.yaml; results/baselines/README.md. 8 M steps: the
+# curriculum reaches the reversing piece in about 4 M and stalls there (a 17.7 M run:
+# runs/tracking_ppo_curriculum_seed0.run.json); stage 2 takes it on. Three seeds:
+#   park-bench sweep --config configs/baselines/tracking_ppo_curriculum.yaml --seeds 0-2
 name: tracking_ppo_curriculum
 algo: ppo
 env_id: park_env/ParallelParkingTrack-v0
@@ -14,7 +17,7 @@ train_env_config:
   track_error_limit: 0.25
 n_envs: 128
 vectorised: batched
-total_timesteps: 20000000
+total_timesteps: 8000000
 seed: 0
 torch_threads: 1
 policy:
