@@ -198,3 +198,29 @@ def test_init_policy_starts_from_a_model_file_and_excludes_bc(tmp_path):
     np.testing.assert_allclose(model.predict(obs, deterministic=True)[0], before, atol=1e-5)
     with pytest.raises(ValueError, match="init_log_std needs 2 entries"):
         replace(config, init_log_std=(-0.5,))
+
+
+def test_init_policy_names_each_seeds_own_file_and_linear_lr_falls_to_zero(tmp_path):
+    """A second stage of a sweep starts every seed from that seed's first stage: "{seed}" in
+    init_policy; the linear schedule starts at learning_rate and ends at 0."""
+    small = [*TINY, *PPO_TINY, "total_timesteps=64", "policy.net_arch=[32, 32]"]
+    first = load_config(BASELINES / "tracking_ppo_curriculum.yaml", small)
+    source = train(first, tmp_path / "first", command=["test"], progress=False)
+    assert source.policy is not None
+    template = str(source.policy).replace("_seed0", "_seed{seed}")
+    config = load_config(
+        BASELINES / "tracking_ppo_curriculum_continued.yaml", [*small, f"init_policy={template}"]
+    )
+    assert config.hyperparams.learning_rate_schedule == "linear"
+    assert config.init_policy_path() == source.policy
+    assert replace(config, seed=3).init_policy_path() == source.policy.with_name(
+        source.policy.name.replace("_seed0", "_seed3")
+    )
+    with pytest.raises(FileNotFoundError, match="_seed3"):
+        train(replace(config, seed=3), tmp_path / "missing", command=["test"], progress=False)
+    result = train(config, tmp_path / "second", command=["test"], progress=False)
+    model = ALGORITHM_CLASSES["ppo"].load(result.policy, device="cpu")
+    assert model.lr_schedule(1.0) == pytest.approx(3e-4)
+    assert model.lr_schedule(0.0) == 0.0
+    first_model = ALGORITHM_CLASSES["ppo"].load(source.policy, device="cpu")
+    assert first_model.lr_schedule(0.0) == pytest.approx(3e-4)  # constant by default

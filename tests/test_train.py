@@ -129,6 +129,8 @@ def test_minimal_config_takes_the_defaults(tmp_path):
         (MINIMAL + "train_env_config: {track_error_limit: -1}\n", "track_error_limit"),
         (MINIMAL + "train_env_config: [1]\n", "train_env_config"),
         (MINIMAL + "init_log_std: [0.0, 0.0]\n", "init_log_std needs algo: ppo and an init"),
+        (MINIMAL + "hyperparams: {learning_rate_schedule: cosine}\n", "cosine"),
+        (MINIMAL + "init_policy: runs/{name}_seed{seed}.zip\n", "{name}"),
         (MINIMAL + "curriculum: {horizon: [200]}\n", "curriculum.horizon"),
         (
             MINIMAL + "curriculum: {start_share: [0.0, 0.9], horizon: [200, 900]}\n",
