@@ -11,10 +11,10 @@ The spec (read with yaml.safe_load) is a list of rows::
 
 Each policy (an SB3 model file with its sidecar) or the expert drives one episode in each of
 the held-out scenes eval_seed(0 … episodes − 1) of the row's level; several policies of one row
-(seeds) are pooled; a row's own ``episodes`` entry overrides --episodes. Writes table.md and
-table.csv (``--append``: adds the rows to them): success and collisions (Wilson), time,
-max_curv_rate and dry_steer (Student-t), 95 % intervals, and the training budget from the
-run records (env steps, wall time).
+(seeds) are pooled, and each seed's success is listed beside; a row's own ``episodes`` entry
+overrides --episodes. Writes table.md and table.csv (``--append``: adds the rows to them):
+success and collisions (Wilson), time, max_curv_rate and dry_steer (Student-t), 95 %
+intervals, and the training budget from the run records (env steps, wall time).
 """
 
 from __future__ import annotations
@@ -25,21 +25,30 @@ import json
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import yaml
 
 from agents.baselines import METRICS, expert_driver, level_ends, policy_driver, table_row
 
 
-def row_ends(row: dict[str, Any], episodes: int) -> list[dict[str, Any]]:
-    ends: list[dict[str, Any]] = []
+def row_ends(row: dict[str, Any], episodes: int) -> list[list[dict[str, Any]]]:
+    """The episode ends of each of the row's drivers (one per seed's policy, or the expert)."""
     if row.get("driver") == "expert":
         env_id, env_config, act = expert_driver()
         env_config = {**env_config, **row.get("env_config", {})}
-        return level_ends(env_id, row["level"], env_config, act, episodes)
+        return [level_ends(env_id, row["level"], env_config, act, episodes)]
+    by_policy = []
     for policy in row["policies"]:
         env_id, env_config, act = policy_driver(policy)
-        ends += level_ends(env_id, row["level"], env_config, act, episodes)
-    return ends
+        by_policy.append(level_ends(env_id, row["level"], env_config, act, episodes))
+    return by_policy
+
+
+def by_seed(groups: list[list[dict[str, Any]]]) -> str:
+    """Each seed's success rate, "—" for a single driver."""
+    if len(groups) < 2:
+        return "—"
+    return " / ".join(f"{np.mean([float(e['success']) > 0.5 for e in g]):.3f}" for g in groups)
 
 
 def budget(row: dict[str, Any]) -> tuple[str, str]:
@@ -74,14 +83,25 @@ def main() -> None:
     )
     args = parser.parse_args()
     rows = yaml.safe_load(args.spec.read_text())
-    header = ["algorithm", "task", "level", "episodes", *METRICS, "env_steps", "train_min"]
+    header = [
+        "algorithm",
+        "task",
+        "level",
+        "episodes",
+        *METRICS,
+        "success by seed",
+        "env_steps",
+        "train_min",
+    ]
     md = [
         "| " + " | ".join(header) + " |",
         "|" + "---|" * len(header),
     ]
     out_rows = []
     for row in rows:
-        result = table_row(row_ends(row, int(row.get("episodes", args.episodes))))
+        groups = row_ends(row, int(row.get("episodes", args.episodes)))
+        result = table_row([e for g in groups for e in g])
+        seeds = by_seed(groups)
         steps, minutes = budget(row)
         out_rows.append(
             {
@@ -92,6 +112,7 @@ def main() -> None:
                 **{m: result[m][0] for m in METRICS},
                 **{f"{m}_low": result[m][1] for m in METRICS},
                 **{f"{m}_high": result[m][2] for m in METRICS},
+                "success_by_seed": seeds,
                 "env_steps": steps,
                 "train_min": minutes,
             }
@@ -100,7 +121,7 @@ def main() -> None:
         md.append(
             f"| {row['algorithm']} | {row['task']} | `{row['level']}` | {result['episodes']} | "
             + " | ".join(cells)
-            + f" | {steps} | {minutes} |"
+            + f" | {seeds} | {steps} | {minutes} |"
         )
         print(md[-1], flush=True)
     args.out.mkdir(parents=True, exist_ok=True)

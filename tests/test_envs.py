@@ -489,10 +489,10 @@ def test_collision_terminates_with_the_penalty():
 
 
 # -- goal-conditioned envs -----------------------------------------------------------------------
-def _goal_transitions(env_id: str) -> list[tuple[Any, ...]]:
+def _goal_transitions(env_id: str, **config: Any) -> list[tuple[Any, ...]]:
     """(achieved, desired, info, reward) per step: an expert episode that parks, then one that
     crashes."""
-    env = make(env_id)
+    env = make(env_id, **config)
     out: list[tuple[Any, ...]] = []
     obs, info = env.reset(seed=eval_seed(0))
     drivers = [expert_actions(env, info["plan"]), itertools.repeat(np.array([-1.0, -1.0]))]
@@ -529,6 +529,44 @@ def test_compute_reward_batched_per_sample_and_step(env_id):
     w = env.task.reward
     collided = np.array([i["collided"] for i in infos[-5:]])
     np.testing.assert_allclose(batched[-5:], w.goal_bonus - w.collision_penalty * collided)
+
+
+def test_goal_needs_stop_pays_the_bonus_once_at_the_success():
+    """By default the bonus is paid in every step inside the goal box (the expert's episode
+    earns it on several steps before it stops); with goal_needs_stop only where the vehicle
+    is also stopped: once, at the success, and never to the crash's moving steps, relabelled or
+    not."""
+    env_id = "park_env/ParallelParkingGoal-v0"  # the tracking goal env shares the mixin
+    default = _goal_transitions(env_id)
+    steps = _goal_transitions(env_id, goal_needs_stop=True)
+    assert len(steps) == len(default)
+    env = make(env_id, goal_needs_stop=True).unwrapped
+    w = env.task.reward
+    extra = np.array([d[3] - s[3] for d, s in zip(default, steps, strict=True)])
+    assert set(np.round(extra, 9)) <= {0.0, w.goal_bonus}  # only the bonus differs
+    assert np.sum(extra > 0) >= 2
+    parked = next(i for i, s in enumerate(steps) if s[2].get("success")) + 1
+    paid = [i for i, s in enumerate(steps[:parked]) if d_bonus(env, s) > 0.5 * w.goal_bonus]
+    assert paid == [parked - 1] and steps[parked - 1][2]["stopped"]
+    achieved = np.stack([s[0] for s in steps])
+    infos = np.array([s[2] for s in steps], dtype=object)
+    relabelled = env.compute_reward(achieved, achieved, infos)  # every goal reached exactly
+    moving = np.array([not i["stopped"] for i in infos])
+    collided = np.array([i["collided"] for i in infos])
+    np.testing.assert_allclose(
+        relabelled, w.goal_bonus * ~moving - w.collision_penalty * collided
+    )
+    assert moving[-5:].all()  # the crash drives at full speed into the car behind
+
+
+def d_bonus(env: Any, step: tuple[Any, ...]) -> float:
+    """The goal bonus in one transition's reward (its reward minus the same without bonus)."""
+    achieved, desired, info, reward = step
+    far = desired + np.array([1e3, 0, 0, 0], dtype=desired.dtype)
+    distance_only = env.compute_reward(achieved, far, info) + env.task.reward.progress * 1e3 * (
+        env.task.vehicle.length
+    )
+    return float(reward - distance_only)
 
 
 def test_sb3_her_with_sac_runs():

@@ -93,6 +93,7 @@ class TaskParams:
     terminate_on_collision: bool
     track_error_limit: float  # m; inf: no limit
     observe_curvature_gain: bool
+    goal_needs_stop: bool
     tracker: TrackerParams
 
     @staticmethod
@@ -120,6 +121,7 @@ class TaskParams:
             terminate_on_collision=c.terminate_on_collision,
             track_error_limit=math.inf if c.track_error_limit is None else c.track_error_limit,
             observe_curvature_gain=c.observe_curvature_gain,
+            goal_needs_stop=c.goal_needs_stop,
             tracker=TrackerParams(),
         )
 

@@ -232,6 +232,12 @@ class EnvConfig:
     * ``observe_curvature_gain``: append the odometry's curvature-gain estimate ĝ
       (:mod:`park_env.sim.odometry`) to the observation as ``10 (ĝ − 1)``, one entry (before
       the residual env's expert action).
+    * ``goal_needs_stop``: goal envs only (others ignore it): the goal bonus of
+      ``compute_reward`` is paid only where the vehicle is also stopped (``info["stopped"]``,
+      |v| < the tolerance's ``stopped_speed``), that is once, at the success that ends the
+      episode. ``False`` (the default, v0's reward): in every step within the tolerance,
+      moving or not, which a policy can farm by driving through the goal box and then
+      ending the episode in a collision (results/baselines/README.md).
     * ``start_share``: (lo, hi), a training curriculum's episode starts: each episode starts
       stopped on the expert's planned path with a share drawn uniformly from [lo, hi] of it
       already driven (:func:`park_env.suites.started_along_plan`); ``0 ≤ lo ≤ hi < 1``.
@@ -264,6 +270,7 @@ class EnvConfig:
     terminate_on_collision: bool = True
     track_error_limit: float | None = None
     observe_curvature_gain: bool = False
+    goal_needs_stop: bool = False
     start_share: tuple[float, float] = (0.0, 0.0)
     start_from: Literal["start_pose", "reversing_point"] = "start_pose"
     reward: RewardWeights = field(default_factory=RewardWeights)

@@ -21,13 +21,18 @@ Rewards
     − progress × d(achieved, desired) − collision_penalty × collided + goal_bonus × reached
 
 with d the pose distance ``|Δx| + |Δy| + L/2 · |Δθ|`` (m) and *reached* the contract's
-position and heading tolerance in the desired pose's frame (speed is not part of a goal, so
-*reached* does not require the vehicle to be stopped; ``info["is_success"]`` does).
-``collided`` comes from ``info["collided"]`` (absent: False).
+position and heading tolerance in the desired pose's frame. Speed is not part of a goal, so by
+default *reached* does not require the vehicle to be stopped (``info["is_success"]`` does);
+with ``config["goal_needs_stop"]`` it does: *reached* also needs ``info["stopped"]`` (|v| below
+the tolerance's ``stopped_speed``, read from the observation's speed entry; a property of the
+state, so HER's relabelled goals keep it), and the bonus is paid once, at the success that ends
+the episode, instead of in every step that passes through the goal box.
+``collided`` comes from ``info["collided"]`` (absent: False), ``stopped`` from
+``info["stopped"]`` (absent: False).
 
 Episode end and info
 --------------------
-As in the underlying env.
+As in the underlying env; every step's info also has ``stopped``.
 
 Version history
 ---------------
@@ -35,6 +40,8 @@ Version history
 * v0, later: the observation space declares finite bounds where they are known
   (:meth:`park_env.envs.batch.ParkingBatch.observation_bounds`); the observations are unchanged,
   so the id keeps its version (docs/reliability.md#observation-bounds).
+* v0, later: ``info["stopped"]`` and the opt-in ``goal_needs_stop`` (off by default: the
+  default reward is unchanged).
 """
 
 from __future__ import annotations
@@ -53,6 +60,7 @@ from park_env.envs.parallel_parking_track import ParallelParkingTrackEnv
 from park_env.metrics import wrapped
 
 GOAL_SIZE = 4
+SPEED_ENTRY = 4  # v / v_max in the base observation (park_env.envs.batch)
 
 
 class GoalConditionedMixin:
@@ -73,12 +81,20 @@ class GoalConditionedMixin:
     def step(self, action: Any) -> Any:
         obs, _, terminated, truncated, info = super().step(action)  # type: ignore[misc]
         goal_obs = goal_observation(obs)
+        info["stopped"] = bool(stopped(obs, self.task))
         reward = self.compute_reward(goal_obs["achieved_goal"], goal_obs["desired_goal"], info)
         return goal_obs, float(reward), terminated, truncated, info
 
     def compute_reward(self, achieved_goal: Any, desired_goal: Any, info: Any) -> Any:
         a = np.asarray(achieved_goal, dtype=float)
-        return goal_reward(a, desired_goal, _collided(info, a.shape[:-1]), self._reward_params())
+        lead = a.shape[:-1]
+        return goal_reward(
+            a,
+            desired_goal,
+            _info_flags(info, "collided", lead),
+            _info_flags(info, "stopped", lead),
+            self._reward_params(),
+        )
 
     def _reward_params(self) -> np.ndarray:
         params = self.__dict__.get("_goal_reward_params")
@@ -100,22 +116,33 @@ def goal_reward_params(task: TaskParams) -> np.ndarray:
             tol.longitudinal,
             tol.lateral,
             tol.heading,
+            1.0 if task.goal_needs_stop else 0.0,
         ]
     )
 
 
-def goal_reward(achieved: Any, desired: Any, collided: Any, params: np.ndarray) -> Any:
+def stopped(obs: np.ndarray, task: TaskParams) -> np.ndarray:
+    """Per observation row: the vehicle at rest, |v| < the tolerance's ``stopped_speed``."""
+    speed = np.abs(np.asarray(obs, dtype=float)[..., SPEED_ENTRY]) * task.max_speed
+    return speed < task.success.stopped_speed
+
+
+def goal_reward(
+    achieved: Any, desired: Any, collided: Any, at_rest: Any, params: np.ndarray
+) -> Any:
     """The goal reward (module docstring) of goals broadcast together: rows ``(..., 4)`` and
-    collision flags of their leading shape; a float for single goals."""
+    collision and stopped flags of their leading shape; a float for single goals."""
     a = np.asarray(achieved, dtype=float)
     d = np.asarray(desired, dtype=float)
     hit = np.asarray(collided, dtype=bool)
-    lead = np.broadcast_shapes(a.shape[:-1], d.shape[:-1], hit.shape)
+    rest = np.asarray(at_rest, dtype=bool)
+    lead = np.broadcast_shapes(a.shape[:-1], d.shape[:-1], hit.shape, rest.shape)
     out = np.empty(math.prod(lead))
     _goal_reward_rows(
         broadcast_rows(a, lead, 1),
         broadcast_rows(d, lead, 1),
         broadcast_rows(hit, lead, 0),
+        broadcast_rows(rest, lead, 0),
         params,
         out,
     )
@@ -154,13 +181,14 @@ def _goal_reward_rows(
     achieved: np.ndarray,
     desired: np.ndarray,
     collided: np.ndarray,
+    at_rest: np.ndarray,
     params: np.ndarray,
     out: np.ndarray,
 ) -> None:
     """:meth:`GoalConditionedMixin.compute_reward` of every row (rows ``j % rows``)."""
     length, progress, collision_penalty, goal_bonus = params[0], params[1], params[2], params[3]
-    tol_long, tol_lat, tol_heading = params[4], params[5], params[6]
-    na, nd, nc = achieved.shape[0], desired.shape[0], collided.shape[0]
+    tol_long, tol_lat, tol_heading, needs_stop = params[4], params[5], params[6], params[7]
+    na, nd, nc, nr = achieved.shape[0], desired.shape[0], collided.shape[0], at_rest.shape[0]
     for j in range(out.shape[0]):
         a, d = achieved[j % na], desired[j % nd]
         dx, dy = (a[0] - d[0]) * length, (a[1] - d[1]) * length
@@ -170,17 +198,20 @@ def _goal_reward_rows(
         along, across = dx * c + dy * s, -dx * s + dy * c
         distance = abs(dx) + abs(dy) + 0.5 * length * abs(dtheta)
         reached = abs(along) <= tol_long and abs(across) <= tol_lat and abs(dtheta) <= tol_heading
+        if needs_stop > 0 and not at_rest[j % nr]:
+            reached = False
         hit = 1.0 if collided[j % nc] else 0.0
         bonus = 1.0 if reached else 0.0
         out[j] = -progress * distance - collision_penalty * hit + goal_bonus * bonus
 
 
-def _collided(info: Any, shape: tuple[int, ...]) -> np.ndarray:
+def _info_flags(info: Any, key: str, shape: tuple[int, ...]) -> np.ndarray:
+    """``info[key]`` of one info or of an array of them (absent: False)."""
     if info is None:
         return np.array(False)
     if isinstance(info, dict):
-        return np.array(bool(info.get("collided", False)))
-    flags = [bool(i.get("collided", False)) for i in np.asarray(info, dtype=object).ravel()]
+        return np.array(bool(info.get(key, False)))
+    flags = [bool(i.get(key, False)) for i in np.asarray(info, dtype=object).ravel()]
     return np.asarray(flags, dtype=bool).reshape(shape)
 
 

@@ -40,6 +40,7 @@ from park_env.envs.parallel_parking_goal import (
     goal_observation_space,
     goal_reward,
     goal_reward_params,
+    stopped,
 )
 from park_env.plan_bank import PlanBank
 from park_env.render import ParkingRenderer
@@ -507,8 +508,10 @@ class ParkingGoalVectorEnv(ParkingVectorEnv):
             # An ended scene's reward is that of its last observation, not its next episode's.
             last = np.where((out.terminated | out.truncated)[:, None], final, obs)
         goal = goal_observation(last)
+        at_rest = stopped(last, self.scenes.batch.task)
+        infos["stopped"], infos["_stopped"] = at_rest, ~restarting
         reward = goal_reward(
-            goal["achieved_goal"], goal["desired_goal"], out.collided, self._reward_params
+            goal["achieved_goal"], goal["desired_goal"], out.collided, at_rest, self._reward_params
         )
         reward = np.where(restarting, 0.0, reward)
         return goal_observation(obs), reward, out.terminated, out.truncated, infos
