@@ -553,9 +553,7 @@ def test_goal_needs_stop_pays_the_bonus_once_at_the_success():
     relabelled = env.compute_reward(achieved, achieved, infos)  # every goal reached exactly
     moving = np.array([not i["stopped"] for i in infos])
     collided = np.array([i["collided"] for i in infos])
-    np.testing.assert_allclose(
-        relabelled, w.goal_bonus * ~moving - w.collision_penalty * collided
-    )
+    np.testing.assert_allclose(relabelled, w.goal_bonus * ~moving - w.collision_penalty * collided)
     assert moving[-5:].all()  # the crash drives at full speed into the car behind
 
 

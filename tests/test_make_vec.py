@@ -220,3 +220,23 @@ def test_make_vec_passes_keyword_arguments_and_rejects_unknown_ones():
         gym.make_vec("park_env/ParallelParking-v0", num_envs=2, autoreset_mode="Disabled")
     with pytest.raises(ValueError, match="no goal-conditioned"):
         ParkingGoalVectorEnv("park_env/ParallelParking-v0", 2)
+
+
+@pytest.mark.parametrize("mode", MODES, ids=str)
+def test_the_goal_vector_env_pays_goal_needs_stop_as_the_single_envs(mode):
+    """The batched goal env's ``stopped`` infos and its goal_needs_stop rewards are those of the
+    single envs, in both autoreset modes."""
+    env_id, n = "park_env/ParallelParkingGoal-v0", 4
+    cfg = {**config_of(env_id), "goal_needs_stop": True}
+    actions = staggered_actions(n)
+    actions[:, 1, 0] = 0.0  # scene 1 stands still and steers
+    batched = run(gym.make_vec(env_id, num_envs=n, config=cfg, autoreset_mode=mode), actions)
+    sync = gym.make_vec(
+        env_id,
+        num_envs=n,
+        vectorization_mode="sync",
+        vector_kwargs={"autoreset_mode": mode},
+        config=cfg,
+    )
+    assert_same(run(sync, actions), batched, env_id)
+    assert any(step[4]["stopped"].any() for step in batched[1:])

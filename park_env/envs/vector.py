@@ -395,6 +395,11 @@ class ParkingVectorEnv(VectorEnv):
         """What ``infos["final_obs"][i]`` holds for an ended scene's last observation row."""
         return row
 
+    def _step_flags(self, last: np.ndarray) -> dict[str, np.ndarray]:
+        """Per-scene flags of this id's step infos from each scene's last observation rows
+        (none here; the goal ids: ``stopped``)."""
+        return {}
+
     def _step(self, actions: Any) -> tuple[np.ndarray, BatchStep, dict[str, Any], np.ndarray]:
         """The scenes' step in the autoreset mode (restarted scenes: reward 0, not ended) with
         the infos in gymnasium's layout, and the final observations (same-step mode)."""
@@ -423,6 +428,12 @@ class ParkingVectorEnv(VectorEnv):
             "collided": out.collided.copy(),
             "_collided": everyone.copy(),
         }
+        last = np.where(done[:, None], final, obs) if same_step else obs
+        flags = self._step_flags(last)
+        for key, values in flags.items():
+            infos[key], infos[f"_{key}"] = values, everyone.copy()
+            for info, value in zip(scene_infos, values.tolist(), strict=True):
+                info[key] = value
         if out.expert_action is not None and out.residual_clipped is not None:
             infos.update(
                 expert_action=out.expert_action.copy(),
@@ -442,7 +453,7 @@ class ParkingVectorEnv(VectorEnv):
         for i in np.flatnonzero(restarted).tolist():
             infos = self._add_info(infos, self.scenes.reset_info(i), i)
         if not everyone.any():  # no scene stepped on: no step entries (as SyncVectorEnv)
-            for key in ("collided", "expert_action", "residual_clipped"):
+            for key in ("collided", "expert_action", "residual_clipped", *flags):
                 infos.pop(key, None)
                 infos.pop(f"_{key}", None)
         return obs, out, infos, final
@@ -508,16 +519,21 @@ class ParkingGoalVectorEnv(ParkingVectorEnv):
             # An ended scene's reward is that of its last observation, not its next episode's.
             last = np.where((out.terminated | out.truncated)[:, None], final, obs)
         goal = goal_observation(last)
-        at_rest = stopped(last, self.scenes.batch.task)
-        infos["stopped"], infos["_stopped"] = at_rest, ~restarting
         reward = goal_reward(
-            goal["achieved_goal"], goal["desired_goal"], out.collided, at_rest, self._reward_params
+            goal["achieved_goal"],
+            goal["desired_goal"],
+            out.collided,
+            stopped(last, self.scenes.batch.task),
+            self._reward_params,
         )
         reward = np.where(restarting, 0.0, reward)
         return goal_observation(obs), reward, out.terminated, out.truncated, infos
 
     def _final_observation(self, row: np.ndarray) -> Any:
         return goal_observation(row)
+
+    def _step_flags(self, last: np.ndarray) -> dict[str, np.ndarray]:
+        return {"stopped": stopped(last, self.scenes.batch.task)}
 
 
 def make_vector_env(
