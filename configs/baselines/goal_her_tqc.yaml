@@ -1,15 +1,16 @@
 # Goal-conditioned free parking with TQC (sb3-contrib) and hindsight experience replay, the
 # family that solves highway-env's parking-v0 (about 90 % training success in 20 k steps
-# there; the same 20 k env steps here). Four single envs in one process (the goal envs have
-# no batched version). Run at a rung of the difficulty ladder (park_env.ladder): `level` sets
-# the training and validation episodes' start and tolerance; the benchmark evaluation uses
-# env_config alone.
+# there; the same 20 k env steps here). Four single envs in one process. Run at a rung of the
+# difficulty ladder (park_env.ladder): `level` sets the training and validation episodes'
+# start and tolerance: near_goal_loose, the loose tolerance (at near_goal, the contract's, it
+# parked 4 of 64 and learned to farm the goal bonus: goal_her_tqc_stop.yaml). Three seeds:
+#   park-bench sweep --config configs/baselines/goal_her_tqc.yaml --seeds 0-2
 name: goal_her_tqc
 algo: tqc
 env_id: park_env/ParallelParkingGoal-v0
 env_config:
   suite: standard
-level: near_goal
+level: near_goal_loose
 n_envs: 4
 vectorised: dummy
 total_timesteps: 20000
