@@ -1,9 +1,11 @@
 """The expert's demonstrations as a Minari dataset (the optional extra ``park_env[minari]``).
 
     park-bench dataset --agent expert --suite standard --episodes N --out DIR [--noise SIGMA]
+                       [--task free|tracking]
 
-The agent drives the free env ``park_env/ParallelParking-v0`` (configured with the vehicle
-and suite alone) as the evaluation drives it: the
+The agent drives the free env ``park_env/ParallelParking-v0`` (``--task tracking``: the
+tracking env ``park_env/ParallelParkingTrack-v0``, whose observation adds the expert's
+reference; configured with the vehicle and suite alone) as the evaluation drives it: the
 expert (:class:`agents.expert.ExpertAgent`) takes the episode's plan from the reset ``info``
 and tracks it from the observation. Episode i is ``reset(seed=train_seed(S + i))`` — a
 *training* scene, never a held-out one — and that seed is stored with the episode, so the
@@ -16,7 +18,8 @@ actions are exactly the actions the env received; the expert sees the states the
 and corrects them. The noise comes from ``default_rng([S, NOISE_STREAM])``.
 
 The dataset goes to ``DIR/<dataset id>`` with the id ``park_env/<suite>/<name>-v0`` (name
-``expert``, or ``noisy-expert-<SIGMA>`` with ``p`` for the decimal point); load it with
+``expert``, or ``noisy-expert-<SIGMA>`` with ``p`` for the decimal point; ``tracking-`` before
+it for the tracking env); load it with
 ``MINARI_DATASETS_PATH=DIR`` and ``minari.load_dataset(id)``. A summary
 (``DIR/<id>.summary.json``: episodes, steps, success and collision shares, returns) is written
 beside it.
@@ -50,6 +53,7 @@ DATA_FORMAT = "arrow"  # pyarrow comes with minari; HDF5 would need h5py (minari
 # Episodes are recorded into Minari's episode buffers directly: its DataCollector wrapper
 # would need jax (minari[create]) to append steps.
 MAX_NOISE = 2.0  # the action box is [-1, 1]: more noise is a random policy
+TASK_ENV_IDS = {"free": FREE_ENV_ID, "tracking": "park_env/ParallelParkingTrack-v0"}
 
 
 @dataclass(frozen=True)
@@ -63,8 +67,11 @@ class DatasetSpec:
     seed: int = 0
     noise: float = 0.0
     vehicle: str = DEFAULT_VEHICLE
+    task: str = "free"
 
     def __post_init__(self) -> None:
+        if self.task not in TASK_ENV_IDS:
+            raise ValueError(f"task must be one of {list(TASK_ENV_IDS)}, got {self.task!r}")
         if self.agent not in BUILTIN_AGENTS:
             raise ValueError(f"agent must be one of {sorted(BUILTIN_AGENTS)}, got {self.agent!r}")
         get_suite(self.suite)
@@ -78,10 +85,14 @@ class DatasetSpec:
             raise ValueError(f"noise must be a number in [0, {MAX_NOISE}], got {self.noise!r}")
 
     @property
+    def env_id(self) -> str:
+        return TASK_ENV_IDS[self.task]
+
+    @property
     def name(self) -> str:
-        if self.noise == 0:
-            return self.agent
-        return f"noisy-{self.agent}-{self.noise:g}".replace(".", "p")
+        name = self.agent if self.noise == 0 else f"noisy-{self.agent}-{self.noise:g}"
+        name = name.replace(".", "p")
+        return name if self.task == "free" else f"{self.task}-{name}"
 
     @property
     def dataset_id(self) -> str:
@@ -107,10 +118,12 @@ def datasets_root(path: Path) -> Iterator[None]:
 
 def _agent(spec: DatasetSpec) -> Agent:
     agent = make_agent(spec.agent, spec.vehicle)
+    # The built-in agents of the free env act from the plan in the reset info and the base
+    # observation's leading entries, which the tracking env's observation begins with too.
     if agent.env_id != FREE_ENV_ID or agent.env_config:
         raise ValueError(
             f"agent {spec.agent!r} acts in {agent.env_id} with {agent.env_config}; the dataset "
-            f"records {FREE_ENV_ID} with the suite's config alone"
+            f"records {spec.env_id} with the suite's config alone"
         )
     return agent
 
@@ -168,7 +181,7 @@ def summary(spec: DatasetSpec, dataset: Any, ends: Sequence[dict[str, Any]]) -> 
     returns = np.array([e["return"] for e in ends])
     return {
         "dataset_id": spec.dataset_id,
-        "env_id": FREE_ENV_ID,
+        "env_id": spec.env_id,
         "env_config": spec.env_config(),
         "agent": spec.agent,
         "noise_std": spec.noise,
@@ -197,7 +210,7 @@ def write_dataset(spec: DatasetSpec, out_dir: str | Path) -> tuple[Any, dict[str
     if target.exists():
         raise ValueError(f"{str(target)!r} exists: remove it or choose another --out")
     out.mkdir(parents=True, exist_ok=True)
-    env = gym.make(FREE_ENV_ID, config=spec.env_config())
+    env = gym.make(spec.env_id, config=spec.env_config())
     try:
         buffers, ends = record_episodes(env, spec)
         noise = f" plus N(0, {spec.noise}²) noise, clipped to [-1, 1]" if spec.noise else ""
@@ -212,7 +225,7 @@ def write_dataset(spec: DatasetSpec, out_dir: str | Path) -> tuple[Any, dict[str
                 algorithm_name=f"park_env {spec.agent}{noise}",
                 author="park_env",
                 description=f"{spec.episodes} episodes of the park_env {spec.agent} in "
-                f"{FREE_ENV_ID} ({spec.vehicle}, suite {spec.suite}){noise}; episode i is "
+                f"{spec.env_id} ({spec.vehicle}, suite {spec.suite}){noise}; episode i is "
                 f"reset(seed=train_seed({spec.seed} + i)).",
                 data_format=DATA_FORMAT,
                 requirements=["park_env"],
@@ -247,6 +260,13 @@ def add_dataset_arguments(parser: argparse.ArgumentParser) -> None:
         "[-1, 1] (the stored actions are the clipped ones; default 0)",
     )
     parser.add_argument(
+        "--task",
+        default="free",
+        choices=list(TASK_ENV_IDS),
+        help="record the free env or the tracking env (its observation adds the expert's "
+        "reference; default free)",
+    )
+    parser.add_argument(
         "--out", type=Path, required=True, metavar="DIR", help="Minari datasets root"
     )
 
@@ -256,7 +276,7 @@ def run_dataset(args: argparse.Namespace) -> int:
 
     def work() -> tuple[DatasetSpec, dict[str, Any]]:
         spec = DatasetSpec(
-            args.agent, args.suite, args.episodes, args.seed, args.noise, args.vehicle
+            args.agent, args.suite, args.episodes, args.seed, args.noise, args.vehicle, args.task
         )
         return spec, write_dataset(spec, args.out)[1]
 

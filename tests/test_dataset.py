@@ -13,14 +13,17 @@ from agents.expert import ExpertAgent  # noqa: E402
 from park_env.suites import train_seed  # noqa: E402
 
 
-@pytest.mark.parametrize("noise", [0.0, 0.3])
-def test_dataset_round_trips_through_the_recovered_env(tmp_path, monkeypatch, noise):
-    spec = DatasetSpec(episodes=2, seed=5, noise=noise, vehicle="car")
+@pytest.mark.parametrize("noise, task", [(0.0, "free"), (0.3, "free"), (0.0, "tracking")])
+def test_dataset_round_trips_through_the_recovered_env(tmp_path, monkeypatch, noise, task):
+    spec = DatasetSpec(episodes=2, seed=5, noise=noise, vehicle="car", task=task)
     _, facts = write_dataset(spec, tmp_path)
     monkeypatch.setenv("MINARI_DATASETS_PATH", str(tmp_path))
     dataset = minari.load_dataset(spec.dataset_id)
     assert dataset.total_episodes == facts["episodes"] == 2
+    if noise == 0:
+        assert facts["success_share"] == 1.0  # the expert parks these training scenes
     env = dataset.recover_environment()
+    assert env.spec is not None and env.spec.id == facts["env_id"] == spec.env_id
     assert env.unwrapped.config.vehicle == "car" and env.unwrapped.config.suite == "standard"
     metadata = list(dataset.storage.get_episode_metadata(range(2)))
     expert = ExpertAgent("car")
@@ -48,6 +51,11 @@ def test_an_existing_dataset_and_bad_noise_are_refused_naming_them(tmp_path):
         DatasetSpec(noise=-0.1)
     with pytest.raises(ValueError, match="agent must be one of"):
         DatasetSpec(agent="policy.zip")
+    with pytest.raises(ValueError, match=r"task must be one of .*'residual'"):
+        DatasetSpec(task="residual")
+    assert DatasetSpec(task="tracking", noise=0.1).dataset_id == (
+        "park_env/standard/tracking-noisy-expert-0p1-v0"
+    )
     spec = DatasetSpec(episodes=1, vehicle="car")
     write_dataset(spec, tmp_path)
     with pytest.raises(ValueError, match="expert-v0' exists"):
