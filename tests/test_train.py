@@ -222,6 +222,18 @@ def test_track_error_limit_ends_an_episode_that_leaves_the_reference_path():
     limited_ends = [bool(limited.step(backwards)[2][0]) for _ in range(30)]
     free_ends = [bool(env.step(backwards)[2][0]) for _ in range(30)]
     assert any(limited_ends) and not any(free_ends)
+    # track_error_along: false counts the lateral error alone: reversing on the path goes on.
+    lateral = ParkingVecEnv(
+        "park_env/ParallelParkingTrack-v0",
+        1,
+        {"vehicle": "car", "track_error_limit": 0.05, "track_error_along": False},
+    )
+    lateral.seed(3)
+    lateral.reset()
+    assert not any(bool(lateral.step(backwards)[2][0]) for _ in range(30))
+    lateral.seed(3)
+    lateral.reset()
+    assert any(bool(lateral.step(full_lock)[2][0]) for _ in range(40))  # off the path still ends
 
 
 def test_config_must_be_plain_yaml_data(tmp_path):

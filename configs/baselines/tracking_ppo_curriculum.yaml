@@ -2,7 +2,8 @@
 # the tracking env (standard suite, default reward), with a reverse curriculum of training
 # starts along the expert's path (from 90-97 % driven back towards the start pose, advancing
 # at 90 % training success), a training horizon that grows with it, and training episodes
-# that end where the vehicle leaves the reference path (track_error_limit, training only).
+# that end where the vehicle leaves the reference path sideways (track_error_limit with the
+# lateral error alone, training only).
 # Validation always from the scene's start pose. Continued by
 # tracking_ppo_curriculum_continued.yaml; results/baselines/README.md. 8 M steps: the
 # curriculum reaches the reversing piece in about 4 M and stalls there (a 17.7 M run:
@@ -15,6 +16,7 @@ env_config:
   suite: standard
 train_env_config:
   track_error_limit: 0.25
+  track_error_along: false  # lateral alone: counted along the path, the first starts never passed
 n_envs: 128
 vectorised: batched
 total_timesteps: 8000000

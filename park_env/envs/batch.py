@@ -92,6 +92,7 @@ class TaskParams:
     preview_spacing: float  # m
     terminate_on_collision: bool
     track_error_limit: float  # m; inf: no limit
+    track_error_along: bool
     observe_curvature_gain: bool
     goal_needs_stop: bool
     tracker: TrackerParams
@@ -120,6 +121,7 @@ class TaskParams:
             preview_spacing=c.preview_spacing,
             terminate_on_collision=c.terminate_on_collision,
             track_error_limit=math.inf if c.track_error_limit is None else c.track_error_limit,
+            track_error_along=c.track_error_along,
             observe_curvature_gain=c.observe_curvature_gain,
             goal_needs_stop=c.goal_needs_stop,
             tracker=TrackerParams(),
@@ -338,7 +340,7 @@ def advance(
 
     Reward terms (weights in :class:`RewardWeights`): progress per metre, along the expert's
     reference (tracking envs) or of :func:`goal_measure` (free envs); goal bonus on success;
-    collision penalty (also charged where the lateral error passes ``track_error_limit``);
+    collision penalty (also charged where the tracking error passes ``track_error_limit``);
     time penalty per second; |Δκ| steering-effort penalty per m⁻¹; with
     ``reference_shaping`` the lateral distance to the reference, per metre and second.
     ``expert_action`` and ``residual_clipped`` (residual task) pass into the result.
@@ -389,6 +391,7 @@ def advance(
         reference_shaping,
         task.terminate_on_collision,
         task.track_error_limit,
+        task.track_error_along,
         task.max_episode_steps,
         np.empty((task.collision_substeps, n, 3)),
         np.empty((n, 3), dtype=bool),

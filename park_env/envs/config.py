@@ -229,6 +229,10 @@ class EnvConfig:
       or overshooting a stop) exceeds it ends there (terminated, charged the collision
       penalty), so exploration away from the path costs a few steps instead of the rest of
       the episode. Every env id (the free env's reference is the same plan, never observed).
+    * ``track_error_along``: with ``track_error_limit``, whether the distance counts the error
+      along the path (the default) or the lateral error alone (off the path only: driving the
+      wrong way along it is not cut short; what a policy learning from scratch needs while it
+      does not yet know which way to drive).
     * ``observe_curvature_gain``: append the odometry's curvature-gain estimate ĝ
       (:mod:`park_env.sim.odometry`) to the observation as ``10 (ĝ − 1)``, one entry (before
       the residual env's expert action).
@@ -269,6 +273,7 @@ class EnvConfig:
     preview_spacing: float | None = None
     terminate_on_collision: bool = True
     track_error_limit: float | None = None
+    track_error_along: bool = True
     observe_curvature_gain: bool = False
     goal_needs_stop: bool = False
     start_share: tuple[float, float] = (0.0, 0.0)

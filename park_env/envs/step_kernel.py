@@ -77,6 +77,7 @@ def advance_rows(
     reference_shaping: bool,
     terminate_on_collision: bool,
     track_error_limit: float,
+    track_error_along: bool,
     max_episode_steps: int,
     poses: FloatArray,
     flags: BoolArray,
@@ -189,8 +190,10 @@ def advance_rows(
             r -= shaping * track_error * dt
         if success:
             r += goal_bonus
-        # Off the path, or behind or past its progress point (driving the wrong way).
-        off_track = np.hypot(lateral, along) > track_error_limit and not success
+        # Off the path, or (track_error_along) behind or past its progress point (driving the
+        # wrong way).
+        error = np.hypot(lateral, along) if track_error_along else abs(lateral)
+        off_track = error > track_error_limit and not success
         if hit or off_track:
             r -= collision_penalty
         reward[j] = r
