@@ -9,7 +9,8 @@ ladder (:mod:`park_env.ladder`) over held-out scenes, and learning curves from r
   and :func:`expert_driver` (the expert tracker from the level's start: the residual env with a
   zero residual).
 * :func:`table_row` summarises the ends with 95 % intervals (Wilson for shares, Student-t for
-  means; pooled over the seeds' episodes when several runs make one row).
+  means; pooled over the seeds' episodes when several runs make one row);
+  :func:`metric_cells` and :func:`success_by_seed` format them for the tables.
 * :func:`curve_points` reads a run record's validations (success against env steps and wall
   time) for the learning-curve figures.
 """
@@ -86,6 +87,12 @@ def policy_driver(policy: str | Path) -> tuple[str, dict[str, Any], Act]:
     return env_id, env_config, act
 
 
+def policy_ends(policy: str | Path, level: str, episodes: int) -> list[dict[str, Any]]:
+    """:func:`level_ends` of a policy file (its sidecar's env) at ``level``."""
+    env_id, env_config, act = policy_driver(policy)
+    return level_ends(env_id, level, env_config, act, episodes)
+
+
 def expert_driver() -> tuple[str, dict[str, Any], Act]:
     """The expert tracker from each level's start: the residual env with a zero residual."""
     return RESIDUAL_ID, {}, lambda obs: np.zeros((len(obs), 2))
@@ -103,6 +110,29 @@ def table_row(ends: Sequence[dict[str, Any]]) -> dict[str, Any]:
             est = t_interval(values)
         row[metric] = (est.mean, est.low, est.high)
     return row
+
+
+def success_by_seed(groups: Sequence[Sequence[dict[str, Any]]]) -> str:
+    """Each driver's (seed's) success rate, "—" for a single driver."""
+    if len(groups) < 2:
+        return "—"
+    return " / ".join(f"{np.mean([float(e['success']) > 0.5 for e in g]):.3f}" for g in groups)
+
+
+def estimate_cell(value: tuple[float, float, float], digits: int = 3) -> str:
+    """``mean [low, high]`` of a :func:`table_row` entry ("—" for none, the mean alone where
+    the interval is undefined)."""
+    mean, low, high = value
+    if mean != mean:
+        return "—"
+    if low != low:
+        return f"{mean:.{digits}f}"
+    return f"{mean:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+
+
+def metric_cells(row: dict[str, Any]) -> list[str]:
+    """The :data:`METRICS` cells of a :func:`table_row` (shares to 3 digits, others to 2)."""
+    return [estimate_cell(row[m], 3 if m in ("success", "collision") else 2) for m in METRICS]
 
 
 def curve_points(record: str | Path) -> list[dict[str, Any]]:

@@ -1,8 +1,9 @@
 """Training sweeps: one config over seeds and a grid of overrides, run one after another or as
 Ray tasks, with a table across seeds and learning curves.
 
-    park-bench sweep --config CONFIG --seeds 0-2 [--grid KEY=V1,V2 ...] [--set KEY=VALUE ...]
-                     [--backend local|ray] [--workers W] [--address ADDR] [--out DIR]
+    park-bench sweep --config CONFIG [CONFIG ...] --seeds 0-2 [--grid KEY=V1,V2 ...]
+                     [--set KEY=VALUE ...] [--backend local|ray] [--workers W] [--address ADDR]
+                     [--out DIR] [--evaluate EPISODES]
 
 Each grid point is the config with its overrides (``--set`` first, then the point's) and the
 name ``<config name>__<key>-<value>...`` (the config's own name without a grid); each run is
@@ -18,6 +19,17 @@ validation success and collision rates, env steps and wall time), ``curves.png``
 ``curves.csv`` (:func:`agents.curves.save_curves`, one line per run), ``curves_mean.png``
 (per grid point the mean over its seeds with the 95 % interval shaded) and ``sweep.json``
 (the parameters).
+
+``--evaluate EPISODES`` then scores every completed run's shipped policy on the held-out scenes
+``eval_seed(0 … EPISODES − 1)`` at its config's level (``start``, the benchmark's task, where
+the config names none; :func:`agents.baselines.policy_ends`) and adds per grid point, its
+seeds' episodes pooled, success and collisions (Wilson), time, ``max_curv_rate`` and
+``dry_steer`` (Student-t) with 95 % intervals and each seed's success, to ``sweep.md`` and
+``evaluation.csv``: the RL baseline table's row of the config.
+
+Several configs run one after another (a later one may start from an earlier one's policies,
+``init_policy`` with ``{seed}``), each into ``DIR/sweep_<name>`` (default ``runs/``); with
+``--evaluate`` their rows are gathered in ``DIR/table.md``: the baseline table from one command.
 A run that fails is reported by name after the others finish (exit code 3).
 """
 
@@ -33,7 +45,7 @@ import re
 import sys
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -215,12 +227,86 @@ def _progress(run: SweepRun, outcome: Any, done: int, total: int) -> None:
     print(f"sweep: {done}/{total} {run.name} {state}", file=sys.stderr)
 
 
+EVALUATION_HEADER = (
+    "| point | level | episodes | success | collision | time | max_curv_rate | dry_steer "
+    "| success by seed |\n|---|---|---|---|---|---|---|---|---|"
+)
+
+
+def evaluation_rows(
+    runs: Sequence[SweepRun], rows: Sequence[dict[str, Any]], out: Path, episodes: int
+) -> list[dict[str, Any]]:
+    """Per grid point: its completed runs' shipped policies on ``episodes`` held-out scenes at
+    the config's level, pooled (:func:`agents.baselines.table_row`), with each seed's ends."""
+    from agents.baselines import policy_ends, table_row  # SB3 and torch only here
+
+    done = {r["run"] for r in rows if r["status"] == "completed"}
+    table = []
+    for point in dict.fromkeys(run.point for run in runs):
+        mine = [run for run in runs if run.point == point and run.name in done]
+        if not mine:
+            continue
+        level = mine[0].config.level or "start"
+        groups = [policy_ends(out / f"{run.name}.zip", level, episodes) for run in mine]
+        table.append(
+            {
+                "point": point,
+                "level": level,
+                "groups": groups,
+                **table_row([e for g in groups for e in g]),
+            }
+        )
+    return table
+
+
+def evaluation_markdown(table: Sequence[dict[str, Any]]) -> list[str]:
+    """The lines of :data:`EVALUATION_HEADER`'s table."""
+    from agents.baselines import metric_cells, success_by_seed
+
+    lines = [EVALUATION_HEADER]
+    for row in table:
+        cells = " | ".join(metric_cells(row))
+        lines.append(
+            f"| `{row['point']}` | `{row['level']}` | {row['episodes']} | {cells} | "
+            f"{success_by_seed(row['groups'])} |"
+        )
+    return lines
+
+
+def write_evaluation_csv(table: Sequence[dict[str, Any]], path: Path) -> None:
+    from agents.baselines import METRICS, success_by_seed
+
+    with path.open("w", newline="") as f:
+        writer = csv.writer(f, lineterminator="\n")
+        writer.writerow(
+            [
+                "point",
+                "level",
+                "episodes",
+                *(f"{m}{s}" for m in METRICS for s in ("", "_low", "_high")),
+                "success_by_seed",
+            ]
+        )
+        for row in table:
+            values = [x for m in METRICS for x in row[m]]
+            writer.writerow(
+                [
+                    row["point"],
+                    row["level"],
+                    row["episodes"],
+                    *values,
+                    success_by_seed(row["groups"]),
+                ]
+            )
+
+
 @dataclass(frozen=True)
 class SweepResult:
     rows: list[dict[str, Any]]
     failures: list[tuple[str, str]]  # (run, error)
     out_dir: Path
     summary: str
+    evaluation: list[dict[str, Any]] = field(default_factory=list)
 
 
 def sweep(
@@ -233,16 +319,20 @@ def sweep(
     workers: int | None = None,
     address: str | None = None,
     overwrite: bool = False,
+    evaluate: int = 0,
 ) -> SweepResult:
     """Train every run of :func:`plan_runs` and write the table and the curves (see the
     module docstring). ``workers``: Ray tasks at once (default ``min(2, cpu count)`` on a
-    local Ray, every CPU of the cluster at ``address``)."""
+    local Ray, every CPU of the cluster at ``address``). ``evaluate``: held-out episodes per
+    run's policy (0: none)."""
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {list(BACKENDS)}, got {backend!r}")
     if address is not None and backend != "ray":
         raise ValueError(f"an address ({address!r}) needs the ray backend")
     if workers is not None and (isinstance(workers, bool) or workers < 1):
         raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    if isinstance(evaluate, bool) or not isinstance(evaluate, int) or evaluate < 0:
+        raise ValueError(f"evaluate must be an integer >= 0 (episodes), got {evaluate!r}")
     probe = load_config(config_path, overrides)
     out = Path(out_dir) if out_dir is not None else Path("runs") / f"sweep_{probe.name}"
     # An absolute folder, whatever the working directory of a worker.
@@ -277,6 +367,16 @@ def sweep(
     summary = sweep_markdown(rows, str(config_path), seeds)
     if not rows:  # nothing ran: an earlier sweep's table in ``out`` stays as it was
         return SweepResult(rows, failures, out, summary)
+    evaluation = evaluation_rows(runs, rows, out, evaluate) if evaluate else []
+    if evaluation:
+        summary += (
+            f"\n## Held-out evaluation\n\nEach run's shipped policy on {evaluate} held-out "
+            "scenes at its config's level, the seeds' episodes pooled: 95 % intervals "
+            "(Wilson for shares, Student-t for means).\n\n"
+            + "\n".join(evaluation_markdown(evaluation))
+            + "\n"
+        )
+        write_evaluation_csv(evaluation, out / "evaluation.csv")
     with (out / "sweep.csv").open("w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(COLUMNS), lineterminator="\n")
         writer.writeheader()
@@ -301,16 +401,23 @@ def sweep(
         "address": address,
         "runs": [run.name for run in runs],
         "failures": failures,
+        "evaluate": evaluate,
         "wall_time_s": round(time.monotonic() - started, 1),
     }
     (out / "sweep.json").write_text(json.dumps(params, indent=1) + "\n")
-    return SweepResult(rows, failures, out, summary)
+    return SweepResult(rows, failures, out, summary, evaluation)
 
 
 # -- the command -------------------------------------------------------------------------------
 def add_sweep_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``park-bench sweep`` (pair with :func:`run_sweep`)."""
-    parser.add_argument("--config", required=True, type=Path, help="YAML training config")
+    parser.add_argument(
+        "--config",
+        required=True,
+        type=Path,
+        nargs="+",
+        help="YAML training config(s); several run one after another, each into DIR/sweep_<name>",
+    )
     parser.add_argument(
         "--seeds", required=True, metavar="LIST", help="run seeds, e.g. 0-2 or 0,3,5-6"
     )
@@ -350,29 +457,67 @@ def add_sweep_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="remove earlier runs' files of the same names in DIR first (else they are refused)",
     )
+    parser.add_argument(
+        "--evaluate",
+        type=int,
+        default=0,
+        metavar="EPISODES",
+        help="score each run's policy on this many held-out scenes at its config's level; "
+        "several configs: their rows gathered in DIR/table.md (default 0: none)",
+    )
+
+
+def sweep_configs(args: argparse.Namespace) -> list[SweepResult]:
+    """Every ``--config`` swept in order (several: each into ``DIR/sweep_<name>``), with the
+    gathered evaluation table in ``DIR/table.md``."""
+    configs, seeds, grid = list(args.config), parse_seeds(args.seeds), parse_grid(args.grid)
+    several = len(configs) > 1
+    root = Path(args.out) if args.out is not None else Path("runs")
+    for path in configs:  # every config valid before the first trains
+        load_config(path, args.overrides)
+    results = []
+    for path in configs:
+        name = load_config(path, args.overrides).name
+        out = root / f"sweep_{name}" if several else args.out
+        results.append(
+            sweep(
+                path,
+                seeds,
+                grid,
+                args.overrides,
+                out,
+                args.backend,
+                args.workers,
+                args.address,
+                args.overwrite,
+                args.evaluate,
+            )
+        )
+    rows = [row for result in results for row in result.evaluation]
+    if several and rows:
+        root.mkdir(parents=True, exist_ok=True)
+        table = "\n".join(evaluation_markdown(rows))
+        (root / "table.md").write_text(
+            f"# Held-out evaluation of {len(configs)} swept configs, seeds {args.seeds}\n\n"
+            f"{args.evaluate} held-out scenes per run at its config's level; the seeds' "
+            "episodes pooled, 95 % intervals (Wilson for shares, Student-t for means).\n\n"
+            f"{table}\n"
+        )
+    return results
 
 
 def run_sweep(args: argparse.Namespace) -> int:
     """Run ``park-bench sweep``; 0 ok, 1 output error, 2 bad input, 3 runs failed."""
-    code, result = guarded(
-        lambda: sweep(
-            args.config,
-            parse_seeds(args.seeds),
-            parse_grid(args.grid),
-            args.overrides,
-            args.out,
-            args.backend,
-            args.workers,
-            args.address,
-            args.overwrite,
-        )
-    )
-    if result is None:
+    code, results = guarded(lambda: sweep_configs(args))
+    if results is None:
         return code
-    print(result.summary)
-    if result.failures:
-        listed = "; ".join(f"{name}: {error}" for name, error in result.failures)
-        print(f"park-bench: error: {len(result.failures)} run(s) failed: {listed}", file=sys.stderr)
+    failures = [f for result in results for f in result.failures]
+    for result in results:
+        print(result.summary)
+    if failures:
+        listed = "; ".join(f"{name}: {error}" for name, error in failures)
+        print(f"park-bench: error: {len(failures)} run(s) failed: {listed}", file=sys.stderr)
         return EXIT_RUNS_FAILED
-    print(f"wrote {len(result.rows)} runs and the table to {result.out_dir}", file=sys.stderr)
+    for result in results:
+        print(f"wrote {len(result.rows)} runs and the table to {result.out_dir}", file=sys.stderr)
     return EXIT_OK

@@ -25,10 +25,17 @@ import json
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import yaml
 
-from agents.baselines import METRICS, expert_driver, level_ends, policy_driver, table_row
+from agents.baselines import (
+    METRICS,
+    expert_driver,
+    level_ends,
+    metric_cells,
+    policy_ends,
+    success_by_seed,
+    table_row,
+)
 
 
 def row_ends(row: dict[str, Any], episodes: int) -> list[list[dict[str, Any]]]:
@@ -37,18 +44,7 @@ def row_ends(row: dict[str, Any], episodes: int) -> list[list[dict[str, Any]]]:
         env_id, env_config, act = expert_driver()
         env_config = {**env_config, **row.get("env_config", {})}
         return [level_ends(env_id, row["level"], env_config, act, episodes)]
-    by_policy = []
-    for policy in row["policies"]:
-        env_id, env_config, act = policy_driver(policy)
-        by_policy.append(level_ends(env_id, row["level"], env_config, act, episodes))
-    return by_policy
-
-
-def by_seed(groups: list[list[dict[str, Any]]]) -> str:
-    """Each seed's success rate, "—" for a single driver."""
-    if len(groups) < 2:
-        return "—"
-    return " / ".join(f"{np.mean([float(e['success']) > 0.5 for e in g]):.3f}" for g in groups)
+    return [policy_ends(policy, row["level"], episodes) for policy in row["policies"]]
 
 
 def budget(row: dict[str, Any]) -> tuple[str, str]:
@@ -62,15 +58,6 @@ def budget(row: dict[str, Any]) -> tuple[str, str]:
     s = "/".join(f"{x / 1e6:.2f} M" for x in steps)
     m = "/".join(f"{x:.1f}" for x in minutes)
     return s, m
-
-
-def cell(value: tuple[float, float, float], digits: int = 3) -> str:
-    mean, low, high = value
-    if mean != mean:
-        return "—"
-    if low != low:
-        return f"{mean:.{digits}f}"
-    return f"{mean:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
 
 
 def main() -> None:
@@ -101,7 +88,7 @@ def main() -> None:
     for row in rows:
         groups = row_ends(row, int(row.get("episodes", args.episodes)))
         result = table_row([e for g in groups for e in g])
-        seeds = by_seed(groups)
+        seeds = success_by_seed(groups)
         steps, minutes = budget(row)
         out_rows.append(
             {
@@ -117,7 +104,7 @@ def main() -> None:
                 "train_min": minutes,
             }
         )
-        cells = [cell(result[m], 3 if m in ("success", "collision") else 2) for m in METRICS]
+        cells = metric_cells(result)
         md.append(
             f"| {row['algorithm']} | {row['task']} | `{row['level']}` | {result['episodes']} | "
             + " | ".join(cells)

@@ -1,7 +1,8 @@
 """The shipped Minari datasets' recipe: 300 episodes of the expert and 300 of the noisy expert
-(action noise std 0.1, clipped to [-1, 1]) on the ``standard`` suite (ROMEO-4R, training
-scenes), written to ``datasets/`` (not committed) and summarised in
-``results/datasets/summary.md`` and ``summary.json`` (committed).
+(action noise std 0.1, clipped to [-1, 1]) in the free env, and 300 of the expert in the
+tracking env, on the ``standard`` suite (ROMEO-4R, training scenes), written to ``datasets/``
+(not committed) and summarised in ``results/datasets/summary.md`` and ``summary.json``
+(committed).
 
     python scripts/expert_datasets.py [--episodes 300] [--out datasets]
 
@@ -18,7 +19,7 @@ from pathlib import Path
 
 from agents.dataset import DatasetSpec, write_dataset
 
-NOISES = (0.0, 0.1)
+DATASETS = (("free", 0.0), ("free", 0.1), ("tracking", 0.0))  # (task, action noise std)
 SUMMARY = Path("results/datasets")
 
 
@@ -28,9 +29,10 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=Path("datasets"))
     args = parser.parse_args()
     rows = []
-    for noise in NOISES:
+    for task, noise in DATASETS:
         start = time.monotonic()
-        _, facts = write_dataset(DatasetSpec(episodes=args.episodes, noise=noise), args.out)
+        spec = DatasetSpec(episodes=args.episodes, noise=noise, task=task)
+        _, facts = write_dataset(spec, args.out)
         files = list((args.out / facts["dataset_id"]).rglob("*"))
         facts["size_mb"] = round(sum(f.stat().st_size for f in files if f.is_file()) / 1e6, 1)
         facts["wall_time_s"] = round(time.monotonic() - start)
@@ -43,8 +45,9 @@ def main() -> None:
         "",
         "Made by `python scripts/expert_datasets.py` (each dataset is "
         "`park-bench dataset --agent expert --suite standard --episodes "
-        f"{args.episodes} --out datasets [--noise 0.1]`); the datasets themselves are not "
-        "committed. Env `park_env/ParallelParking-v0`, ROMEO-4R, suite `standard`; episode i "
+        f"{args.episodes} --out datasets [--noise 0.1] [--task tracking]`); the datasets "
+        "themselves are not committed. Env `park_env/ParallelParking-v0` (`tracking-`: "
+        "`park_env/ParallelParkingTrack-v0`), ROMEO-4R, suite `standard`; episode i "
         "is `reset(seed=train_seed(i))`, a training scene. Time on a 2-core machine shared "
         "with other jobs.",
         "",

@@ -93,3 +93,49 @@ def test_the_command_exits_2_naming_bad_seeds(capsys):
 
     assert main(["sweep", "--config", str(RESIDUAL), "--seeds", "2-1"]) == 2
     assert "--seeds must look like 0-2 or 0,3,5-6, got '2-1'" in capsys.readouterr().err
+
+
+def test_two_chained_configs_and_their_held_out_table_come_from_one_command(
+    tmp_path, monkeypatch, capsys
+):
+    """The tracking curriculum's two stages in one sweep: each seed's second stage starts from
+    its own first stage (init_policy with {seed}, relative to the working directory), and
+    --evaluate scores every run's policy on held-out scenes into sweep.md, evaluation.csv and
+    the gathered table.md."""
+    from park_env.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    configs = Path(__file__).resolve().parents[1] / "configs" / "baselines"
+    small = [f"--set={item}" for item in (*TINY, "policy.net_arch=[16, 16]")]
+    args = [
+        "sweep",
+        "--config",
+        str(configs / "tracking_ppo_curriculum.yaml"),
+        str(configs / "tracking_ppo_curriculum_continued.yaml"),
+        "--seeds",
+        "1",
+        *small,
+        "--evaluate",
+        "2",
+    ]
+    assert main(args) == 0, capsys.readouterr().err
+    first, second = (
+        Path("runs/sweep_tracking_ppo_curriculum"),
+        Path("runs/sweep_tracking_ppo_curriculum_continued"),
+    )
+    for seed in (1,):
+        record = json.loads(
+            (second / f"tracking_ppo_curriculum_continued_seed{seed}.run.json").read_text()
+        )
+        assert record["config"]["init_policy"].endswith("_seed{seed}/final_model.zip")
+        assert (first / f"tracking_ppo_curriculum_seed{seed}" / "final_model.zip").is_file()
+    for out in (first, second):
+        assert "## Held-out evaluation" in (out / "sweep.md").read_text()
+        lines = (out / "evaluation.csv").read_text().splitlines()
+        assert lines[0].startswith("point,level,episodes,success,success_low")
+        assert len(lines) == 2 and ",start,2," in lines[1]
+    table = Path("runs/table.md").read_text()
+    assert "| `tracking_ppo_curriculum` | `start` | 2 |" in table
+    assert "| `tracking_ppo_curriculum_continued` | `start` | 2 |" in table
+    # A bad config among several is found before anything trains.
+    assert main([*args[:3], "missing.yaml", *args[4:]]) == 2
