@@ -23,8 +23,8 @@
 - algorithm: the same stage 2, seed 1 (from the same stage 1)
   task: tracking
   level: start
-  policies: [results/baselines/runs/tracking_ppo_curriculum_continued_seed1.zip]
-  records: [results/baselines/runs/tracking_ppo_curriculum_continued_seed1.run.json]
+  policies: [results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed1.zip]
+  records: [results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed1.run.json]
 - algorithm: BC + DAgger residual clone, shipped (reference, 0 RL steps)
   task: residual
   level: start_disturbed
@@ -50,3 +50,26 @@
   level: start
   policies: [results/policies/free_bc_clone_ppo_backplay_seed0.zip]
   records: [results/policies/free_bc_clone_ppo_backplay_seed0.run.json]
+- algorithm: PPO from scratch, two stages, 3 seeds (stage 2 with decaying LR and the excess curvature-rate term)
+  task: tracking
+  level: start
+  policies: [results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed0.zip, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed1.zip, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed2.zip]
+  records: [results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed0.run.json, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed1.run.json, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed2.run.json]
+- algorithm: the same stage 2 from the earlier 17.7 M stage-1 run (seed 0)
+  task: tracking
+  level: start
+  policies: [results/baselines/runs/tracking_ppo_curriculum_continued_oldstage1_seed0.zip]
+  records: [results/baselines/runs/tracking_ppo_curriculum_continued_oldstage1_seed0.run.json]
+# TQC rows: their policies (3.5 MB each) are not committed; `park-bench sweep --config
+# configs/baselines/goal_her_tqc.yaml configs/baselines/goal_her_tqc_stop.yaml --seeds 0-2`
+# remakes them in runs/ (records, sidecars and sweep tables: results/baselines/sweeps/).
+- algorithm: TQC + HER, default goal reward (3 seeds)
+  task: goal
+  level: near_goal_loose
+  policies: [runs/sweep_goal_her_tqc/goal_her_tqc_seed0.zip, runs/sweep_goal_her_tqc/goal_her_tqc_seed1.zip, runs/sweep_goal_her_tqc/goal_her_tqc_seed2.zip]
+  records: [results/baselines/sweeps/goal_her_tqc/goal_her_tqc_seed0.run.json, results/baselines/sweeps/goal_her_tqc/goal_her_tqc_seed1.run.json, results/baselines/sweeps/goal_her_tqc/goal_her_tqc_seed2.run.json]
+- algorithm: TQC + HER, goal bonus only when stopped (goal_needs_stop, 3 seeds)
+  task: goal
+  level: near_goal
+  policies: [runs/sweep_goal_her_tqc_stop/goal_her_tqc_stop_seed0.zip, runs/sweep_goal_her_tqc_stop/goal_her_tqc_stop_seed1.zip, runs/sweep_goal_her_tqc_stop/goal_her_tqc_stop_seed2.zip]
+  records: [results/baselines/sweeps/goal_her_tqc_stop/goal_her_tqc_stop_seed0.run.json, results/baselines/sweeps/goal_her_tqc_stop/goal_her_tqc_stop_seed1.run.json, results/baselines/sweeps/goal_her_tqc_stop/goal_her_tqc_stop_seed2.run.json]
