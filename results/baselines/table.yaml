@@ -15,12 +15,12 @@
   level: start
   policies: [results/baselines/runs/tracking_ppo_curriculum_seed0.final.zip]
   records: [results/baselines/runs/tracking_ppo_curriculum_seed0.run.json]
-- algorithm: PPO from scratch, stage 2 (whole-path starts, speed noise reset), shipped
+- algorithm: PPO from scratch, stage 2 (whole-path starts, speed noise reset; constant LR, no curvature-rate term), earlier recipe
   task: tracking
   level: start
-  policies: [results/policies/tracking_ppo_curriculum_continued_seed0.zip]
-  records: [results/policies/tracking_ppo_curriculum_continued_seed0.run.json]
-- algorithm: the same stage 2, seed 1 (from the same stage 1)
+  policies: [results/baselines/runs/tracking_ppo_curriculum_continued_constlr_seed0.zip]
+  records: [results/baselines/runs/tracking_ppo_curriculum_continued_constlr_seed0.run.json]
+- algorithm: the same earlier stage 2, seed 1 (from the same stage 1)
   task: tracking
   level: start
   policies: [results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed1.zip]
