@@ -74,6 +74,22 @@ def assert_same(expected: Any, got: Any, where: str) -> None:
         np.testing.assert_array_equal(got, expected, err_msg=where)
 
 
+def batched_and_sync(
+    env_id: str, cfg: dict[str, Any], mode: Any, actions: np.ndarray
+) -> tuple[list[Any], list[Any]]:
+    """What the batched vector env and a SyncVectorEnv of single envs return for the actions."""
+    n = actions.shape[1]
+    batched = run(gym.make_vec(env_id, num_envs=n, config=cfg, autoreset_mode=mode), actions)
+    sync = gym.make_vec(
+        env_id,
+        num_envs=n,
+        vectorization_mode="sync",
+        vector_kwargs={"autoreset_mode": mode},
+        config=cfg,
+    )
+    return batched, run(sync, actions)
+
+
 def ends(steps: list[Any]) -> np.ndarray:
     return np.array([s[2] | s[3] for s in steps[1:]])
 
@@ -123,20 +139,12 @@ def test_make_vec_replays_the_vector_class_built_directly(env_id, mode):
 def test_make_vec_replays_sync_vector_env_of_single_envs(env_id, mode):
     n = 4
     actions = staggered_actions(n)
-    cfg = config_of(env_id)
-    batched = run(gym.make_vec(env_id, num_envs=n, config=cfg, autoreset_mode=mode), actions)
-    sync = gym.make_vec(
-        env_id,
-        num_envs=n,
-        vectorization_mode="sync",
-        vector_kwargs={"autoreset_mode": mode},
-        config=cfg,
-    )
+    batched, sync = batched_and_sync(env_id, config_of(env_id), mode, actions)
     # observations (goal ids: dicts), rewards (next step: 0 where a scene restarts; goal ids
     # in same-step mode: the goal reward of the last observation where a scene ended), episode
     # ends, and the infos (same step: final_obs and final_info; next step: the episode's
     # metrics at top level, then the reset info)
-    assert_same(run(sync, actions), batched, env_id)
+    assert_same(sync, batched, env_id)
     done = ends(batched)
     assert np.any((done.sum(axis=1) > 0) & (done.sum(axis=1) < n))
 
@@ -230,13 +238,6 @@ def test_the_goal_vector_env_pays_goal_needs_stop_as_the_single_envs(mode):
     cfg = {**config_of(env_id), "goal_needs_stop": True}
     actions = staggered_actions(n)
     actions[:, 1, 0] = 0.0  # scene 1 stands still and steers
-    batched = run(gym.make_vec(env_id, num_envs=n, config=cfg, autoreset_mode=mode), actions)
-    sync = gym.make_vec(
-        env_id,
-        num_envs=n,
-        vectorization_mode="sync",
-        vector_kwargs={"autoreset_mode": mode},
-        config=cfg,
-    )
-    assert_same(run(sync, actions), batched, env_id)
+    batched, sync = batched_and_sync(env_id, cfg, mode, actions)
+    assert_same(sync, batched, env_id)
     assert any(step[4]["stopped"].any() for step in batched[1:])
