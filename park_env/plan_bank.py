@@ -22,13 +22,16 @@ config and the source code of :mod:`park_env.core`, :mod:`park_env.suites` and t
 the numpy version), so a changed planner never reuses a stale bank. The cache dir is
 ``$PARK_ENV_CACHE_DIR``, else ``$XDG_CACHE_HOME/park_env``, else ``~/.cache/park_env``. A file
 is written to a temporary name and renamed, so an interrupted build leaves nothing half-written.
-Files hold pickles: the cache dir must be the user's own.
+A file holds flat tables (one row per episode) and the paths' columns, which a process maps once
+and reads in place, and each planner's full plan as a compressed pickle, read only when a field
+of the plan that a reset does not need is asked for: the cache dir must be the user's own.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import math
 import mmap
 import multiprocessing
 import os
@@ -48,12 +51,13 @@ from tqdm import tqdm
 
 from park_env.core.path import PathSamples
 from park_env.core.planner import Plan
+from park_env.core.scene import Scene
 from park_env.core.vehicle import vehicle_preset
-from park_env.suites import EpisodeSpec, get_suite, sample_episode
-from park_env.tracking import PATH_FIELDS
+from park_env.suites import Disturbance, EpisodeSpec, get_suite, sample_episode
+from park_env.tracking import PATH_FIELDS, path_pieces
 
 CACHE_DIR_VARIABLE = "PARK_ENV_CACHE_DIR"
-FORMAT_VERSION = 2
+FORMAT_VERSION = 3  # flat tables (2: a pickle per episode)
 _TRAILER = struct.Struct("<Q")  # the index's offset, at the end of a bank file
 StateKey = tuple[int, int, int, int]  # PCG64 state, increment, has_uint32, uinteger
 
@@ -145,6 +149,14 @@ class BankSpec:
         if isinstance(e, bool) or not isinstance(e, int) or e < 1:
             raise ValueError(f"BankSpec.episodes must be an integer >= 1, got {e!r}")
 
+    def to_dict(self) -> dict[str, Any]:
+        d = {f.name: getattr(self, f.name) for f in fields(self)}
+        return {**d, "seeds": [self.seeds.start, self.seeds.stop]}
+
+    @staticmethod
+    def from_dict(d: dict[str, Any]) -> BankSpec:
+        return BankSpec(**{**d, "seeds": range(*d["seeds"])})
+
     @property
     def file_name(self) -> str:
         c = "-curriculum" if self.curriculum else ""
@@ -155,24 +167,46 @@ class BankSpec:
         return base / "plan_bank" / bank_key(self.vehicle, self.suite, code) / self.file_name
 
 
-# -- building ----------------------------------------------------------------------------------
-class Entry(NamedTuple):
-    """Where one episode is in a bank file (bytes): its record, the path's columns (float64,
-    ``PATH_FIELDS`` × ``samples``) and the full plan (zlib) right after them."""
-
-    offset: int
-    length: int
-    columns: int
-    samples: int
-    full: int
+# -- the bank file -----------------------------------------------------------------------------
+# Every episode is a row of flat tables (scene, disturbance, start pose, speed, generator
+# states before and after the draw, where its path and pieces are), its path a (PATH_FIELDS ×
+# samples) float64 block in the file; only the planner's full plan (read on first use of a
+# field a reset does not need) is a compressed pickle.
+SCENE_FIELDS = tuple(f.name for f in fields(Scene) if f.name != "vehicle")
+DISTURBANCE_FIELDS = ("steer_lag", "speed_lag", "wheelbase_scale")  # then pose_noise_std's 3
+_WORD = (1 << 64) - 1
 
 
-Stream = list[tuple[StateKey, bytes, bytes, bytes]]  # seed_stream's draws
+def _state_words(key: StateKey) -> tuple[int, ...]:
+    """A generator state as six uint64 words (state and increment are 128-bit)."""
+    state, inc, has_uint32, uinteger = key
+    return (state >> 64, state & _WORD, inc >> 64, inc & _WORD, has_uint32, uinteger)
 
 
-def seed_stream(seed: int, vehicle: str, suite: str, episodes: int, curriculum: bool) -> Stream:
-    """The first ``episodes`` draws of ``seed``'s stream: (state before, the record a reset
-    reads, its reference path's columns, the full plan compressed)."""
+def _state_key(words: list[int]) -> StateKey:
+    return ((words[0] << 64) | words[1], (words[2] << 64) | words[3], words[4], words[5])
+
+
+class Episode(NamedTuple):
+    """One banked draw as :func:`seed_stream` returns it: the table row, the path's columns,
+    the full plan (compressed pickle) and the plan's reason."""
+
+    before: tuple[int, ...]
+    after: tuple[int, ...]
+    scene: tuple[float, ...]
+    disturbance: tuple[float, ...]
+    start_pose: tuple[float, float, float]
+    speed: float
+    pieces: list[tuple[int, int]]
+    columns: bytes
+    full: bytes
+    reason: bytes
+
+
+def seed_stream(
+    seed: int, vehicle: str, suite: str, episodes: int, curriculum: bool
+) -> list[Episode]:
+    """The first ``episodes`` draws of ``seed``'s stream."""
     rng = seeded_generator(seed)
     out = []
     for _ in range(episodes):
@@ -181,26 +215,81 @@ def seed_stream(seed: int, vehicle: str, suite: str, episodes: int, curriculum: 
         episode = sample_episode(rng, vehicle, suite)
         after = state_key(rng)
         assert after is not None
-        out.append((before, *_records(episode, after)))
+        out.append(_record(episode, vehicle, before, after))
         if curriculum:
             rng.uniform()  # draw_episode's start share: one double, whatever its range
     return out
 
 
-def _records(episode: EpisodeSpec, after: StateKey) -> tuple[bytes, bytes, bytes]:
-    plan, path = episode.plan, episode.plan.path
+def _floats(what: str, values: tuple[Any, ...]) -> tuple[float, ...]:
+    """``values``, which must be Python floats: a table of float64 gives them back exactly."""
+    if not all(type(v) is float for v in values):
+        raise TypeError(f"a plan bank stores {what} as floats, got {values!r}")
+    return values
+
+
+def _record(episode: EpisodeSpec, vehicle: str, before: StateKey, after: StateKey) -> Episode:
+    plan, path, scene, d = episode.plan, episode.plan.path, episode.scene, episode.disturbance
     assert path is not None and plan.speed is not None  # sample_episode returns feasible plans
+    if scene.vehicle != vehicle_preset(vehicle) or episode.start_progress or episode.start_steer:
+        raise ValueError(f"a plan bank holds the suite's episodes of {vehicle!r} as drawn")
     columns = np.stack([getattr(path, f) for f in PATH_FIELDS]).astype(np.float64, casting="no")
-    record = (episode.scene, episode.disturbance, episode.start_pose, plan.speed, plan.reason)
-    full = zlib.compress(pickle.dumps(plan, protocol=pickle.HIGHEST_PROTOCOL), 1)
-    head = pickle.dumps((record, after), protocol=pickle.HIGHEST_PROTOCOL)
-    return head, columns.tobytes(), full
+    return Episode(
+        _state_words(before),
+        _state_words(after),
+        _floats("a scene", tuple(getattr(scene, f) for f in SCENE_FIELDS)),
+        _floats("a disturbance", (*(getattr(d, f) for f in DISTURBANCE_FIELDS), *d.pose_noise_std)),
+        _floats("a start pose", tuple(episode.start_pose)),  # type: ignore[arg-type]
+        _floats("a speed", (plan.speed,))[0],
+        path_pieces(path),
+        columns.tobytes(),
+        zlib.compress(pickle.dumps(plan, protocol=pickle.HIGHEST_PROTOCOL), 1),
+        plan.reason.encode(),
+    )
 
 
-def _stream_job(
-    args: tuple[int, str, str, int, bool],
-) -> list[tuple[StateKey, bytes, bytes, bytes]]:
+def _stream_job(args: tuple[int, str, str, int, bool]) -> list[Episode]:
     return seed_stream(*args)
+
+
+class _TableWriter:
+    """Collects the tables' rows while the episodes' data is written."""
+
+    def __init__(self) -> None:
+        self.rows: dict[str, list[Any]] = {name: [] for name in TABLES}
+        self.pieces: list[tuple[int, int]] = []
+
+    def add(self, e: Episode, columns_at: int, full_at: int, reason_at: int) -> None:
+        row = self.rows
+        for name in ("before", "after", "scene", "disturbance", "start_pose", "speed"):
+            row[name].append(getattr(e, name))
+        row["columns_at"].append(columns_at)
+        row["samples"].append(len(e.columns) // (8 * len(PATH_FIELDS)))
+        row["full"].append((full_at, len(e.full)))
+        row["reason"].append((reason_at, len(e.reason)))
+        row["pieces"].append((len(self.pieces), len(e.pieces)))
+        self.pieces += e.pieces
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        out = {name: np.array(rows, dtype=TABLES[name]) for name, rows in self.rows.items()}
+        out["piece_bounds"] = np.array(self.pieces, dtype=np.int64).reshape(-1, 2)
+        return out
+
+
+# name: dtype of every table (one row per episode; piece_bounds: one row per piece)
+TABLES = {
+    "before": np.uint64,  # (E, 6) generator state words before the draw
+    "after": np.uint64,  # (E, 6) and after it
+    "scene": np.float64,  # (E, len(SCENE_FIELDS))
+    "disturbance": np.float64,  # (E, 6) DISTURBANCE_FIELDS and pose_noise_std
+    "start_pose": np.float64,  # (E, 3)
+    "speed": np.float64,  # (E,)
+    "columns_at": np.int64,  # (E,) byte offset of the path's (PATH_FIELDS × samples) block
+    "samples": np.int64,  # (E,)
+    "full": np.int64,  # (E, 2) byte offset and length of the compressed full plan
+    "reason": np.int64,  # (E, 2) byte offset and length of the plan's reason (utf-8)
+    "pieces": np.int64,  # (E, 2) first row in piece_bounds and number of pieces
+}
 
 
 def build(spec: BankSpec, path: Path, workers: int | None = None, progress: bool = True) -> None:
@@ -216,29 +305,33 @@ def build(spec: BankSpec, path: Path, workers: int | None = None, progress: bool
         unit="scene",
         disable=not progress,
     )
-    streams: Iterator[Stream]
+    streams: Iterator[list[Episode]]
     with _workers(n) as pool:
         streams = pool.imap(_stream_job, jobs) if pool is not None else map(_stream_job, jobs)
-        entries: dict[StateKey, Entry] = {}
+        tables = _TableWriter()
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
         try:
             with os.fdopen(fd, "wb") as f:
                 offset = 0
+
+                def write(data: bytes) -> int:  # at an 8-byte boundary; returns where
+                    nonlocal offset
+                    f.write(bytes(-offset % 8))
+                    offset += -offset % 8
+                    at, offset = offset, offset + len(data)
+                    f.write(data)
+                    return at
+
                 for stream in streams:
-                    for key, head, columns, full in stream:
-                        padding = -(offset + len(head)) % 8  # columns 8-byte aligned
-                        at = offset + len(head) + padding
-                        samples = len(columns) // (8 * len(PATH_FIELDS))
-                        entries[key] = Entry(offset, len(head), at, samples, len(full))
-                        f.write(head + bytes(padding) + columns + full)
-                        offset = at + len(columns) + len(full)
+                    for e in stream:
+                        tables.add(e, write(e.columns), write(e.full), write(e.reason))
                     bar.update(spec.episodes)
-                index = pickle.dumps(
-                    {"spec": spec, "entries": entries}, protocol=pickle.HIGHEST_PROTOCOL
-                )
-                f.write(index)
-                f.write(_TRAILER.pack(offset))
+                layout = {}
+                for name, array in tables.arrays().items():
+                    layout[name] = (write(array.tobytes()), array.dtype.str, array.shape)
+                header = {"format": FORMAT_VERSION, "spec": spec.to_dict(), "tables": layout}
+                f.write(_TRAILER.pack(write(json.dumps(header).encode())))
             os.replace(tmp, path)
         except BaseException:
             Path(tmp).unlink(missing_ok=True)
@@ -268,16 +361,30 @@ LAZY_PLAN_FIELDS = tuple(f.name for f in fields(Plan) if f.name not in EAGER_PLA
 
 class BankedPlan(Plan):
     """A feasible :class:`Plan` read from a bank: what a reset needs (``scene``, ``feasible``,
-    ``reason``, ``speed``, ``path``) at once, every other field read on first use (equal to the
-    planner's). Pickled or copied, it becomes the planner's full :class:`Plan`."""
+    ``reason``, ``speed``, ``path``, and the path's ``pieces``) at once, every other field read
+    on first use (equal to the planner's). Pickled or copied, it becomes the planner's full
+    :class:`Plan`."""
+
+    pieces: np.ndarray  # (P, 2) first and last sample of each piece: tracking.path_pieces
 
     @staticmethod
     def read(
-        scene: Any, reason: str, speed: float, path: PathSamples, full: tuple[mmap.mmap, int, int]
+        scene: Any,
+        reason: str,
+        speed: float,
+        path: PathSamples,
+        pieces: np.ndarray,
+        full: tuple[mmap.mmap, int, int],
     ) -> BankedPlan:
         plan = object.__new__(BankedPlan)
         plan.__dict__.update(
-            scene=scene, feasible=True, reason=reason, speed=speed, path=path, _source=full
+            scene=scene,
+            feasible=True,
+            reason=reason,
+            speed=speed,
+            path=path,
+            pieces=pieces,
+            _source=full,
         )
         return plan
 
@@ -308,12 +415,13 @@ for _name in LAZY_PLAN_FIELDS:
 
 @dataclass
 class PlanBank:
-    """Episodes by generator state, read from a bank file (memory-mapped: an episode is
-    unpickled when drawn)."""
+    """Episodes by generator state, read from a bank file: its tables are read once (memory-
+    mapped, no copy), an episode's objects are built from them when it is drawn."""
 
     spec: BankSpec
     path: Path
-    _entries: dict[StateKey, Entry] = field(repr=False)
+    _entries: dict[StateKey, int] = field(repr=False)
+    _tables: dict[str, np.ndarray] = field(repr=False)
     _data: mmap.mmap = field(repr=False)
     hits: int = 0
     misses: int = 0
@@ -325,9 +433,16 @@ class PlanBank:
         flags = mmap.MAP_SHARED | getattr(mmap, "MAP_POPULATE", 0)
         with path.open("rb") as f:
             data = mmap.mmap(f.fileno(), 0, flags=flags, prot=mmap.PROT_READ)
-        (offset,) = _TRAILER.unpack(data[-_TRAILER.size :])
-        index = pickle.loads(data[offset : -_TRAILER.size])
-        return PlanBank(index["spec"], path, index["entries"], data)
+        (at,) = _TRAILER.unpack(data[-_TRAILER.size :])
+        header = json.loads(data[at : -_TRAILER.size])
+        if header.get("format") != FORMAT_VERSION:
+            raise ValueError(f"{path} is not a plan bank of format {FORMAT_VERSION}")
+        tables = {}
+        for name, (offset, dtype, shape) in header["tables"].items():
+            count = math.prod(shape)
+            tables[name] = np.frombuffer(data, np.dtype(dtype), count, offset).reshape(shape)
+        entries = {_state_key(w): e for e, w in enumerate(tables["before"].tolist())}
+        return PlanBank(BankSpec.from_dict(header["spec"]), path, entries, tables, data)
 
     def __len__(self) -> int:
         return len(self._entries)
@@ -339,22 +454,36 @@ class PlanBank:
         """The episode ``sample_episode(rng, vehicle, suite)`` draws, with ``rng`` moved on as
         it would be; ``None`` (and ``rng`` untouched) if the bank never reached its state."""
         key = state_key(rng)
-        where = self._entries.get(key) if key is not None else None
-        if where is None:
+        e = self._entries.get(key) if key is not None else None
+        if e is None:
             self.misses += 1
             return None
-        record, after = pickle.loads(self._data[where.offset : where.offset + where.length])
-        scene, disturbance, start_pose, speed, reason = record
+        episode = self.episode(e)
+        set_state(rng, _state_key(self._tables["after"][e].tolist()))
+        self.hits += 1
+        return episode
+
+    def episode(self, e: int) -> EpisodeSpec:
+        """Episode ``e`` of the bank (its row in the tables)."""
+        t, data = self._tables, self._data
+        scene = Scene(*t["scene"][e].tolist(), vehicle=vehicle_preset(self.spec.vehicle))
+        d = t["disturbance"][e].tolist()
+        disturbance = Disturbance(*d[:3], pose_noise_std=(d[3], d[4], d[5]))
         # The path's columns are read in place (read-only): a reset copies them once, into
         # the batch's reference.
-        size = len(PATH_FIELDS) * where.samples
-        columns = np.frombuffer(self._data, np.float64, size, where.columns)
-        path = PathSamples(*columns.reshape(len(PATH_FIELDS), where.samples))
-        full_at = where.columns + 8 * size
-        plan = BankedPlan.read(scene, reason, speed, path, (self._data, full_at, where.full))
-        set_state(rng, after)
-        self.hits += 1
-        return EpisodeSpec(scene, disturbance, start_pose, plan)
+        samples = int(t["samples"][e])
+        size = len(PATH_FIELDS) * samples
+        columns = np.frombuffer(data, np.float64, size, int(t["columns_at"][e]))
+        path = PathSamples(*columns.reshape(len(PATH_FIELDS), samples))
+        first, count = t["pieces"][e].tolist()
+        pieces = t["piece_bounds"][first : first + count]
+        reason_at, reason_length = t["reason"][e].tolist()
+        reason = data[reason_at : reason_at + reason_length].decode()
+        full_at, full_length = t["full"][e].tolist()
+        speed = float(t["speed"][e])
+        plan = BankedPlan.read(scene, reason, speed, path, pieces, (data, full_at, full_length))
+        x, y, heading = t["start_pose"][e].tolist()
+        return EpisodeSpec(scene, disturbance, (x, y, heading), plan)
 
     def check_matches(self, vehicle: str, suite: str) -> None:
         """``ValueError`` unless the bank holds episodes of ``vehicle`` on ``suite``."""
