@@ -260,14 +260,12 @@ class _TableWriter:
         self.pieces: list[tuple[int, int]] = []
 
     def add(self, e: Episode, columns_at: int, full_at: int, reason_at: int) -> None:
-        row = self.rows
-        for name in ("before", "after", "scene", "disturbance", "start_pose", "speed"):
-            row[name].append(getattr(e, name))
-        row["columns_at"].append(columns_at)
-        row["samples"].append(len(e.columns) // (8 * len(PATH_FIELDS)))
-        row["full"].append((full_at, len(e.full)))
-        row["reason"].append((reason_at, len(e.reason)))
-        row["pieces"].append((len(self.pieces), len(e.pieces)))
+        self.rows["before"].append(e.before)
+        self.rows["after"].append(e.after)
+        self.rows["values"].append((*e.scene, *e.disturbance, *e.start_pose, e.speed))
+        samples = len(e.columns) // (8 * len(PATH_FIELDS))
+        where = (columns_at, samples, full_at, len(e.full), reason_at, len(e.reason))
+        self.rows["where"].append((*where, len(self.pieces), len(e.pieces)))
         self.pieces += e.pieces
 
     def arrays(self) -> dict[str, np.ndarray]:
@@ -280,16 +278,14 @@ class _TableWriter:
 TABLES = {
     "before": np.uint64,  # (E, 6) generator state words before the draw
     "after": np.uint64,  # (E, 6) and after it
-    "scene": np.float64,  # (E, len(SCENE_FIELDS))
-    "disturbance": np.float64,  # (E, 6) DISTURBANCE_FIELDS and pose_noise_std
-    "start_pose": np.float64,  # (E, 3)
-    "speed": np.float64,  # (E,)
-    "columns_at": np.int64,  # (E,) byte offset of the path's (PATH_FIELDS × samples) block
-    "samples": np.int64,  # (E,)
-    "full": np.int64,  # (E, 2) byte offset and length of the compressed full plan
-    "reason": np.int64,  # (E, 2) byte offset and length of the plan's reason (utf-8)
-    "pieces": np.int64,  # (E, 2) first row in piece_bounds and number of pieces
+    # (E, 20): SCENE_FIELDS, DISTURBANCE_FIELDS and pose_noise_std, start pose, plan speed
+    "values": np.float64,
+    # (E, 8): byte offset of the path's (PATH_FIELDS × samples) block and samples, offset and
+    # length of the compressed full plan and of the plan's reason (utf-8), first row in
+    # piece_bounds and number of pieces
+    "where": np.int64,
 }
+_SCENE_END = len(SCENE_FIELDS)
 
 
 def build(spec: BankSpec, path: Path, workers: int | None = None, progress: bool = True) -> None:
@@ -466,23 +462,22 @@ class PlanBank:
     def episode(self, e: int) -> EpisodeSpec:
         """Episode ``e`` of the bank (its row in the tables)."""
         t, data = self._tables, self._data
-        scene = Scene(*t["scene"][e].tolist(), vehicle=vehicle_preset(self.spec.vehicle))
-        d = t["disturbance"][e].tolist()
-        disturbance = Disturbance(*d[:3], pose_noise_std=(d[3], d[4], d[5]))
+        values = t["values"][e].tolist()
+        columns_at, samples, full_at, full_length, reason_at, reason_length, first, count = t[
+            "where"
+        ][e].tolist()
+        scene = Scene(*values[:_SCENE_END], vehicle=vehicle_preset(self.spec.vehicle))
+        d = values[_SCENE_END : _SCENE_END + 6]
+        disturbance = Disturbance(d[0], d[1], d[2], (d[3], d[4], d[5]))
         # The path's columns are read in place (read-only): a reset copies them once, into
         # the batch's reference.
-        samples = int(t["samples"][e])
         size = len(PATH_FIELDS) * samples
-        columns = np.frombuffer(data, np.float64, size, int(t["columns_at"][e]))
+        columns = np.frombuffer(data, np.float64, size, columns_at)
         path = PathSamples(*columns.reshape(len(PATH_FIELDS), samples))
-        first, count = t["pieces"][e].tolist()
         pieces = t["piece_bounds"][first : first + count]
-        reason_at, reason_length = t["reason"][e].tolist()
         reason = data[reason_at : reason_at + reason_length].decode()
-        full_at, full_length = t["full"][e].tolist()
-        speed = float(t["speed"][e])
+        x, y, heading, speed = values[_SCENE_END + 6 :]
         plan = BankedPlan.read(scene, reason, speed, path, pieces, (data, full_at, full_length))
-        x, y, heading = t["start_pose"][e].tolist()
         return EpisodeSpec(scene, disturbance, (x, y, heading), plan)
 
     def check_matches(self, vehicle: str, suite: str) -> None:

@@ -126,26 +126,32 @@ class ReferenceBatch:
         )
 
     def with_rows(
-        self, index: IntArray, paths: list[PathSamples], speeds: ArrayLike
+        self,
+        index: IntArray,
+        paths: list[PathSamples],
+        speeds: ArrayLike,
+        pieces: list[IntArray | None] | None = None,
     ) -> ReferenceBatch:
         """This batch with rows ``index`` replaced: in place when the new paths fit the padded
-        size, otherwise a new, larger batch (rows not in ``index`` are kept)."""
+        size, otherwise a new, larger batch (rows not in ``index`` are kept). ``pieces``: each
+        path's :func:`piece_bounds` where known (``None``: found here)."""
         speeds = np.broadcast_to(np.asarray(speeds, dtype=float), (len(paths),))
-        pieces = [path_pieces(p) for p in paths]
+        known = pieces if pieces is not None else [None] * len(paths)
+        bounds = [
+            piece_bounds(path) if b is None else b for path, b in zip(paths, known, strict=True)
+        ]
         m, p = self.x.shape[1], self.piece_start.shape[1]
-        new_m, new_p = max(len(path) for path in paths), max(len(pc) for pc in pieces)
+        new_m, new_p = max(len(path) for path in paths), max(len(b) for b in bounds)
         if new_m > m or new_p > p:
             grown = _grown(self, *_with_room(max(m, new_m), max(p, new_p)))
-            return grown.with_rows(index, paths, speeds)
+            return grown.with_rows(index, paths, speeds, bounds)
         # Row by row, padded as from_paths pads (repeating the last sample and piece).
-        for i, path, pc in zip(index.tolist(), paths, pieces, strict=True):
+        for i, path, b in zip(index.tolist(), paths, bounds, strict=True):
             for name in PATH_FIELDS:
                 fill_row(getattr(self, name)[i], getattr(path, name))
-            for out, column in ((self.piece_start, 0), (self.piece_end, 1)):
-                ends = [piece[column] for piece in pc]
-                out[i, : len(pc)] = ends
-                out[i, len(pc) :] = ends[-1]
-            self.piece_count[i] = len(pc)
+            fill_row(self.piece_start[i], b[:, 0])
+            fill_row(self.piece_end[i], b[:, 1])
+        self.piece_count[index] = [len(b) for b in bounds]
         self.speed[index] = speeds
         return self
 
@@ -183,6 +189,11 @@ def _grown(ref: ReferenceBatch, m: int, p: int) -> ReferenceBatch:
         piece_count=ref.piece_count.copy(),
         speed=ref.speed.copy(),
     )
+
+
+def piece_bounds(path: PathSamples) -> IntArray:
+    """:func:`path_pieces` as a (P, 2) array."""
+    return np.array(path_pieces(path), dtype=np.int64).reshape(-1, 2)
 
 
 def path_pieces(path: PathSamples) -> list[tuple[int, int]]:

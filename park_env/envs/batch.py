@@ -48,6 +48,7 @@ from park_env.core.vehicle import VehicleParams
 from park_env.envs import step_kernel
 from park_env.envs.config import EnvConfig, RewardWeights, SuccessTolerance
 from park_env.metrics import MetricsAccumulator
+from park_env.plan_bank import BankedPlan
 from park_env.sim import kinematics
 from park_env.sim.kinematics import (
     ACTUATOR_FIELDS,
@@ -187,17 +188,15 @@ class BatchState:
         return self.kin[:, [X, Y, HEADING]]
 
 
-def _scene_features(scene: Scene) -> FloatArray:
+def _scene_features(scene: Scene) -> tuple[float, ...]:
     v = scene.vehicle
-    return np.array(
-        [
-            scene.slot_length / v.length,
-            scene.front_gap / v.length,
-            scene.goal_rear_gap / v.length,
-            scene.lateral_offset / v.length,
-            scene.street_width / v.length,
-            scene.kerb_gap / v.width,
-        ]
+    return (
+        scene.slot_length / v.length,
+        scene.front_gap / v.length,
+        scene.goal_rear_gap / v.length,
+        scene.lateral_offset / v.length,
+        scene.street_width / v.length,
+        scene.kerb_gap / v.width,
     )
 
 
@@ -216,43 +215,54 @@ def reset_scenes(
     The work is that of the scenes in ``index`` only (a few array copies aside), so a reset
     costs the same in a batch of any size."""
     rows = index.tolist()
+    # One list per array, written at once: the work per scene stays a few Python operations.
+    starts, boxes, kerb, far, features = [], [], [], [], []
     for i, ep in zip(rows, episodes, strict=True):
         scene = ep.scene
         state.episodes[i] = ep
         x, y, heading = ep.start_pose
-        state.kin[i] = (x, y, heading, 0.0, ep.start_steer)  # kinematics.make_state's layout
-        state.steer_command[i] = ep.start_steer
-        state.steps[i] = 0
-        state.boxes[i] = scene.boxes
-        state.kerb_y[i] = scene.kerb_y
-        state.far_y[i] = scene.far_y
-        state.scene_features[i] = _scene_features(scene)
+        starts.append((x, y, heading, 0.0, ep.start_steer))  # kinematics.make_state's layout
+        boxes.append(scene.boxes)
+        kerb.append(scene.kerb_y)
+        far.append(scene.far_y)
+        features.append(_scene_features(scene))
         d = ep.disturbance
         state.actuators[i] = _actuator(ep.plant_vehicle, task.max_speed, d.steer_lag, d.speed_lag)
-        state.collided[i] = False
+    state.kin[index] = starts
+    state.steer_command[index] = state.kin[index, kinematics.STEER]
+    state.steps[index] = 0
+    state.boxes[index] = boxes
+    state.kerb_y[index] = kerb
+    state.far_y[index] = far
+    state.scene_features[index] = features
+    state.collided[index] = False
     full = state.reference is None or len(index) == state.n
     state.actuator = _shared_actuator(state.actuators) if full else _updated_actuator(state, rows)
     if state.curvature_gain is not None:
         state.curvature_gain.restart(index)
     specs = state.episodes if full else episodes
-    paths, speeds = [], []
+    paths, speeds, pieces = [], [], []
     for spec in specs:
         if spec is None or spec.plan.path is None or spec.plan.speed is None:
             raise ValueError("every scene needs an episode with a feasible expert plan")
         paths.append(spec.plan.path)
         speeds.append(spec.plan.speed)
+        pieces.append(spec.plan.pieces if isinstance(spec.plan, BankedPlan) else None)
     if state.reference is None:
         state.reference = ReferenceBatch.from_paths(paths, speeds).with_room()
     else:  # in place (the padding to the longest path so far changes no result)
         rewritten = np.arange(state.n) if full else index
-        state.reference = state.reference.with_rows(rewritten, paths, speeds)
+        state.reference = state.reference.with_rows(rewritten, paths, speeds, pieces)
     # Progress along the reference at the start: 0, or a curriculum episode's start on the path.
     ref = state.reference
     start_progress = np.array([ep.start_progress for ep in episodes])
     start_index = np.zeros(len(index), dtype=np.int64)
     start_piece = np.zeros(len(index), dtype=np.int64)
-    for j, (i, progress) in enumerate(zip(rows, start_progress, strict=True)):
-        start_index[j] = np.searchsorted(ref.s[i], progress)
+    # Progress 0 on a path from s = 0 is its first sample and piece: searched only otherwise.
+    searched = np.flatnonzero((start_progress != 0) | (ref.s[index, 0] < 0)).tolist()
+    for j in searched:
+        i = rows[j]
+        start_index[j] = np.searchsorted(ref.s[i], start_progress[j])
         start_piece[j] = np.searchsorted(ref.piece_end[i], start_index[j])
     for t in (state.tracker, state.expert_tracker):
         t.index[index] = start_index
