@@ -36,7 +36,7 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from park_env.core.geometry import BoolArray, FloatArray, broadcast_rows
 from park_env.core.jit import kernel
@@ -183,6 +183,8 @@ def step_collisions(
 def _batch(name: str, value: ArrayLike, shape: tuple[int, ...], dtype: Any = float) -> Any:
     if isinstance(value, np.ndarray) and value.shape == shape and value.dtype == dtype:
         return value  # the common case in the envs' hot loop
+    if type(value) in (float, int, bool):
+        return np.full(shape, value, dtype)  # a reset's one value for all (faster than below)
     arr = np.asarray(value, dtype=dtype)
     try:
         return np.broadcast_to(arr, shape)
@@ -336,25 +338,32 @@ class MetricsAccumulator:
             self.goal_since,
         )
 
-    def metrics(self) -> dict[str, np.ndarray]:
-        """Every metric of every episode so far: ``(N,)`` arrays keyed by :data:`METRIC_NAMES`."""
-        success = ~np.isnan(self.goal_since) & ~self.collided
-        long, lat, heading = goal_errors(self.pose)
-        moving = self.moving_time > 0
-        tracked = self.track_time > 0
+    def metrics(self, rows: NDArray[np.int64] | None = None) -> dict[str, np.ndarray]:
+        """Every metric of every episode so far (with ``rows``: of those episodes only):
+        ``(N,)`` arrays keyed by :data:`METRIC_NAMES`."""
+
+        def pick(a: np.ndarray) -> np.ndarray:
+            return a.copy() if rows is None else a[rows]
+
+        collided, goal_since = pick(self.collided), pick(self.goal_since)
+        moving_time, track_time = pick(self.moving_time), pick(self.track_time)
+        success = ~np.isnan(goal_since) & ~collided
+        long, lat, heading = goal_errors(pick(self.pose))
+        moving = moving_time > 0
+        tracked = track_time > 0
         with np.errstate(invalid="ignore", divide="ignore"):
-            sat = np.where(moving, self.saturated_time / self.moving_time, np.nan)
-            rms = np.where(tracked, np.sqrt(self.track_sq / self.track_time), np.nan)
+            sat = np.where(moving, pick(self.saturated_time) / moving_time, np.nan)
+            rms = np.where(tracked, np.sqrt(pick(self.track_sq) / track_time), np.nan)
         return {
             "success": success,
-            "collision": self.collided.copy(),
-            "time": np.where(success, self.goal_since, self.t),
-            "path_length": self.path_length.copy(),
-            "stops": self.stops.copy(),
-            "dry_steer": self.dry_steer.copy(),
-            "max_curv_rate": self.max_curv_rate.copy(),
+            "collision": collided,
+            "time": np.where(success, goal_since, pick(self.t)),
+            "path_length": pick(self.path_length),
+            "stops": pick(self.stops),
+            "dry_steer": pick(self.dry_steer),
+            "max_curv_rate": pick(self.max_curv_rate),
             "steer_rate_sat": sat,
-            "track_err_max": self.track_max.copy(),
+            "track_err_max": pick(self.track_max),
             "track_err_rms": rms,
             "final_err_long": np.abs(long),
             "final_err_lat": np.abs(lat),
@@ -366,12 +375,13 @@ class MetricsAccumulator:
         return self.episodes_metrics([index])[0]
 
     def episodes_metrics(self, indices: list[int]) -> list[dict[str, float]]:
-        """:meth:`episode_metrics` of each episode in ``indices`` (the batch's metrics computed
-        once for all of them)."""
+        """:meth:`episode_metrics` of each episode in ``indices`` (computed for those
+        episodes only, together)."""
         if not indices:
             return []
-        values = self.metrics()
-        return [{name: v[index].item() for name, v in values.items()} for index in indices]
+        values = self.metrics(np.asarray(indices, dtype=np.int64))
+        names, columns = list(values), [v.tolist() for v in values.values()]
+        return [dict(zip(names, row, strict=True)) for row in zip(*columns, strict=True)]
 
 
 _NO_VALUES = np.zeros(0)

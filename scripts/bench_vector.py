@@ -322,13 +322,24 @@ def turnover_verdicts(items: list[TurnoverBench]) -> list[str]:
         c = banked.case
         if c.n != TARGET_N or c.driver != "fixed" or c.episode_limit != TARGET_TURNOVER_LIMIT:
             continue
-        share = banked.best.rate / random_reference(items, c).best.rate
+        b, random = banked.best, random_reference(items, c).best
+        share = b.rate / random.rate
         met = "meets" if share >= TARGET_TURNOVER_SHARE else "misses"
+        why = ""
+        if share < TARGET_TURNOVER_SHARE:
+            # Where the rest goes: the resets' share of the step calls' time, and the rate of
+            # the other work (stepping, observations, the ended episodes' infos).
+            why = (
+                f" by {TARGET_TURNOVER_SHARE - share:.0%} points: resets take "
+                f"{b.reset_seconds / b.seconds:.0%} of the step calls' time, and outside them "
+                f"it steps at {b.rate_between_resets / random.rate:.0%} of the random-action "
+                "rate (stepping, observations and infos, those of the ended episodes included)"
+            )
         out.append(
-            f"* `{c.env_id}` at N = {TARGET_N}, episodes of {banked.best.mean_episode:.0f} steps "
-            f"(limit {TARGET_TURNOVER_LIMIT}): {banked.best.rate:,.0f} steps/s, {share:.0%} of "
+            f"* `{c.env_id}` at N = {TARGET_N}, episodes of {b.mean_episode:.0f} steps "
+            f"(limit {TARGET_TURNOVER_LIMIT}): {b.rate:,.0f} steps/s, {share:.0%} of "
             f"its random-action rate in this run: it {met} the target of "
-            f"{TARGET_TURNOVER_SHARE:.0%}."
+            f"{TARGET_TURNOVER_SHARE:.0%}{why}."
         )
         if c.env_id == FREE:
             met = "meets" if banked.best.rate >= TARGET_FREE_RATE else "misses"
