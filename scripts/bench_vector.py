@@ -297,9 +297,9 @@ def turnover_table(items: list[TurnoverBench]) -> str:
     lines = [
         "| env | N | actions | episode limit | mean episode, steps | planned: steps/s "
         "| planned: reset per scene, ms | banked: steps/s | banked: reset per scene, µs "
-        "| banked: steps/s outside resets | banked / planned | banked / random actions "
-        "| resets planned in the banked run |",
-        "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| banked: steps/s outside resets | banked: steps/s of the dynamics alone "
+        "| banked / planned | banked / random actions | resets planned in the banked run |",
+        "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for banked, planned in turnover_pairs(items):
         c, b, p = banked.case, banked.best, planned.best
@@ -310,7 +310,7 @@ def turnover_table(items: list[TurnoverBench]) -> str:
             f"| {number(b.mean_episode, '.0f')} | {p.rate:,.0f} "
             f"| {number(p.reset_cost * 1e3, '.2f')} | {b.rate:,.0f} "
             f"| {number(b.reset_cost * 1e6, '.0f')} | {b.rate_between_resets:,.0f} "
-            f"| {b.rate / p.rate:.2f}× | {share:.0%} "
+            f"| {b.dynamics_rate:,.0f} | {b.rate / p.rate:.2f}× | {share:.0%} "
             f"| {b.planned} |"
         )
     return "\n".join(lines)
@@ -333,7 +333,9 @@ def turnover_verdicts(items: list[TurnoverBench]) -> list[str]:
                 f" by {TARGET_TURNOVER_SHARE - share:.0%} points: resets take "
                 f"{b.reset_seconds / b.seconds:.0%} of the step calls' time, and outside them "
                 f"it steps at {b.rate_between_resets / random.rate:.0%} of the random-action "
-                "rate (stepping, observations and infos, those of the ended episodes included)"
+                "rate (stepping, observations and infos, those of the ended episodes included); "
+                "the dynamics alone (the batch's step: the kernel and its rewards) run at "
+                f"{b.dynamics_rate / random.dynamics_rate:.0%} of their random-action rate"
             )
         out.append(
             f"* `{c.env_id}` at N = {TARGET_N}, episodes of {b.mean_episode:.0f} steps "
@@ -595,8 +597,10 @@ def turnover_section(
         "max(2 × warm-up, 20 000 / N) steps are timed; the reset at construction is not timed.",
         "Reset per scene: time spent drawing and starting episodes (inside `step`) per episode",
         "started; steps/s outside resets: the rate of the rest of the step calls' time (the",
-        "stepping, observations and infos of the same run). Banked / random actions: against",
-        "the banked `random` row of the same env and N.",
+        "stepping, observations and infos of the same run); steps/s of the dynamics alone: the",
+        "rate of the batch's step (the kernel that moves the vehicles, checks collisions and",
+        "computes rewards), what the actions drive whatever resets cost. Banked / random",
+        "actions: against the banked `random` row of the same env and N.",
         f"Best of {repeats} round-robin rounds (every round in `turnover.csv`).",
         "",
         f"Plan banks, built cold into an empty cache with one worker per core: {built}.",
@@ -697,14 +701,14 @@ def write_csvs(
             w = csv.writer(f)
             head = ["env", "scenes", "driver", "episode_limit", "banked", "round", "steps_per_s"]
             more = ["scene_steps", "episode_ends", "mean_episode", "reset_s", "resets", "planned"]
-            w.writerow([*head, *more])
+            w.writerow([*head, *more, "dynamics_s"])
             for t in turnover:
                 c = t.case
                 for i, r in enumerate(t.runs):
                     row = [c.env_id, c.n, c.driver, limit_name(c.episode_limit), c.banked, i + 1]
                     values = [f"{r.rate:.1f}", r.scene_steps, r.episode_ends]
                     values += [f"{r.mean_episode:.1f}", f"{r.reset_seconds:.4f}", r.resets]
-                    w.writerow([*row, *values, r.planned])
+                    w.writerow([*row, *values, r.planned, f"{r.dynamics_seconds:.4f}"])
     if not ppo:
         return
     with (out / "ppo.csv").open("w", newline="") as f:

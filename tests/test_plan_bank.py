@@ -225,3 +225,31 @@ def test_bad_bank_specs_raise_naming_the_value(kwargs, match):
     values["episodes"] = 1
     with pytest.raises(ValueError, match=match):
         BankSpec(**{**values, **kwargs})
+
+
+def test_a_reset_reads_the_banks_tables_and_unpickles_nothing(tmp_path, monkeypatch):
+    bank = small_bank(tmp_path)
+    config = {"max_episode_steps": 25}
+    venv = ParkingVecEnv("park_env/ParallelParkingTrack-v0", SCENES, config, plan_bank=bank)
+
+    def no_unpickling(*args: Any, **kwargs: Any) -> None:
+        raise AssertionError("a reset unpickled a banked episode")
+
+    monkeypatch.setattr(plan_bank.pickle, "loads", no_unpickling)
+    venv.seed(FIRST_SEED)
+    venv.reset()
+    for _ in range(60):  # every episode truncated at 25 steps: three per scene
+        venv.step(np.zeros((SCENES, 2), dtype=np.float32))
+    assert bank.hits == 3 * SCENES and bank.misses == 0
+    monkeypatch.undo()
+    plan = venv.reset_infos[0]["plan"]  # a field a reset does not need: the full plan, read now
+    assert isinstance(plan, BankedPlan) and plan.design is not None
+
+
+def test_a_bank_of_another_format_has_another_key_and_is_refused(tmp_path, monkeypatch):
+    bank = small_bank(tmp_path)
+    key = bank_key("romeo-4r", "standard")
+    monkeypatch.setattr(plan_bank, "FORMAT_VERSION", 2)
+    assert bank_key("romeo-4r", "standard") != key  # an old cache is never read: rebuilt
+    with pytest.raises(ValueError, match="format 2"):
+        PlanBank.open(bank.path)

@@ -78,6 +78,7 @@ class StepRun:
     reset_seconds: float  # of ``seconds``, spent starting new episodes
     resets: int
     planned: int  # of ``resets``, those planned (not read from a plan bank)
+    dynamics_seconds: float  # of ``seconds``, the batch's steps (dynamics and rewards)
 
     @property
     def rate(self) -> float:
@@ -88,6 +89,12 @@ class StepRun:
     def rate_between_resets(self) -> float:
         """Scene steps per second of the step calls' time outside starting new episodes."""
         return self.scene_steps / (self.seconds - self.reset_seconds)
+
+    @property
+    def dynamics_rate(self) -> float:
+        """Scene steps per second of the batch's steps alone (what the actions drive: the
+        same work whatever resets cost)."""
+        return self.scene_steps / self.dynamics_seconds
 
     @property
     def mean_episode(self) -> float:
@@ -109,6 +116,7 @@ def run_steps(
         raise ValueError(f"steps must be >= 1, got {steps!r}")
     scenes = venv.scenes
     reset_before, resets_before = scenes.reset_seconds, scenes.resets
+    dynamics_before = scenes.dynamics_seconds
     bank = scenes.plan_bank
     misses_before = bank.misses if bank is not None else 0
     seconds, ends, episode_steps = 0.0, 0, 0
@@ -129,6 +137,7 @@ def run_steps(
         scenes.reset_seconds - reset_before,
         scenes.resets - resets_before,
         scenes.resets - resets_before if bank is None else bank.misses - misses_before,
+        scenes.dynamics_seconds - dynamics_before,
     )
     return run, actions
 

@@ -114,6 +114,7 @@ class BatchedScenes:
         self.plan_bank: PlanBank | None = None
         self.use_plan_bank(plan_bank)
         self.reset_seconds = 0.0  # wall time spent starting episodes (drawing and resetting)
+        self.dynamics_seconds = 0.0  # wall time of the batch's steps (dynamics and rewards)
         self.resets = 0  # episodes started
         self.observation_space = gym.spaces.Box(*self.batch.observation_bounds(), dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
@@ -182,7 +183,9 @@ class BatchedScenes:
         if not self._started:
             raise RuntimeError("reset the vector env before stepping it")
         a = check_action(actions, (self.n, 2))
+        start = time.perf_counter()
         out = self.batch.step(a)
+        self.dynamics_seconds += time.perf_counter() - start
         obs = self.batch.observe()
         infos = self.batch.step_infos(out)
         done = np.flatnonzero(out.terminated | out.truncated)
