@@ -322,20 +322,20 @@ def turnover_verdicts(items: list[TurnoverBench]) -> list[str]:
         c = banked.case
         if c.n != TARGET_N or c.driver != "fixed" or c.episode_limit != TARGET_TURNOVER_LIMIT:
             continue
-        b, random = banked.best, random_reference(items, c).best
-        share = b.rate / random.rate
+        b, reference = banked.best, random_reference(items, c).best
+        share = b.rate / reference.rate
         met = "meets" if share >= TARGET_TURNOVER_SHARE else "misses"
         why = ""
         if share < TARGET_TURNOVER_SHARE:
             # Where the rest goes: the resets' share of the step calls' time, and the rate of
             # the other work (stepping, observations, the ended episodes' infos).
             why = (
-                f" by {TARGET_TURNOVER_SHARE - share:.0%} points: resets take "
+                f" by {(TARGET_TURNOVER_SHARE - share) * 100:.0f} percentage points: resets take "
                 f"{b.reset_seconds / b.seconds:.0%} of the step calls' time, and outside them "
-                f"it steps at {b.rate_between_resets / random.rate:.0%} of the random-action "
+                f"it steps at {b.rate_between_resets / reference.rate:.0%} of the random-action "
                 "rate (stepping, observations and infos, those of the ended episodes included); "
                 "the dynamics alone (the batch's step: the kernel and its rewards) run at "
-                f"{b.dynamics_rate / random.dynamics_rate:.0%} of their random-action rate"
+                f"{b.dynamics_rate / reference.dynamics_rate:.0%} of their random-action rate"
             )
         out.append(
             f"* `{c.env_id}` at N = {TARGET_N}, episodes of {b.mean_episode:.0f} steps "
