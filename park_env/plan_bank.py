@@ -187,7 +187,7 @@ def _state_key(words: list[int]) -> StateKey:
     return ((words[0] << 64) | words[1], (words[2] << 64) | words[3], words[4], words[5])
 
 
-class Episode(NamedTuple):
+class BankedEpisode(NamedTuple):
     """One banked draw as :func:`seed_stream` returns it: the table row, the path's columns,
     the full plan (compressed pickle) and the plan's reason."""
 
@@ -205,7 +205,7 @@ class Episode(NamedTuple):
 
 def seed_stream(
     seed: int, vehicle: str, suite: str, episodes: int, curriculum: bool
-) -> list[Episode]:
+) -> list[BankedEpisode]:
     """The first ``episodes`` draws of ``seed``'s stream."""
     rng = seeded_generator(seed)
     out = []
@@ -228,13 +228,13 @@ def _floats(what: str, values: tuple[Any, ...]) -> tuple[float, ...]:
     return values
 
 
-def _record(episode: EpisodeSpec, vehicle: str, before: StateKey, after: StateKey) -> Episode:
+def _record(episode: EpisodeSpec, vehicle: str, before: StateKey, after: StateKey) -> BankedEpisode:
     plan, path, scene, d = episode.plan, episode.plan.path, episode.scene, episode.disturbance
     assert path is not None and plan.speed is not None  # sample_episode returns feasible plans
     if scene.vehicle != vehicle_preset(vehicle) or episode.start_progress or episode.start_steer:
         raise ValueError(f"a plan bank holds the suite's episodes of {vehicle!r} as drawn")
     columns = np.stack([getattr(path, f) for f in PATH_FIELDS]).astype(np.float64, casting="no")
-    return Episode(
+    return BankedEpisode(
         _state_words(before),
         _state_words(after),
         _floats("a scene", tuple(getattr(scene, f) for f in SCENE_FIELDS)),
@@ -248,7 +248,7 @@ def _record(episode: EpisodeSpec, vehicle: str, before: StateKey, after: StateKe
     )
 
 
-def _stream_job(args: tuple[int, str, str, int, bool]) -> list[Episode]:
+def _stream_job(args: tuple[int, str, str, int, bool]) -> list[BankedEpisode]:
     return seed_stream(*args)
 
 
@@ -259,7 +259,7 @@ class _TableWriter:
         self.rows: dict[str, list[Any]] = {name: [] for name in TABLES}
         self.pieces: list[tuple[int, int]] = []
 
-    def add(self, e: Episode, columns_at: int, full_at: int, reason_at: int) -> None:
+    def add(self, e: BankedEpisode, columns_at: int, full_at: int, reason_at: int) -> None:
         self.rows["before"].append(e.before)
         self.rows["after"].append(e.after)
         self.rows["values"].append((*e.scene, *e.disturbance, *e.start_pose, e.speed))
@@ -301,7 +301,7 @@ def build(spec: BankSpec, path: Path, workers: int | None = None, progress: bool
         unit="scene",
         disable=not progress,
     )
-    streams: Iterator[list[Episode]]
+    streams: Iterator[list[BankedEpisode]]
     with _workers(n) as pool:
         streams = pool.imap(_stream_job, jobs) if pool is not None else map(_stream_job, jobs)
         tables = _TableWriter()
