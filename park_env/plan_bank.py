@@ -466,7 +466,8 @@ class PlanBank:
         columns_at, samples, full_at, full_length, reason_at, reason_length, first, count = t[
             "where"
         ][e].tolist()
-        scene = Scene(*values[:_SCENE_END], vehicle=vehicle_preset(self.spec.vehicle))
+        scene_values = dict(zip(SCENE_FIELDS, values[:_SCENE_END], strict=True))
+        scene = Scene(**scene_values, vehicle=vehicle_preset(self.spec.vehicle))
         d = values[_SCENE_END : _SCENE_END + 6]
         disturbance = Disturbance(d[0], d[1], d[2], (d[3], d[4], d[5]))
         # The path's columns are read in place (read-only): a reset copies them once, into

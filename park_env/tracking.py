@@ -33,6 +33,7 @@ steering. After the last piece it holds still.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from functools import lru_cache
 from typing import Any
@@ -130,7 +131,7 @@ class ReferenceBatch:
         index: IntArray,
         paths: list[PathSamples],
         speeds: ArrayLike,
-        pieces: list[IntArray | None] | None = None,
+        pieces: Sequence[IntArray | None] | None = None,
     ) -> ReferenceBatch:
         """This batch with rows ``index`` replaced: in place when the new paths fit the padded
         size, otherwise a new, larger batch (rows not in ``index`` are kept). ``pieces``: each
@@ -149,8 +150,9 @@ class ReferenceBatch:
         for i, path, b in zip(index.tolist(), paths, bounds, strict=True):
             for name in PATH_FIELDS:
                 fill_row(getattr(self, name)[i], getattr(path, name))
-            fill_row(self.piece_start[i], b[:, 0])
-            fill_row(self.piece_end[i], b[:, 1])
+            for out, column in ((self.piece_start, 0), (self.piece_end, 1)):
+                out[i, : len(b)] = b[:, column]
+                out[i, len(b) :] = b[-1, column]
         self.piece_count[index] = [len(b) for b in bounds]
         self.speed[index] = speeds
         return self
