@@ -297,9 +297,9 @@ def turnover_table(items: list[TurnoverBench]) -> str:
     lines = [
         "| env | N | actions | episode limit | mean episode, steps | planned: steps/s "
         "| planned: reset per scene, ms | banked: steps/s | banked: reset per scene, µs "
-        "| banked: steps/s outside resets | banked / planned | banked / random actions "
-        "| resets planned in the banked run |",
-        "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| banked: steps/s outside resets | banked: steps/s of the dynamics alone "
+        "| banked / planned | banked / random actions | resets planned in the banked run |",
+        "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for banked, planned in turnover_pairs(items):
         c, b, p = banked.case, banked.best, planned.best
@@ -310,7 +310,7 @@ def turnover_table(items: list[TurnoverBench]) -> str:
             f"| {number(b.mean_episode, '.0f')} | {p.rate:,.0f} "
             f"| {number(p.reset_cost * 1e3, '.2f')} | {b.rate:,.0f} "
             f"| {number(b.reset_cost * 1e6, '.0f')} | {b.rate_between_resets:,.0f} "
-            f"| {b.rate / p.rate:.2f}× | {share:.0%} "
+            f"| {b.dynamics_rate:,.0f} | {b.rate / p.rate:.2f}× | {share:.0%} "
             f"| {b.planned} |"
         )
     return "\n".join(lines)
@@ -322,13 +322,26 @@ def turnover_verdicts(items: list[TurnoverBench]) -> list[str]:
         c = banked.case
         if c.n != TARGET_N or c.driver != "fixed" or c.episode_limit != TARGET_TURNOVER_LIMIT:
             continue
-        share = banked.best.rate / random_reference(items, c).best.rate
+        b, reference = banked.best, random_reference(items, c).best
+        share = b.rate / reference.rate
         met = "meets" if share >= TARGET_TURNOVER_SHARE else "misses"
+        why = ""
+        if share < TARGET_TURNOVER_SHARE:
+            # Where the rest goes: the resets' share of the step calls' time, and the rate of
+            # the other work (stepping, observations, the ended episodes' infos).
+            why = (
+                f" by {(TARGET_TURNOVER_SHARE - share) * 100:.0f} percentage points: resets take "
+                f"{b.reset_seconds / b.seconds:.0%} of the step calls' time, and outside them "
+                f"it steps at {b.rate_between_resets / reference.rate:.0%} of the random-action "
+                "rate (stepping, observations and infos, those of the ended episodes included); "
+                "the dynamics alone (the batch's step: the kernel and its rewards) run at "
+                f"{b.dynamics_rate / reference.dynamics_rate:.0%} of their random-action rate"
+            )
         out.append(
-            f"* `{c.env_id}` at N = {TARGET_N}, episodes of {banked.best.mean_episode:.0f} steps "
-            f"(limit {TARGET_TURNOVER_LIMIT}): {banked.best.rate:,.0f} steps/s, {share:.0%} of "
+            f"* `{c.env_id}` at N = {TARGET_N}, episodes of {b.mean_episode:.0f} steps "
+            f"(limit {TARGET_TURNOVER_LIMIT}): {b.rate:,.0f} steps/s, {share:.0%} of "
             f"its random-action rate in this run: it {met} the target of "
-            f"{TARGET_TURNOVER_SHARE:.0%}."
+            f"{TARGET_TURNOVER_SHARE:.0%}{why}."
         )
         if c.env_id == FREE:
             met = "meets" if banked.best.rate >= TARGET_FREE_RATE else "misses"
@@ -584,8 +597,10 @@ def turnover_section(
         "max(2 × warm-up, 20 000 / N) steps are timed; the reset at construction is not timed.",
         "Reset per scene: time spent drawing and starting episodes (inside `step`) per episode",
         "started; steps/s outside resets: the rate of the rest of the step calls' time (the",
-        "stepping, observations and infos of the same run). Banked / random actions: against",
-        "the banked `random` row of the same env and N.",
+        "stepping, observations and infos of the same run); steps/s of the dynamics alone: the",
+        "rate of the batch's step (the kernel that moves the vehicles, checks collisions and",
+        "computes rewards), what the actions drive whatever resets cost. Banked / random",
+        "actions: against the banked `random` row of the same env and N.",
         f"Best of {repeats} round-robin rounds (every round in `turnover.csv`).",
         "",
         f"Plan banks, built cold into an empty cache with one worker per core: {built}.",
@@ -686,14 +701,14 @@ def write_csvs(
             w = csv.writer(f)
             head = ["env", "scenes", "driver", "episode_limit", "banked", "round", "steps_per_s"]
             more = ["scene_steps", "episode_ends", "mean_episode", "reset_s", "resets", "planned"]
-            w.writerow([*head, *more])
+            w.writerow([*head, *more, "dynamics_s"])
             for t in turnover:
                 c = t.case
                 for i, r in enumerate(t.runs):
                     row = [c.env_id, c.n, c.driver, limit_name(c.episode_limit), c.banked, i + 1]
                     values = [f"{r.rate:.1f}", r.scene_steps, r.episode_ends]
                     values += [f"{r.mean_episode:.1f}", f"{r.reset_seconds:.4f}", r.resets]
-                    w.writerow([*row, *values, r.planned])
+                    w.writerow([*row, *values, r.planned, f"{r.dynamics_seconds:.4f}"])
     if not ppo:
         return
     with (out / "ppo.csv").open("w", newline="") as f:
