@@ -4,6 +4,7 @@ without a bank, keys change with what plans depend on, builds are atomic."""
 from __future__ import annotations
 
 import pickle
+import types
 from dataclasses import fields
 from pathlib import Path
 from typing import Any
@@ -235,7 +236,11 @@ def test_a_reset_reads_the_banks_tables_and_unpickles_nothing(tmp_path, monkeypa
     def no_unpickling(*args: Any, **kwargs: Any) -> None:
         raise AssertionError("a reset unpickled a banked episode")
 
-    monkeypatch.setattr(plan_bank.pickle, "loads", no_unpickling)
+    # The bank module's own pickle only: numba unpickles its kernel cache where a kernel is
+    # first used in this process, which is not the bank's doing.
+    module = types.SimpleNamespace(loads=no_unpickling, dumps=pickle.dumps)
+    module.HIGHEST_PROTOCOL = pickle.HIGHEST_PROTOCOL
+    monkeypatch.setattr(plan_bank, "pickle", module)
     venv.seed(FIRST_SEED)
     venv.reset()
     for _ in range(60):  # every episode truncated at 25 steps: three per scene
