@@ -45,6 +45,7 @@ from tqdm import tqdm
 
 from agents.adaptive import AdaptiveExpertAgent
 from agents.base import DEFAULT_VEHICLE, Agent
+from agents.command import run_standalone
 from agents.discontinuous import DiscontinuousAgent
 from agents.expert import ExpertAgent
 from agents.logs import (
@@ -793,8 +794,6 @@ def run_evaluate(args: argparse.Namespace) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m agents.evaluate``: the same options as ``park-bench evaluate``."""
-    from park_env.cli import run_standalone
-
     return run_standalone(
         "park-bench evaluate", __doc__, add_evaluate_arguments, run_evaluate, argv
     )

@@ -73,6 +73,7 @@ from tqdm import tqdm
 import park_env  # noqa: F401  (registers the env ids)
 from agents.algorithms import ALGORITHM_CLASSES, ClonePPO
 from agents.checkpoint import read_state, restore_weights, write_checkpoint
+from agents.command import run_standalone
 from agents.policy_file import read_weights
 from agents.train_config import CurriculumConfig, TrainConfig, load_config
 from park_env.envs.vector import ParkingVecEnv
@@ -935,8 +936,6 @@ def run_train(args: argparse.Namespace) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m agents.train``: the same options as ``park-bench train``."""
-    from park_env.cli import run_standalone
-
     return run_standalone("park-bench train", __doc__, add_train_arguments, run_train, argv)
 
 

@@ -22,11 +22,12 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from importlib import import_module
 from pathlib import Path
 
+from agents.command import EXIT_BAD_INPUT, EXIT_OK, EXIT_OUTPUT_ERROR, parse_or_exit_code
 from park_env.core.delta import Outcome
 from park_env.core.plan_file import plan_to_dict
 from park_env.core.planner import SPLINES, Plan, PlannerConfig, plan_parking
@@ -35,7 +36,6 @@ from park_env.core.selector import SELECTORS
 from park_env.core.vehicle import PRESETS, VehicleParams, vehicle_preset
 
 PROG = "park-bench"
-EXIT_OK, EXIT_OUTPUT_ERROR, EXIT_BAD_INPUT = 0, 1, 2
 
 # Scene options of ``plan``: flag → SceneParams field (metres).
 SCENE_OPTIONS = {
@@ -240,30 +240,6 @@ def build_parser() -> argparse.ArgumentParser:
     for command in AGENTS_COMMANDS:
         command.add(subparsers)
     return parser
-
-
-def parse_or_exit_code(
-    parser: argparse.ArgumentParser, argv: Sequence[str] | None
-) -> argparse.Namespace | int:
-    """The parsed arguments, or the exit code argparse chose (2 on bad usage, 0 after --help)."""
-    try:
-        return parser.parse_args(argv)
-    except SystemExit as e:
-        return e.code if isinstance(e.code, int) else EXIT_BAD_INPUT
-
-
-def run_standalone(
-    prog: str,
-    description: str | None,
-    add_arguments: Callable[[argparse.ArgumentParser], None],
-    run: Callable[[argparse.Namespace], int],
-    argv: Sequence[str] | None,
-) -> int:
-    """One subcommand as its own program (``python -m agents.evaluate`` etc.)."""
-    parser = argparse.ArgumentParser(prog=prog, description=description)
-    add_arguments(parser)
-    args = parse_or_exit_code(parser, argv)
-    return args if isinstance(args, int) else run(args)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
