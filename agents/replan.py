@@ -53,6 +53,7 @@ from agents.adaptive import odometry_wheelbase
 from agents.base import DEFAULT_VEHICLE, DrivenPlan, actuator_of, state_from_observation
 from agents.expert import TrackingAgent
 from park_env.core.correction import plan_direct
+from park_env.core.geometry import wrap_angle
 from park_env.core.multi_move import plan_multi_move
 from park_env.core.path import PathSamples
 from park_env.core.planner import Plan, PlannerConfig, plan_parking
@@ -387,7 +388,7 @@ class ReplanAgent(TrackingAgent):
         dx, dy = state[0] - ref.x[0, sample], state[1] - ref.y[0, sample]
         h = ref.heading[0, sample]
         along, across = dx * math.cos(h) + dy * math.sin(h), -dx * math.sin(h) + dy * math.cos(h)
-        heading = abs((state[2] - h + np.pi) % (2 * np.pi) - np.pi)
+        heading = abs(float(wrap_angle(state[2] - h)))
         width, rules = self._config.vehicle_params.width, self.rules
         on_curve = abs(ref.curvature[0, sample]) > 1e-9
         along_bound = rules.end_lateral_error if on_curve else rules.end_along_error
@@ -413,7 +414,7 @@ class ReplanAgent(TrackingAgent):
     def _parked(self, state: np.ndarray, config: EnvConfig) -> bool:
         tol = config.success  # the suite's tolerance (every suite keeps the contract's)
         assert tol is not None  # resolved
-        heading = abs((state[2] + np.pi) % (2 * np.pi) - np.pi)
+        heading = abs(float(wrap_angle(state[2])))
         return bool(
             abs(state[0]) <= tol.longitudinal
             and abs(state[1]) <= tol.lateral

@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from park_env.core.geometry import BoolArray, FloatArray, broadcast_rows
+from park_env.core.geometry import BoolArray, FloatArray, broadcast_rows, wrap_angle, wrapped
 from park_env.core.jit import kernel
 from park_env.core.path import PathSamples
 from park_env.core.scene import Scene
@@ -67,12 +67,6 @@ LOG_COLUMNS = ("t", "x", "y", "heading", "speed", "steer", "steer_rate")
 
 
 # -- pure helpers, shared with the envs ----------------------------------------------------------
-def wrap_angle(angle: ArrayLike) -> FloatArray:
-    """Angle wrapped to [−π, π)."""
-    a = np.asarray(angle, dtype=float)
-    return np.asarray((a + np.pi) % (2 * np.pi) - np.pi)
-
-
 def goal_errors(poses: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Signed (longitudinal m, lateral m, heading rad) error of poses ``(..., 3)``.
 
@@ -99,12 +93,6 @@ def tolerance_array(tolerance: SuccessTolerance) -> FloatArray:
     return np.array(
         [tolerance.longitudinal, tolerance.lateral, tolerance.heading, tolerance.stopped_speed]
     )
-
-
-@kernel
-def wrapped(angle: float) -> float:
-    """One angle wrapped to [−π, π), as :func:`wrap_angle`."""
-    return (angle + np.pi) % (2 * np.pi) - np.pi
 
 
 @kernel

@@ -218,10 +218,6 @@ class TrackingErrors:
     along: FloatArray  # m, position ahead (+) or behind (−) the reference sample along it
 
 
-def wrap(angle: ArrayLike) -> FloatArray:
-    return np.asarray((np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi)
-
-
 def _rows(a: NDArray[Any], idx: IntArray) -> Any:
     """``a[i, idx[i]]`` for every row i."""
     return a[np.arange(len(idx)), idx]

@@ -11,9 +11,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from park_env.core.geometry import BoolArray, FloatArray
+from park_env.core.geometry import BoolArray, FloatArray, wrapped
 from park_env.core.jit import kernel
-from park_env.metrics import wrapped
 
 IntArray = NDArray[np.int64]
 

@@ -28,6 +28,19 @@ FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 
 
+# -- angles: the one definition of wrapping that metrics, tracker, envs and agents share -------
+def wrap_angle(angle: ArrayLike) -> FloatArray:
+    """Angle wrapped to [−π, π)."""
+    a = np.asarray(angle, dtype=float)
+    return np.asarray((a + np.pi) % (2 * np.pi) - np.pi)
+
+
+@kernel
+def wrapped(angle: float) -> float:
+    """One angle wrapped to [−π, π), as :func:`wrap_angle` (callable from the kernels)."""
+    return (angle + np.pi) % (2 * np.pi) - np.pi
+
+
 def footprint_corners(
     poses: ArrayLike, length: float, width: float, rear_overhang: float
 ) -> FloatArray:

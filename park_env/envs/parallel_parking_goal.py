@@ -45,12 +45,11 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from park_env.core.geometry import broadcast_rows
+from park_env.core.geometry import broadcast_rows, wrapped
 from park_env.core.jit import kernel
 from park_env.envs.batch import TaskParams
 from park_env.envs.parallel_parking import ParallelParkingEnv
 from park_env.envs.parallel_parking_track import ParallelParkingTrackEnv
-from park_env.metrics import wrapped
 
 GOAL_SIZE = 4
 

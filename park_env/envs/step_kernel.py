@@ -16,9 +16,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from park_env.core.geometry import BoolArray, FloatArray, pose_collides
+from park_env.core.geometry import BoolArray, FloatArray, pose_collides, wrapped
 from park_env.core.jit import kernel
-from park_env.metrics import in_goal, update_row, wrapped
+from park_env.metrics import in_goal, update_row
 from park_env.sim.kinematics import step_row
 from park_env.sim.sensors import range_row
 from park_env.tracking_kernels import error_row, follow_row
