@@ -30,7 +30,7 @@ from park_env.core.planner import Plan, PlannerConfig, plan_parking
 from park_env.core.scene import Scene, SceneParams, build_scene
 from park_env.envs.batch import CURVATURE_GAIN_SCALE
 from park_env.envs.config import EnvConfig
-from park_env.tracking import TrackerParams
+from park_env.task.tracking import TrackerParams
 
 DEFAULT_MARGIN = 1.08  # the disturbed suite's longest plant wheelbase, × the model's
 

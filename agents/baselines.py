@@ -1,5 +1,5 @@
 """The RL baseline table: policies and reference drivers scored on rungs of the difficulty
-ladder (:mod:`park_env.ladder`) over held-out scenes, and learning curves from run records.
+ladder (:mod:`park_env.task.ladder`) over held-out scenes, and learning curves from run records.
 
 * :func:`level_ends` drives one episode in each of ``episodes`` held-out scenes (scene i is
   ``reset(seed=eval_seed(i))``) of a level of a task with a driver's actions and returns the
@@ -32,8 +32,8 @@ from agents.policy_file import load_policy
 from agents.report import t_interval, wilson_interval
 from agents.train_config import BATCHED_ENV_IDS
 from park_env.envs.vector import ParkingVecEnv
-from park_env.ladder import level_overrides
-from park_env.suites import eval_seed
+from park_env.task.ladder import level_overrides
+from park_env.task.suites import eval_seed
 
 Act = Callable[[Any], np.ndarray]
 METRICS = ("success", "collision", "time", "max_curv_rate", "dry_steer")

@@ -1,6 +1,6 @@
 """Behaviour-cloning warm start of an SB3 policy from the expert tracker (with DAgger rounds).
 
-The expert is the path tracker of :mod:`park_env.tracking` following the episode's plan, the
+The expert is the path tracker of :mod:`park_env.task.tracking` following the episode's plan, the
 same controller that drives the residual env and :class:`agents.expert.ExpertAgent`. Here it
 runs beside a batched env of the training task (:class:`park_env.envs.vector.ParkingVecEnv`)
 with its own tracker progress, so it can label any state with its action: the states of its
@@ -39,7 +39,7 @@ from agents.train_config import BCConfig
 from park_env.envs.batch import track_expert
 from park_env.envs.vector import ParkingVecEnv
 from park_env.sim.kinematics import SPEED
-from park_env.tracking import TrackerParams, TrackerState, track
+from park_env.task.tracking import TrackerParams, TrackerState, track
 
 
 class ExpertLabeller:

@@ -43,7 +43,7 @@ from agents.base import DEFAULT_VEHICLE, FREE_ENV_ID, Agent
 from agents.command import EXIT_OK, guarded
 from agents.evaluate import BUILTIN_AGENTS, check_action, make_agent
 from park_env.core.vehicle import vehicle_preset
-from park_env.suites import TRAIN_SEEDS, get_suite, train_seed
+from park_env.task.suites import TRAIN_SEEDS, get_suite, train_seed
 
 NOISE_STREAM = 17  # the second word of the noise generator's seed
 DATA_FORMAT = "arrow"  # pyarrow comes with minari; HDF5 would need h5py (minari[hdf5])

@@ -13,7 +13,7 @@ Written to ``out_dir``:
 * ``logs/<agent>/episode_<i>.npz``: the trajectory log of every episode (:mod:`agents.logs`);
 * ``metrics.csv``: one row per agent and episode — ``agent``, ``episode``, ``seed`` (the
   ``default_rng`` seed of the episode), ``plan_outcome`` (of the expert plan), the metrics of
-  :data:`park_env.metrics.METRIC_NAMES` recomputed from the log (booleans as 0/1, undefined
+  :data:`park_env.task.metrics.METRIC_NAMES` recomputed from the log (booleans as 0/1, undefined
   values ``nan``) and ``env_agrees`` (1 when the env's own metrics at the episode end agree);
 * ``summary.md``: means with 95 % confidence intervals (:mod:`agents.report`);
 * ``paths.png``, ``profiles.png``, ``outcomes.png`` (:mod:`agents.figures`);
@@ -64,8 +64,8 @@ from agents.report import by_outcome_table, means_table, paired_table
 from park_env.core.plan_file import VEHICLE_FIELDS
 from park_env.core.planner import plan_summary
 from park_env.core.vehicle import vehicle_preset
-from park_env.metrics import METRIC_NAMES
-from park_env.suites import EVAL_SEEDS, EpisodeSpec, eval_seed, get_suite, sample_episode
+from park_env.task.metrics import METRIC_NAMES
+from park_env.task.suites import EVAL_SEEDS, EpisodeSpec, eval_seed, get_suite, sample_episode
 
 BUILTIN_AGENTS = {
     "expert": ExpertAgent,
@@ -422,7 +422,7 @@ def summary_markdown(
         f"{tolerance.longitudinal} m longitudinal, {tolerance.lateral} m lateral, "
         f"{math.degrees(tolerance.heading):.1f}° heading, stopped below "
         f"{tolerance.stopped_speed} m/s (the contract's defaults). Metrics are recomputed from "
-        "the trajectory logs with `park_env.metrics.metrics_from_log`; `track_err_*` is the "
+        "the trajectory logs with `park_env.task.metrics.metrics_from_log`; `track_err_*` is the "
         "lateral error to the expert plan's path (progress as in `docs/metrics.md`) for every "
         "agent.",
         "",

@@ -1,4 +1,4 @@
-"""The expert: the planner's path tracked by :func:`park_env.tracking.track`.
+"""The expert: the planner's path tracked by :func:`park_env.task.tracking.track`.
 
 At reset the agent takes the episode's expert plan (``info["plan"]``, a
 :class:`park_env.core.planner.Plan`) and follows its path at the plan's speed. Every step it
@@ -21,7 +21,7 @@ from agents.base import DEFAULT_VEHICLE, Agent, actuator_of, state_from_observat
 from park_env.core.path import PathSamples
 from park_env.core.planner import Plan
 from park_env.envs.config import EnvConfig
-from park_env.tracking import ReferenceBatch, TrackerParams, TrackerState, track
+from park_env.task.tracking import ReferenceBatch, TrackerParams, TrackerState, track
 
 SPEED_ROUNDING = 1e-9  # relative: a command this far beyond v_max is rounding, not a request
 

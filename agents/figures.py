@@ -22,7 +22,7 @@ from matplotlib.patches import Polygon
 from agents.logs import TrajectoryLog
 from agents.report import wilson_interval
 from park_env.core.geometry import footprint_corners
-from park_env.plotting import draw_scene
+from park_env.viz.plotting import draw_scene
 
 AGENT_COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b")
 OUTLINES_ALONG_PATH = 6

@@ -5,7 +5,7 @@ the state after control step k):
 
 * ``t`` (s), ``x``, ``y`` (m, rear-axle midpoint), ``heading`` (rad, unwrapped), ``speed`` (m/s,
   signed), ``steer`` (rad), ``steer_rate`` (rad/s, applied over the step ending at the row,
-  ``Δsteer / dt``; row 0: 0) — :data:`park_env.metrics.LOG_COLUMNS`;
+  ``Δsteer / dt``; row 0: 0) — :data:`park_env.task.metrics.LOG_COLUMNS`;
 * ``action_speed``, ``action_steer``: the normalised action applied over the step ending at the
   row (row 0: 0);
 
@@ -30,7 +30,7 @@ other agent's, and every ``/1`` log) reads the same.
 
 Read a log with ``numpy.load(path)`` (no pickle needed) or :func:`read_log`;
 :meth:`TrajectoryLog.metrics` recomputes every metric with
-:func:`park_env.metrics.metrics_from_log`.
+:func:`park_env.task.metrics.metrics_from_log`.
 """
 
 from __future__ import annotations
@@ -49,8 +49,8 @@ import numpy as np
 from park_env.core.path import PATH_FIELDS, PathSamples
 from park_env.core.plan_file import scene_of_plan_file
 from park_env.core.scene import Scene, path_problem
-from park_env.envs.config import SuccessTolerance
-from park_env.metrics import LOG_COLUMNS, metrics_from_log
+from park_env.task.metrics import LOG_COLUMNS, metrics_from_log
+from park_env.task.success import SuccessTolerance
 
 LOG_FORMAT = "park_env.trajectory_log/2"
 READABLE_FORMATS = ("park_env.trajectory_log/1", LOG_FORMAT)  # /2 adds the agent's own plans

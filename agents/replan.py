@@ -59,7 +59,7 @@ from park_env.core.path import PathSamples
 from park_env.core.planner import Plan, PlannerConfig, plan_parking
 from park_env.core.scene import Scene, SceneParams, build_scene
 from park_env.envs.config import EnvConfig
-from park_env.tracking import ReferenceBatch, TrackerParams, TrackerState, track
+from park_env.task.tracking import ReferenceBatch, TrackerParams, TrackerState, track
 
 # (× W, rad): a pose this near the driving line plans one shot from the line, as the expert
 # starts from a noisy start pose (the disturbed suite's noise std is 0.02 W, 1°).

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
-from park_env.metrics import METRIC_NAMES
+from park_env.task.metrics import METRIC_NAMES
 
 CONFIDENCE = 0.95
 PROPORTIONS = ("success", "collision")

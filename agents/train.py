@@ -78,7 +78,7 @@ from agents.policy_file import read_weights
 from agents.train_config import CurriculumConfig, TrainConfig, load_config
 from park_env.envs.vector import ParkingVecEnv
 from park_env.plan_bank import BankSpec, PlanBank, load_or_build
-from park_env.suites import train_seed, validation_seed
+from park_env.task.suites import train_seed, validation_seed
 
 ACTIVATIONS: dict[str, type[torch.nn.Module]] = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}
 SEED_STRIDE = 1_000_000  # train seeds per run seed: scene i of seed S is S · stride + i

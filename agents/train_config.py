@@ -6,7 +6,7 @@ A config file holds one mapping::
     algo: ppo                          # ppo, sac, td3 or tqc (sb3-contrib)
     env_id: park_env/ParallelParkingResidual-v0
     env_config: {suite: disturbed}     # EnvConfig overrides (validated by EnvConfig)
-    level: null                        # a rung of park_env.ladder under env_config (training
+    level: null                        # a rung of park_env.task.ladder under env_config (training
                                        # and validation; the sidecar keeps env_config alone)
     train_env_config: {}               # EnvConfig overrides of the training episodes only
                                        # (e.g. track_error_limit: 0.3); not in the sidecar
@@ -60,7 +60,7 @@ import yaml
 
 from agents.base import check_env_id
 from park_env.envs.config import EnvConfig
-from park_env.ladder import get_level, level_overrides
+from park_env.task.ladder import get_level, level_overrides
 
 ALGORITHMS = ("ppo", "sac", "td3", "tqc")
 ACTION_SIZE = 2  # every park_env env: (speed, steering rate)

@@ -9,7 +9,7 @@ the episode's last one, and step t + 1 only restarts the scene (its action is ig
 restart steps are left out of the loss (``valid``).
 
 Seeds: scene i of the vector env draws its episodes from training seed ``seed + i`` of
-``park_env.suites`` (never an evaluation seed); torch, numpy and Python's ``random`` are seeded
+``park_env.task.suites`` (never an evaluation seed); torch, numpy and Python's ``random`` are seeded
 with ``--seed`` too, so a run on the CPU with ``--torch-deterministic`` repeats itself.
 
 Run:  python examples/cleanrl_ppo.py --total-timesteps 200000
@@ -32,7 +32,7 @@ from torch import nn
 from torch.distributions.normal import Normal
 
 import park_env  # noqa: F401  (registers the env ids and their vector entry points)
-from park_env.suites import train_seed
+from park_env.task.suites import train_seed
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
@@ -41,7 +41,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument(
         "--max-episode-steps", type=int, default=None, help="episode limit (default: the env's)"
     )
-    p.add_argument("--seed", type=int, default=1, help="training seed index (park_env.suites)")
+    p.add_argument("--seed", type=int, default=1, help="training seed index (park_env.task.suites)")
     p.add_argument("--torch-deterministic", action=argparse.BooleanOptionalAction, default=True)
     p.add_argument("--torch-threads", type=int, default=1)
     p.add_argument("--total-timesteps", type=int, default=1_000_000)

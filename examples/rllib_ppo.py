@@ -6,7 +6,7 @@ registered creator with ``num_envs`` (``gym_env_vectorize_mode="vector_entry_poi
 creator imports park_env itself, so remote EnvRunner processes register the ids too.
 
 Seeds: ``--seed`` seeds RLlib (torch, numpy, random) and the envs' first reset; scene i of an
-EnvRunner draws its episodes from training seeds of ``park_env.suites`` only.
+EnvRunner draws its episodes from training seeds of ``park_env.task.suites`` only.
 
 RLlib pins its own gymnasium (ray 2.61: gymnasium 1.2.x); park_env supports gymnasium >= 1.2
 (pyproject.toml), so install both in one environment:
@@ -26,7 +26,7 @@ ENV_NAME = "park_env-batched"  # the name the creator is registered under with R
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     p.add_argument("--env-id", default="park_env/ParallelParkingTrack-v0")
-    p.add_argument("--seed", type=int, default=1, help="training seed index (park_env.suites)")
+    p.add_argument("--seed", type=int, default=1, help="training seed index (park_env.task.suites)")
     p.add_argument("--iterations", type=int, default=20, help="algo.train() calls")
     p.add_argument("--num-env-runners", type=int, default=0, help="0: sample in this process")
     p.add_argument("--num-envs-per-env-runner", type=int, default=64, help="scenes per runner")
@@ -66,7 +66,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     from ray.rllib.algorithms.ppo import PPOConfig
     from ray.tune.registry import register_env
 
-    from park_env.suites import train_seed
+    from park_env.task.suites import train_seed
 
     ray.init(num_cpus=args.num_cpus, include_dashboard=False, log_to_driver=False)
     register_env(ENV_NAME, make_env)

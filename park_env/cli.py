@@ -167,7 +167,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
             Path(args.json).write_text(text)
         if args.plot:
             # matplotlib only when asked for
-            from park_env.plotting import save_multi_move_figure, save_plan_figure
+            from park_env.viz.plotting import save_multi_move_figure, save_plan_figure
 
             if plan.outcome is Outcome.MULTI_MOVE:
                 save_multi_move_figure(plan, args.plot)

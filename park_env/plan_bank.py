@@ -1,6 +1,6 @@
 """A bank of pre-planned episodes: a reset that reads its scene and plan instead of planning.
 
-An env's episodes come from its generator alone: :func:`park_env.suites.sample_episode` is a
+An env's episodes come from its generator alone: :func:`park_env.task.suites.sample_episode` is a
 pure function of the generator's state (and of the vehicle, the suite and the planner's code),
 and the state it leaves behind is too. So each seed's stream of episodes is fixed in advance,
 whatever the policy does, and a bank can hold it: for every generator state reached along the
@@ -18,7 +18,7 @@ Streams (:class:`BankSpec`): per seed (``seed`` as given to ``reset(seed=...)``)
 
 Storage: one file per spec under ``<cache dir>/plan_bank/<key>/`` where the key is a hash of
 everything a plan depends on (:func:`bank_key`: the vehicle, the suite, the planner's default
-config and the source code of :mod:`park_env.core`, :mod:`park_env.suites` and this module, and
+config and the source code of :mod:`park_env.core`, :mod:`park_env.task.suites` and this module, and
 the numpy version), so a changed planner never reuses a stale bank. The cache dir is
 ``$PARK_ENV_CACHE_DIR``, else ``$XDG_CACHE_HOME/park_env``, else ``~/.cache/park_env``. A file
 is written to a temporary name and renamed, so an interrupted build leaves nothing half-written.
@@ -49,8 +49,8 @@ from tqdm import tqdm
 from park_env.core.path import PathSamples
 from park_env.core.planner import Plan
 from park_env.core.vehicle import vehicle_preset
-from park_env.suites import EpisodeSpec, get_suite, sample_episode
-from park_env.tracking import PATH_FIELDS
+from park_env.task.suites import EpisodeSpec, get_suite, sample_episode
+from park_env.task.tracking import PATH_FIELDS
 
 CACHE_DIR_VARIABLE = "PARK_ENV_CACHE_DIR"
 FORMAT_VERSION = 2

@@ -13,7 +13,7 @@ processes on the machine spreads over all envs alike; the median round is report
 timed separately and excluded from steps/s (their mean time is its own column).
 
 ``--frames`` also saves a rendered frame of the free env (``car`` preset) and the tracking env
-(``romeo-4r``) at 80 % of an expert episode (the path tracker of :mod:`park_env.tracking`
+(``romeo-4r``) at 80 % of an expert episode (the path tracker of :mod:`park_env.task.tracking`
 driving through the env's actions; evaluation seed 0 of the ``standard`` suite) to
 ``frame_free.png`` and ``frame_track.png``.
 
@@ -39,10 +39,10 @@ import numpy as np
 
 import park_env
 from park_env.envs.parallel_parking import ParallelParkingEnv
-from park_env.render import save_png
 from park_env.sim.kinematics import ActuatorParams
-from park_env.suites import eval_seed
-from park_env.tracking import ReferenceBatch, TrackerParams, TrackerState, track
+from park_env.task.suites import eval_seed
+from park_env.task.tracking import ReferenceBatch, TrackerParams, TrackerState, track
+from park_env.viz.render import save_png
 
 SEED = 2008
 BASELINE = "parking-v0 (sim 10 Hz)"

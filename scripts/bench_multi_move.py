@@ -29,7 +29,7 @@ import numpy as np
 from park_env.core.multi_move import MultiMovePlan, plan_multi_move
 from park_env.core.scene import Scene, SceneParams, build_scene, default_scene_params
 from park_env.core.vehicle import VehicleParams, vehicle_preset
-from park_env.plotting import save_multi_move_figure
+from park_env.viz.plotting import save_multi_move_figure
 
 PRESETS = ("romeo-3r", "romeo-4r", "car")
 ONE_SHOT_LIMITS = {"romeo-3r": 1.37, "romeo-4r": 1.67, "car": 1.45}  # × L, two-arc (issue 12)

@@ -1,6 +1,6 @@
 """Timing of one plan: median over sampled scenes, split into design, spline and exact check.
 
-Scenes are drawn from the ``standard`` suite's scene distribution (``park_env.suites``; its
+Scenes are drawn from the ``standard`` suite's scene distribution (``park_env.task.suites``; its
 ranges are written into the report) with a fixed seed, ``--scenes`` per preset. Each scene is
 planned ``--repeats`` times per planner configuration (one shot, fuzzy selector, the
 ``clothoid`` and the seed's ``arcs`` β-spline) and the fastest run is kept (the machine is shared;
@@ -29,7 +29,7 @@ import numpy as np
 from park_env.core.planner import Plan, PlannerConfig, plan_parking
 from park_env.core.scene import Scene, build_scene
 from park_env.core.vehicle import vehicle_preset
-from park_env.suites import get_suite
+from park_env.task.suites import get_suite
 
 PRESETS = ("romeo-3r", "romeo-4r", "car")
 CONFIGS = {

@@ -1,4 +1,4 @@
-"""Why the full task is hard, measured per rung of the difficulty ladder (park_env.ladder).
+"""Why the full task is hard, measured per rung of the difficulty ladder (park_env.task.ladder).
 
     python scripts/ladder_difficulty.py [--episodes 64] [--out results/baselines/difficulty.md]
 
@@ -21,8 +21,8 @@ from scipy import stats
 
 from agents.baselines import expert_driver, level_ends, level_env
 from park_env.envs.config import EnvConfig
-from park_env.ladder import LEVELS, level_overrides
-from park_env.suites import eval_seed
+from park_env.task.ladder import LEVELS, level_overrides
+from park_env.task.suites import eval_seed
 
 
 def gear_changes_left(level: str, episodes: int) -> float:

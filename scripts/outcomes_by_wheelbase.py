@@ -30,7 +30,7 @@ from matplotlib.figure import Figure
 
 from agents.evaluate import read_csv
 from agents.report import Estimate, wilson_interval
-from park_env.suites import get_suite, sample_episode
+from park_env.task.suites import get_suite, sample_episode
 
 
 def episode_plants(run: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:

@@ -49,8 +49,8 @@ from park_env.core.scene import (
     build_scene,
 )
 from park_env.core.vehicle import VehicleParams, vehicle_preset
-from park_env.named_scenes import NAMED_SCENES
-from park_env.suites import Disturbance, EpisodeSpec
+from park_env.task.named_scenes import NAMED_SCENES
+from park_env.task.suites import Disturbance, EpisodeSpec
 
 MATCH_TOLERANCE = 0.01  # relative error of every reported number
 # The seed's construction: its section 3.8 decision (Plan.seed_choice) is matched to the
@@ -74,7 +74,7 @@ class Case:
     delta: float | None  # m, the reported δf
     speed: float | None  # m/s, the reported speed
     held_speed: float | None  # m/s, the uncut speed the seed compares with
-    named: str  # the named scene of park_env.named_scenes for this outcome
+    named: str  # the named scene of park_env.task.named_scenes for this outcome
     reported: str
 
 

@@ -707,7 +707,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{name} street gap {gap:g} W: {dict(tally)} ({time.perf_counter() - t0:.0f} s)")
         gap_rows += gap_study(vehicle)
     write_reports(args.out, rows, limits, gap_rows, command)
-    from park_env.plotting import save_sweep_figure
+    from park_env.viz.plotting import save_sweep_figure
 
     save_sweep_figure(rows, limits, args.out / "sweep.png")
     secs = time.perf_counter() - t0

@@ -37,7 +37,7 @@ import numpy as np
 from agents.adaptive import plan_for_wheelbase
 from agents.bc import PlantWheelbaseTeacher, episode_ends
 from park_env.envs.vector import ParkingVecEnv
-from park_env.suites import EpisodeSpec, eval_seed, get_suite, sample_episode
+from park_env.task.suites import EpisodeSpec, eval_seed, get_suite, sample_episode
 
 RESIDUAL_ENV = "park_env/ParallelParkingResidual-v0"
 # How the steering is corrected: not at all (the expert), by the privileged teacher, or by the

@@ -21,7 +21,7 @@ import gymnasium as gym
 import numpy as np
 
 import park_env  # noqa: F401  (registers the env ids)
-from park_env.suites import eval_seed
+from park_env.task.suites import eval_seed
 
 SWEEP, DRIVE = 31, 15
 

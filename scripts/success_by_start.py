@@ -23,7 +23,7 @@ from stable_baselines3 import PPO
 from agents.bc import validate
 from agents.learned import read_sidecar, sidecar_path
 from park_env.envs.vector import ParkingVecEnv
-from park_env.suites import validation_seed
+from park_env.task.suites import validation_seed
 
 COLUMNS = ("policy", "start_share", "episodes", "success_rate", "collision_rate")
 

@@ -17,9 +17,9 @@ from agents.learned import LearnedAgent, detect_algorithm, sidecar_path
 from park_env.core.delta import Outcome
 from park_env.core.path import MAX_SAMPLE_SPACING, PATH_FIELDS
 from park_env.core.planner import plan_parking
-from park_env.named_scenes import named_scene
-from park_env.suites import Disturbance, EpisodeSpec
-from park_env.tracking import path_pieces
+from park_env.task.named_scenes import named_scene
+from park_env.task.suites import Disturbance, EpisodeSpec
+from park_env.task.tracking import path_pieces
 
 BETA_SPLINE_SCENES = ("romeo4r_continuous", "romeo3r_reduced_speed")
 
@@ -203,7 +203,7 @@ def test_off_policy_algorithms_are_detected(algo, tmp_path):
 
 
 def test_below_the_one_shot_limit_the_baseline_drives_the_multi_move_plan():
-    from park_env.suites import sample_episode, train_seed
+    from park_env.task.suites import sample_episode, train_seed
 
     spec = sample_episode(np.random.default_rng(train_seed(0)), "car", "narrow")
     assert spec.plan.outcome is Outcome.MULTI_MOVE

@@ -17,7 +17,7 @@ from agents.baselines import curve_points, expert_driver, level_ends, policy_dri
 from agents.train import best_evaluation, train
 from agents.train_config import load_config, with_changes
 from park_env.envs.vector import ParkingVecEnv
-from park_env.suites import validation_seed
+from park_env.task.suites import validation_seed
 
 BASELINES = Path(__file__).resolve().parents[1] / "configs" / "baselines"
 TINY = ("env_config.vehicle=car", "n_envs=4", "eval_freq=0")

@@ -15,7 +15,7 @@ from park_env.core.plan_file import scene_of_plan_file
 from park_env.core.planner import PlannerConfig, plan_parking
 from park_env.core.scene import SceneParams
 from park_env.core.vehicle import vehicle_preset
-from park_env.named_scenes import NAMED_SCENES
+from park_env.task.named_scenes import NAMED_SCENES
 
 SCENE_KEYS = {
     "slot_length",

@@ -14,7 +14,7 @@ from park_env.envs.config import (
     SuccessTolerance,
     highway_env_config,
 )
-from park_env.suites import get_suite
+from park_env.task.suites import get_suite
 
 
 def test_defaults_are_the_contract_tolerances():

@@ -15,7 +15,7 @@ import park_env  # noqa: F401  (registers the ids)
 from agents.bc import PlantWheelbaseTeacher, labeller_for
 from park_env.envs.batch import CURVATURE_GAIN_SCALE
 from park_env.envs.vector import ParkingVecEnv
-from park_env.suites import eval_seed
+from park_env.task.suites import eval_seed
 
 FREE, TRACK, RESIDUAL = (
     "park_env/ParallelParking-v0",

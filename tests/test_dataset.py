@@ -10,7 +10,7 @@ minari = pytest.importorskip("minari")
 
 from agents.dataset import DatasetSpec, write_dataset  # noqa: E402  (Minari is optional)
 from agents.expert import ExpertAgent  # noqa: E402
-from park_env.suites import train_seed  # noqa: E402
+from park_env.task.suites import train_seed  # noqa: E402
 
 
 @pytest.mark.parametrize("noise", [0.0, 0.3])

@@ -17,7 +17,7 @@ import pytest
 
 import park_env
 from park_env.envs.soak import numbers
-from park_env.suites import SUITES, train_seed
+from park_env.task.suites import SUITES, train_seed
 
 VEHICLES = ("romeo-3r", "romeo-4r", "car")
 TOTAL_STEPS = 100_000

@@ -16,7 +16,7 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 import park_env
 from park_env.core.vehicle import vehicle_preset
 from park_env.envs.batch import expert_commands
-from park_env.suites import get_suite, train_seed
+from park_env.task.suites import get_suite, train_seed
 
 ENV_IDS = sorted(park_env.ENV_IDS)
 GOAL_IDS = list(park_env.GOAL_IDS)

@@ -25,11 +25,11 @@ import park_env
 from park_env.core.planner import Plan
 from park_env.core.vehicle import vehicle_preset
 from park_env.envs.parallel_parking import ParallelParkingEnv
-from park_env.metrics import metrics_from_log
-from park_env.render import EGO, GOAL, PARKED, REFERENCE
 from park_env.sim.kinematics import HEADING, SPEED, STEER, ActuatorParams, X, Y
-from park_env.suites import eval_seed, get_suite
-from park_env.tracking import ReferenceBatch, TrackerParams, TrackerState, track
+from park_env.task.metrics import metrics_from_log
+from park_env.task.suites import eval_seed, get_suite
+from park_env.task.tracking import ReferenceBatch, TrackerParams, TrackerState, track
+from park_env.viz.render import EGO, GOAL, PARKED, REFERENCE
 
 ENV_IDS = sorted(park_env.ENV_IDS)
 GOAL_IDS = [i for i in ENV_IDS if i.endswith("Goal-v0")]
@@ -91,7 +91,7 @@ def rollout(env: gym.Env, actions: np.ndarray) -> list[tuple[Any, ...]]:
 
 
 def expert_actions(env: gym.Env, plan: Any) -> Iterator[np.ndarray]:
-    """The path tracker of park_env.tracking driving ``env`` from outside, as env actions."""
+    """The path tracker of park_env.task.tracking driving ``env`` from outside, as env actions."""
     u = cast(ParallelParkingEnv, env.unwrapped)
     v = u.task.vehicle
     ref = ReferenceBatch.from_paths([plan.path], [plan.speed])

@@ -26,8 +26,8 @@ from agents.manifest import write_manifest
 from agents.report import t_interval, wilson_interval
 from park_env.core.path import PATH_FIELDS, PathSamples
 from park_env.core.plan_file import scene_of_plan_file
-from park_env.envs.config import SuccessTolerance
-from park_env.metrics import LOG_COLUMNS, METRIC_NAMES, metrics_from_log
+from park_env.task.metrics import LOG_COLUMNS, METRIC_NAMES, metrics_from_log
+from park_env.task.success import SuccessTolerance
 
 VEHICLE = "car"  # the shortest episodes in steps: the test stays quick
 AGENTS = ("expert", "discontinuous")

@@ -1,4 +1,4 @@
-"""The difficulty ladder (``park_env.ladder``): every level makes every env, passes both env
+"""The difficulty ladder (``park_env.task.ladder``): every level makes every env, passes both env
 checkers, starts where it says and scores with the tolerance it says; the reversing-point start
 and the excess-curvature-rate reward term leave the default envs unchanged."""
 
@@ -16,8 +16,8 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import park_env  # noqa: F401  (registers the env ids)
 from park_env.envs.config import EnvConfig
-from park_env.ladder import LEVELS, LOOSE_SUCCESS, get_level, level_overrides
-from park_env.suites import eval_seed, sample_episode, started_along_plan
+from park_env.task.ladder import LEVELS, LOOSE_SUCCESS, get_level, level_overrides
+from park_env.task.suites import eval_seed, sample_episode, started_along_plan
 
 ENV_IDS = (
     "park_env/ParallelParking-v0",

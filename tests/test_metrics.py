@@ -9,8 +9,7 @@ import pytest
 
 from park_env.core.scene import build_scene
 from park_env.core.vehicle import vehicle_preset
-from park_env.envs.config import SuccessTolerance
-from park_env.metrics import (
+from park_env.task.metrics import (
     METRIC_NAMES,
     MetricsAccumulator,
     at_steer_rate_limit,
@@ -19,6 +18,7 @@ from park_env.metrics import (
     metrics_from_log,
     step_collisions,
 )
+from park_env.task.success import SuccessTolerance
 
 VEHICLE = vehicle_preset("romeo-4r")
 SCENE = build_scene(VEHICLE)
@@ -357,7 +357,7 @@ def replay_plan(plan):
 
 @pytest.mark.parametrize("suite", ["nominal", "tight"])
 def test_expert_plan_replayed_as_a_log(suite):
-    from park_env.suites import sample_episode
+    from park_env.task.suites import sample_episode
 
     spec = sample_episode(np.random.default_rng(0), VEHICLE, suite)
     plan = spec.plan

@@ -25,7 +25,7 @@ from park_env.plan_bank import (
     seeded_generator,
     state_key,
 )
-from park_env.suites import EVAL_SEEDS, eval_seed, sample_episode, train_seed
+from park_env.task.suites import EVAL_SEEDS, eval_seed, sample_episode, train_seed
 
 SCENES = 4
 FIRST_SEED = train_seed(40)

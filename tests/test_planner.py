@@ -13,7 +13,7 @@ from park_env.core.path import MAX_SAMPLE_SPACING
 from park_env.core.planner import SPLINE_CLEARANCE, PlannerConfig, plan_parking
 from park_env.core.scene import SceneParams, build_scene
 from park_env.core.vehicle import PRESETS
-from park_env.suites import BELOW_LIMIT_MARGIN, SUITES, SceneDistribution, one_shot_limit
+from park_env.task.suites import BELOW_LIMIT_MARGIN, SUITES, SceneDistribution, one_shot_limit
 
 
 @st.composite

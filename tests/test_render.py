@@ -8,7 +8,7 @@ import pytest
 
 from park_env.core.scene import build_scene
 from park_env.core.vehicle import vehicle_preset
-from park_env.render import (
+from park_env.viz.render import (
     ASPHALT,
     EGO,
     FAR_SIDE,

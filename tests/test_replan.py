@@ -18,7 +18,7 @@ from park_env.core.correction import plan_direct
 from park_env.core.multi_move import path_problem
 from park_env.core.scene import SceneParams, build_scene
 from park_env.core.vehicle import vehicle_preset
-from park_env.suites import sample_episode, started_along_plan, train_seed
+from park_env.task.suites import sample_episode, started_along_plan, train_seed
 
 
 def drive(agent, spec, suite="standard"):

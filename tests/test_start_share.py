@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 import park_env  # noqa: F401  (registers the env ids)
 from park_env.envs.config import EnvConfig
 from park_env.envs.vector import ParkingVecEnv
-from park_env.suites import sample_episode, started_along_plan
+from park_env.task.suites import sample_episode, started_along_plan
 
 EPISODE = sample_episode(np.random.default_rng(7), "romeo-4r", "standard")
 

@@ -16,7 +16,7 @@ from park_env.core.multi_move import path_problem as multi_move_path_problem
 from park_env.core.planner import PlannerConfig, plan_parking
 from park_env.core.scene import SceneParams, build_scene
 from park_env.core.vehicle import PRESETS, vehicle_preset
-from park_env.suites import (
+from park_env.task.suites import (
     BELOW_LIMIT_MARGIN,
     EVAL_SEEDS,
     NARROW_SLOT_LOW,

@@ -37,7 +37,7 @@ from agents.train_config import (
 )
 from park_env import plan_bank
 from park_env.envs.vector import ParkingVecEnv
-from park_env.suites import validation_seed
+from park_env.task.suites import validation_seed
 
 CONFIG_DIR = Path(__file__).resolve().parents[1] / "configs"
 CONFIGS = sorted(CONFIG_DIR.glob("*.yaml")) + sorted((CONFIG_DIR / "baselines").glob("*.yaml"))

@@ -22,7 +22,7 @@ from gymnasium.vector import AutoresetMode, SyncVectorEnv
 import park_env  # noqa: F401  (registers the env ids)
 from park_env.envs.parallel_parking import ParallelParkingEnv
 from park_env.envs.vector import ParkingVecEnv, ParkingVectorEnv
-from park_env.render import EGO, PARKED
+from park_env.viz.render import EGO, PARKED
 
 FREE = "park_env/ParallelParking-v0"
 TRACK = "park_env/ParallelParkingTrack-v0"

@@ -1,7 +1,7 @@
 # Goal-conditioned free parking with TQC (sb3-contrib) and hindsight experience replay, the
 # family that solves highway-env's parking-v0 (about 90 % training success in 20 k steps
 # there; the same 20 k env steps here). Four single envs in one process (the goal envs have
-# no batched version). Run at a rung of the difficulty ladder (park_env.ladder): `level` sets
+# no batched version). Run at a rung of the difficulty ladder (park_env.task.ladder): `level` sets
 # the training and validation episodes' start and tolerance; the benchmark evaluation uses
 # env_config alone.
 name: goal_her_tqc

@@ -28,7 +28,7 @@ with the expert's normalised action (2 entries).
 :meth:`ParkingBatch.observation_bounds` gives every entry's declared bounds.
 The piece entries are what a memoryless driver needs to stop at a piece end, steer at rest where
 the curvature jumps and set off in the next gear; progress and pieces are those of
-:func:`park_env.tracking.follow_progress`.
+:func:`park_env.task.tracking.follow_progress`.
 """
 
 from __future__ import annotations
@@ -46,8 +46,7 @@ from park_env.core.path import MAX_SAMPLE_SPACING
 from park_env.core.scene import Scene
 from park_env.core.vehicle import VehicleParams
 from park_env.envs import step_kernel
-from park_env.envs.config import EnvConfig, RewardWeights, SuccessTolerance
-from park_env.metrics import MetricsAccumulator
+from park_env.envs.config import EnvConfig, RewardWeights
 from park_env.sim import kinematics
 from park_env.sim.kinematics import (
     ACTUATOR_FIELDS,
@@ -60,8 +59,10 @@ from park_env.sim.kinematics import (
 )
 from park_env.sim.odometry import CurvatureGainEstimate
 from park_env.sim.sensors import SensorLayout, default_layout
-from park_env.suites import EpisodeSpec
-from park_env.tracking import (
+from park_env.task.metrics import MetricsAccumulator
+from park_env.task.success import SuccessTolerance
+from park_env.task.suites import EpisodeSpec
+from park_env.task.tracking import (
     ReferenceBatch,
     TrackerParams,
     TrackerState,

@@ -22,95 +22,20 @@ fills them in (use ``config.resolved().to_dict()`` for run records).
 from __future__ import annotations
 
 import math
-import types
-import typing
 from dataclasses import asdict, dataclass, field, fields, replace
-from typing import Any, Literal, Union
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from park_env.core.fields import check_fields, from_dict, require
 from park_env.core.geometry import FloatArray
 from park_env.core.path import MAX_SAMPLE_SPACING
 from park_env.core.vehicle import VehicleParams, vehicle_preset
+from park_env.task.success import SuccessTolerance
+from park_env.task.suites import get_suite
 
 LONGITUDINAL_MODES = ("speed",)
-
-
-# -- type checking of dataclass fields ---------------------------------------------------------
-def _type_error(owner: str, name: str, value: Any, expected: str) -> ValueError:
-    return ValueError(f"{owner}.{name} must be {expected}, got {value!r} ({type(value).__name__})")
-
-
-def _checked(owner: str, name: str, value: Any, hint: Any) -> Any:
-    """``value`` checked against the type ``hint`` (an int for a float becomes a float)."""
-    origin = typing.get_origin(hint)
-    if origin in (Union, types.UnionType):
-        args = typing.get_args(hint)
-        if value is None and type(None) in args:
-            return None
-        (inner,) = [a for a in args if a is not type(None)]
-        return _checked(owner, name, value, inner)
-    if origin is tuple:  # a fixed-length tuple; YAML and JSON give lists
-        args = typing.get_args(hint)
-        if not isinstance(value, (tuple, list)) or len(value) != len(args):
-            raise _type_error(owner, name, value, f"a sequence of {len(args)}")
-        return tuple(_checked(owner, name, v, a) for v, a in zip(value, args, strict=True))
-    if origin is Literal:
-        choices = typing.get_args(hint)
-        if value not in choices:
-            raise ValueError(f"{owner}.{name} must be one of {list(choices)}, got {value!r}")
-        return value
-    if hint is float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise _type_error(owner, name, value, "a number")
-        if not math.isfinite(value):
-            raise ValueError(f"{owner}.{name} must be finite, got {value!r}")
-        return float(value)
-    if hint is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise _type_error(owner, name, value, "an integer")
-        return value
-    if hint is bool:
-        if not isinstance(value, bool):
-            raise _type_error(owner, name, value, "a bool")
-        return value
-    if hint is str:
-        if not isinstance(value, str):
-            raise _type_error(owner, name, value, "a string")
-        return value
-    if isinstance(hint, type):
-        if not isinstance(value, hint):
-            raise _type_error(owner, name, value, f"a {hint.__name__}")
-        return value
-    raise TypeError(f"unsupported field type {hint!r} for {owner}.{name}")  # a bug here, not input
-
-
-def _check_fields(obj: Any) -> None:
-    """Type-check every field of the frozen dataclass ``obj`` in place."""
-    owner = type(obj).__name__
-    hints = typing.get_type_hints(type(obj))
-    for f in fields(obj):
-        value = _checked(owner, f.name, getattr(obj, f.name), hints[f.name])
-        object.__setattr__(obj, f.name, value)
-
-
-def _require(owner: str, name: str, value: object, ok: bool, what: str) -> None:
-    if not ok:
-        raise ValueError(f"{owner}.{name} must be {what}, got {value!r}")
-
-
-def _from_dict(cls: type, values: Any, base: Any, where: str) -> Any:
-    """``base`` with the entries of the dict ``values`` replaced (unknown keys rejected)."""
-    if isinstance(values, cls):
-        return values
-    if not isinstance(values, dict):
-        raise ValueError(f"{where} must be a dict or a {cls.__name__}, got {values!r}")
-    known = {f.name for f in fields(cls)}
-    unknown = sorted(set(values) - known)
-    if unknown:
-        raise ValueError(f"unknown key(s) {unknown} in {where}; known: {sorted(known)}")
-    return replace(base, **values)
 
 
 # -- parameter groups ----------------------------------------------------------------------------
@@ -148,39 +73,12 @@ class RewardWeights:
     curvature_rate_limit: float = 1.0
 
     def __post_init__(self) -> None:
-        _check_fields(self)
+        check_fields(self)
         for f in fields(self):
             value = getattr(self, f.name)
-            _require("RewardWeights", f.name, value, value >= 0, ">= 0")
+            require("RewardWeights", f.name, value, value >= 0, ">= 0")
         limit = self.curvature_rate_limit
-        _require("RewardWeights", "curvature_rate_limit", limit, limit > 0, "> 0")
-
-    def to_dict(self) -> dict[str, float]:
-        return asdict(self)
-
-
-@dataclass(frozen=True)
-class SuccessTolerance:
-    """When the goal counts as reached (the contract's defaults); errors in the goal frame.
-
-    * ``longitudinal``: m, |x error| of the rear-axle midpoint along the goal heading.
-    * ``lateral``: m, |y error| across it.
-    * ``heading``: rad, |heading error| (wrapped to [−π, π]); default 2° = 0.0349 rad.
-    * ``stopped_speed``: m/s; the vehicle is *stopped* (at rest) when |speed| < this. The same
-      threshold defines rest for the ``stops`` and ``dry_steer`` metrics.
-    """
-
-    longitudinal: float = 0.10
-    lateral: float = 0.05
-    heading: float = math.radians(2.0)
-    stopped_speed: float = 0.01
-
-    def __post_init__(self) -> None:
-        _check_fields(self)
-        for f in fields(self):
-            value = getattr(self, f.name)
-            _require("SuccessTolerance", f.name, value, value > 0, "> 0")
-        _require("SuccessTolerance", "heading", self.heading, self.heading < math.pi, "< pi rad")
+        require("RewardWeights", "curvature_rate_limit", limit, limit > 0, "> 0")
 
     def to_dict(self) -> dict[str, float]:
         return asdict(self)
@@ -205,7 +103,7 @@ class EnvConfig:
     """Everything an env is configured with (SI units; frequencies in Hz).
 
     * ``vehicle``: preset name (``romeo-3r``, ``romeo-4r``, ``car``).
-    * ``suite``: scene suite name (see :mod:`park_env.suites`).
+    * ``suite``: scene suite name (see :mod:`park_env.task.suites`).
     * ``policy_frequency``: Hz, actions per simulated second; one env step lasts
       ``1 / policy_frequency`` s.
     * ``substeps``: kinematic integration substeps per policy step, at least; the env adds
@@ -234,7 +132,7 @@ class EnvConfig:
       the residual env's expert action).
     * ``start_share``: (lo, hi), a training curriculum's episode starts: each episode starts
       stopped on the expert's planned path with a share drawn uniformly from [lo, hi] of it
-      already driven (:func:`park_env.suites.started_along_plan`); ``0 ≤ lo ≤ hi < 1``.
+      already driven (:func:`park_env.task.suites.started_along_plan`); ``0 ≤ lo ≤ hi < 1``.
       (0, 0), the default and the benchmark's task: at the scene's start pose.
     * ``start_from``: where ``start_share`` is measured from: ``"start_pose"`` (the default:
       shares of the whole path) or ``"reversing_point"`` (shares of the path after its last
@@ -272,10 +170,8 @@ class EnvConfig:
     render_height: int = 300
 
     def __post_init__(self) -> None:
-        _check_fields(self)
+        check_fields(self)
         vehicle_preset(self.vehicle)  # raises naming an unknown preset
-        from park_env.suites import get_suite  # suites import this module
-
         get_suite(self.suite)  # raises naming an unknown suite
         positive = (
             "policy_frequency",
@@ -292,12 +188,12 @@ class EnvConfig:
         for name in positive:
             value = getattr(self, name)
             if value is not None:
-                _require("EnvConfig", name, value, value > 0, "> 0")
+                require("EnvConfig", name, value, value > 0, "> 0")
         # Upper bounds on what sets an env's work and memory per step and per episode.
         for name, limit in UPPER_BOUNDS.items():
             value = getattr(self, name)
             if value is not None:
-                _require("EnvConfig", name, value, value <= limit, f"<= {limit}")
+                require("EnvConfig", name, value, value <= limit, f"<= {limit}")
         speed = self.vehicle_params.cruise_speed if self.max_speed is None else self.max_speed
         substeps = math.ceil(speed / self.policy_frequency / MAX_SAMPLE_SPACING)
         if max(substeps, self.substeps) > MAX_SUBSTEPS:
@@ -308,10 +204,10 @@ class EnvConfig:
                 "or lower max_speed)"
             )
         low, high = self.start_share
-        _require(
+        require(
             "EnvConfig", "start_share", self.start_share, 0 <= low <= high < 1, "0 <= lo <= hi < 1"
         )
-        _require(
+        require(
             "EnvConfig",
             "residual_bound",
             self.residual_bound,
@@ -338,7 +234,7 @@ class EnvConfig:
         if unknown:
             raise ValueError(f"unknown config key(s) {unknown}; known: {sorted(known)}")
         if "reward" in overrides:
-            overrides["reward"] = _from_dict(
+            overrides["reward"] = from_dict(
                 RewardWeights, overrides["reward"], base.reward, "config['reward']"
             )
         if isinstance(overrides.get("success"), dict):
@@ -346,12 +242,10 @@ class EnvConfig:
             if base.success is not None:
                 success_base = base.success
             elif isinstance(suite_name, str):
-                from park_env.suites import get_suite
-
                 success_base = get_suite(suite_name).success
             else:
                 success_base = SuccessTolerance()  # the bad suite value is reported below
-            overrides["success"] = _from_dict(
+            overrides["success"] = from_dict(
                 SuccessTolerance, overrides["success"], success_base, "config['success']"
             )
         return replace(base, **overrides)
@@ -377,8 +271,6 @@ class EnvConfig:
 
     def resolved(self) -> EnvConfig:
         """A copy with every ``None`` replaced by the value it stands for."""
-        from park_env.suites import get_suite
-
         suite = get_suite(self.suite)
         v = self.vehicle_params
         steps = self.max_episode_steps

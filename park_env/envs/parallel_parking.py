@@ -8,7 +8,7 @@ stopped. The vehicle follows the rear-axle kinematics of the seed paper on highw
 model (:class:`park_env.sim.hw_vehicle.ParkingVehicle` shares the same step), with a steering
 angle limit, a steering-rate limit and, in the ``disturbed`` suite, actuator lags and a
 wheelbase that differs from the planner's model. Scenes come from a seeded suite
-(:mod:`park_env.suites`); every scene has a feasible expert plan (the β-spline planner).
+(:mod:`park_env.task.suites`); every scene has a feasible expert plan (the β-spline planner).
 
 Action space
 ------------
@@ -81,9 +81,9 @@ from gymnasium.envs.registration import EnvSpec
 from park_env.envs.batch import FREE, BatchState, ParkingBatch, TaskParams, Variant
 from park_env.envs.config import EnvConfig
 from park_env.plan_bank import PlanBank
-from park_env.render import RENDER_MODES, ParkingRenderer
 from park_env.sim.kinematics import HEADING, STEER, X, Y
-from park_env.suites import EpisodeSpec, sample_episode, started_along_plan
+from park_env.task.suites import EpisodeSpec, sample_episode, started_along_plan
+from park_env.viz.render import RENDER_MODES, ParkingRenderer
 
 RESET_OPTIONS = ("episode",)
 

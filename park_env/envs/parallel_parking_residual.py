@@ -3,7 +3,7 @@
 Description
 -----------
 The tracking env's task, scenes and observation, but the expert controller drives: every step
-the path tracker of :mod:`park_env.tracking` computes its command from the true state and the
+the path tracker of :mod:`park_env.task.tracking` computes its command from the true state and the
 expert plan, and the policy's action is a residual added to it. A zero action is the expert.
 
 Action space

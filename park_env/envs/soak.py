@@ -30,7 +30,7 @@ import numpy as np
 import park_env
 from park_env.core.vehicle import PRESETS
 from park_env.envs.batch import expert_commands
-from park_env.suites import SUITES
+from park_env.task.suites import SUITES
 
 POLICIES = ("random", "expert", "adversarial")
 BAD_ACTION_EVERY = 50  # steps between tries of a bad action

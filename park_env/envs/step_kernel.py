@@ -4,8 +4,9 @@ scene of a batch, one row at a time (numba, see :mod:`park_env.core.jit`).
 They only compose the row kernels of the modules that define each part — the actuator
 integration (:func:`park_env.sim.kinematics.step_row`), the SAT footprint check
 (:func:`park_env.core.geometry.pose_collides`), progress and errors along the reference
-(:mod:`park_env.tracking_kernels`), the metrics (:func:`park_env.metrics.update_row`) and the
-range sensors (:func:`park_env.sim.sensors.range_row`) — with the reward of
+(:mod:`park_env.task.tracking_kernels`), the metrics
+(:func:`park_env.task.metrics.update_row`) and the range sensors
+(:func:`park_env.sim.sensors.range_row`) — with the reward of
 :func:`park_env.envs.batch.advance`, so a step costs one call for a batch of one or of many.
 """
 
@@ -18,10 +19,10 @@ from numpy.typing import NDArray
 
 from park_env.core.geometry import BoolArray, FloatArray, pose_collides, wrapped
 from park_env.core.jit import kernel
-from park_env.metrics import in_goal, update_row
 from park_env.sim.kinematics import step_row
 from park_env.sim.sensors import range_row
-from park_env.tracking_kernels import error_row, follow_row
+from park_env.task.metrics import in_goal, update_row
+from park_env.task.tracking_kernels import error_row, follow_row
 
 IntArray = NDArray[np.int64]
 
@@ -91,7 +92,7 @@ def advance_rows(
 
     ``vehicle``: the planner's model ``[length, width, rear_overhang, wheelbase]``; ``ref``:
     the reference arrays ``(x, y, heading, s, direction, piece_start, piece_end,
-    piece_count)``; ``acc``: :meth:`park_env.metrics.MetricsAccumulator.state_arrays`.
+    piece_count)``; ``acc``: :meth:`park_env.task.metrics.MetricsAccumulator.state_arrays`.
     Writes ``errors`` (4, N: lateral, heading, along, |lateral|), ``reward`` and ``outcome``
     (4, N: terminated, truncated, success, collided during the step). False at an input that is not
     finite (then nothing is valid).

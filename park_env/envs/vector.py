@@ -42,9 +42,9 @@ from park_env.envs.parallel_parking_goal import (
     goal_reward_params,
 )
 from park_env.plan_bank import PlanBank
-from park_env.render import ParkingRenderer
 from park_env.sim.kinematics import HEADING, STEER, X, Y
-from park_env.suites import EpisodeSpec
+from park_env.task.suites import EpisodeSpec
+from park_env.viz.render import ParkingRenderer
 
 VARIANTS = {
     "park_env/ParallelParking-v0": FREE,

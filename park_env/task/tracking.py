@@ -42,8 +42,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from park_env.core.geometry import FloatArray
 from park_env.core.path import PathSamples
-from park_env.tracking_kernels import SEARCH_WINDOW as SEARCH_WINDOW
-from park_env.tracking_kernels import (
+from park_env.task.tracking_kernels import SEARCH_WINDOW as SEARCH_WINDOW
+from park_env.task.tracking_kernels import (
     error_rows,
     fill_row,
     follow_rows,

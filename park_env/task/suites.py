@@ -68,7 +68,7 @@ from park_env.core.scene import (
     build_scene,
 )
 from park_env.core.vehicle import VehicleParams, vehicle_preset
-from park_env.envs.config import SuccessTolerance
+from park_env.task.success import SuccessTolerance
 
 if TYPE_CHECKING:
     from park_env.core.planner import Plan

@@ -42,7 +42,7 @@ from park_env.core.geometry import BoolArray, FloatArray, broadcast_rows, wrap_a
 from park_env.core.jit import kernel
 from park_env.core.path import PathSamples
 from park_env.core.scene import Scene
-from park_env.envs.config import SuccessTolerance
+from park_env.task.success import SuccessTolerance
 
 STEER_RATE_LIMIT_RTOL = 1e-3  # a step within 0.1 % of the rate limit counts as at the limit
 COLLISION_SPACING = 0.02  # m, the contract's spacing for re-checking a path
@@ -523,9 +523,9 @@ def metrics_from_log(
     and optionally ``track_err``. ``scene`` rebuilds the obstacles (and carries the vehicle,
     whose wheelbase and steering-rate limit are the defaults). With ``reference`` (the expert's
     path) the tracking error is recomputed as the envs compute it: the lateral error to the
-    reference sample reached by :func:`park_env.tracking.follow_progress`; with ``reference_xy``
-    ``(M, 2)`` it is the distance to that polyline (:func:`distance_to_path`, which can be
-    smaller where the path passes near itself); else a ``track_err`` column is
+    reference sample reached by :func:`park_env.task.tracking.follow_progress`; with
+    ``reference_xy`` ``(M, 2)`` it is the distance to that polyline (:func:`distance_to_path`,
+    which can be smaller where the path passes near itself); else a ``track_err`` column is
     used if present.
     """
     missing = [c for c in LOG_COLUMNS if c not in arrays]
@@ -547,7 +547,7 @@ def metrics_from_log(
     poses = np.stack([cols["x"], cols["y"], cols["heading"]], axis=-1)
     collided = step_collisions(scene, poses)
     if reference is not None:
-        from park_env.tracking import progress_errors  # the envs' definition of progress
+        from park_env.task.tracking import progress_errors  # the envs' definition of progress
 
         rest = (tolerance or SuccessTolerance()).stopped_speed
         track: FloatArray | None = progress_errors(reference, poses, cols["speed"], rest)

@@ -1,9 +1,9 @@
-"""Kernels of :mod:`park_env.tracking`: progress along the reference, tracking errors and the
+"""Kernels of :mod:`park_env.task.tracking`: progress along the reference, tracking errors and the
 expert's control law, one batch row at a time (numba, see :mod:`park_env.core.jit`).
 
-The functions of :mod:`park_env.tracking` call these; the definitions (search windows, piece
+The functions of :mod:`park_env.task.tracking` call these; the definitions (search windows, piece
 switching, the control law) are documented there. Reference arrays are the fields of
-:class:`park_env.tracking.ReferenceBatch` (rows of M samples, P pieces).
+:class:`park_env.task.tracking.ReferenceBatch` (rows of M samples, P pieces).
 """
 
 from __future__ import annotations
@@ -45,7 +45,7 @@ def nearest_rows(
     xy: FloatArray,
     out: IntArray,
 ) -> None:
-    """:func:`park_env.tracking.nearest_ahead` of every row."""
+    """:func:`park_env.task.tracking.nearest_ahead` of every row."""
     for j in range(index.shape[0]):
         end = piece_end[j, piece[j]]
         out[j], _ = nearest_in_window(x[j], y[j], index[j], end, xy[j, 0], xy[j, 1])
@@ -67,7 +67,7 @@ def follow_row(
     speed: float,
     rest_speed: float,
 ) -> tuple[int, int]:
-    """:func:`park_env.tracking.follow_progress` of row ``j``: its new (index, piece)."""
+    """:func:`park_env.task.tracking.follow_progress` of row ``j``: its new (index, piece)."""
     p = piece[j]
     last = piece_count[j] - 1
     following = min(p + 1, last)
@@ -148,7 +148,7 @@ def error_rows(
     heading_error: FloatArray,
     along: FloatArray,
 ) -> None:
-    """:func:`park_env.tracking.errors_at` of every row; an empty ``pose_heading``: none."""
+    """:func:`park_env.task.tracking.errors_at` of every row; an empty ``pose_heading``: none."""
     for j in range(index.shape[0]):
         ph = np.nan if pose_heading.shape[0] == 0 else pose_heading[j]
         lateral[j], heading_error[j], along[j] = error_row(
@@ -184,8 +184,8 @@ def track_rows(
     new_done: BoolArray,
     errors: FloatArray,
 ) -> None:
-    """:func:`park_env.tracking.track` of every row. Vehicle arrays of one entry apply to all
-    rows; ``gains`` holds the :class:`~park_env.tracking.TrackerParams` fields in order;
+    """:func:`park_env.task.tracking.track` of every row. Vehicle arrays of one entry apply to all
+    rows; ``gains`` holds the :class:`~park_env.task.tracking.TrackerParams` fields in order;
     ``errors`` (N, 3) receives (lateral, heading, along)."""
     omega_wheelbases, damping, steer_gain, brake_fraction = gains[0], gains[1], gains[2], gains[3]
     creep_fraction, arrive_tolerance, rest_speed, steer_tolerance = (
