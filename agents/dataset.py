@@ -1,4 +1,4 @@
-"""The expert's demonstrations as a Minari dataset (the optional extra ``park_env[minari]``).
+"""The expert's demonstrations as a Minari dataset (the optional extra ``park_env[dataset]``).
 
     park-bench dataset --agent expert --suite standard --episodes N --out DIR [--noise SIGMA]
 
@@ -190,7 +190,7 @@ def write_dataset(spec: DatasetSpec, out_dir: str | Path) -> tuple[Any, dict[str
         from minari import create_dataset_from_buffers
     except ImportError:
         raise ValueError(
-            "park-bench dataset needs Minari: pip install 'park_env[minari]'"
+            "park-bench dataset needs Minari: pip install 'park_env[dataset]'"
         ) from None
     out = Path(out_dir)
     target = out / spec.dataset_id

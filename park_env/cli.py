@@ -190,12 +190,36 @@ class AgentsCommand:
     module: str
     help: str
     description: str
+    extras: str = "train"  # the install extras its imports come from (pyproject.toml)
 
     def add(self, subparsers: argparse._SubParsersAction) -> None:
-        module = import_module(self.module)
+        try:
+            module = import_module(self.module)
+        except ModuleNotFoundError as e:
+            if (e.name or "").split(".")[0] in ("park_env", "agents"):
+                raise  # a bug here, not a missing extra
+            self._add_unavailable(subparsers, e.name or str(e))
+            return
         p = subparsers.add_parser(self.name, help=self.help, description=self.description)
         getattr(module, f"add_{self.name}_arguments")(p)
         p.set_defaults(func=getattr(module, f"run_{self.name}"))
+
+    def _add_unavailable(self, subparsers: argparse._SubParsersAction, missing: str) -> None:
+        """The command without its extras installed (``pip install .`` alone): it is listed, and
+        running it says what to install."""
+        install = f"pip install 'park_env[{self.extras}]'"
+        # No options (not even -h): whatever follows the command name is taken as is, and the
+        # command only says what to install.
+        p = subparsers.add_parser(
+            self.name, help=f"{self.help} (needs {install})", add_help=False, prefix_chars="\0"
+        )
+        p.add_argument("ignored", nargs=argparse.REMAINDER)
+
+        def unavailable(args: argparse.Namespace) -> int:
+            _error(f"{self.name} needs {missing}, which is not installed: {install}")
+            return EXIT_BAD_INPUT
+
+        p.set_defaults(func=unavailable)
 
 
 AGENTS_COMMANDS = (
@@ -204,7 +228,7 @@ AGENTS_COMMANDS = (
         "agents.evaluate",
         "score agents on a suite: trajectory logs, metrics CSV, tables and figures",
         "Run each agent on the same seeded scenes of a suite and write trajectory logs, "
-        "per-episode metrics, a table of means with 95%% confidence intervals and figures.",
+        "per-episode metrics, a table of means with 95% confidence intervals and figures.",
     ),
     AgentsCommand(
         "train",
@@ -219,13 +243,14 @@ AGENTS_COMMANDS = (
         "record an agent's episodes in the free env as a Minari dataset",
         "Record the expert's (or another built-in agent's) episodes in "
         "park_env/ParallelParking-v0 as a Minari dataset, optionally with action noise.",
+        extras="train,dataset",
     ),
     AgentsCommand(
         "sweep",
         "agents.sweep",
         "train a config over seeds and a grid, locally or on Ray, with a table and curves",
         "Train one YAML config over seeds and a grid of overrides, one after another or as "
-        "Ray tasks; a table across seeds (95%% intervals) and learning curves.",
+        "Ray tasks; a table across seeds (95% intervals) and learning curves.",
     ),
 )
 

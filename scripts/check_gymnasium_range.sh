@@ -20,8 +20,8 @@ python3 -m venv --clear "$venv"
 . "$venv/bin/activate"
 export MPLBACKEND=Agg SDL_VIDEODRIVER=dummy SDL_AUDIODRIVER=dummy
 python -m pip install --quiet --upgrade pip
-# torch first and pinned: an unpinned torch pulls a multi-gigabyte CUDA build.
-python -m pip install --quiet torch==2.13.0
+# torch first, pinned, CPU build: a torch that pip resolves from PyPI is the multi-gigabyte CUDA one.
+python -m pip install --quiet torch==2.13.0 --index-url https://download.pytorch.org/whl/cpu
 extra=()
 if [[ $rllib == 1 ]]; then extra=("ray[rllib]"); fi
 python -m pip install --quiet -e ".[dev]" "gymnasium==${lowest}.*" "${extra[@]}"

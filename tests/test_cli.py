@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 from pathlib import Path
@@ -9,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from park_env.cli import main
+from park_env.cli import AgentsCommand, main
 from park_env.core.path import MAX_SAMPLE_SPACING, PathSamples
 from park_env.core.plan_file import scene_of_plan_file
 from park_env.core.planner import PlannerConfig, plan_parking
@@ -135,6 +136,32 @@ def test_bad_input_exits_2_naming_the_value(
     err = capsys.readouterr().err
     assert "error" in err
     assert named in err
+
+
+@pytest.mark.parametrize("command", ["", "plan", "evaluate", "train", "dataset", "sweep"])
+def test_help_shows_no_doubled_percent_sign(
+    command: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # argparse %-formats help= strings (where "%%" is a "%") but not descriptions.
+    assert main([command, "--help"] if command else ["--help"]) == 0
+    out = capsys.readouterr().out
+    assert "usage: park-bench" in out and "%%" not in out
+
+
+def test_a_command_without_its_extra_says_what_to_install(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # As in a base install (pip install . without [train]): the module cannot be imported.
+    parser = argparse.ArgumentParser(prog="park-bench")
+    subparsers = parser.add_subparsers(dest="command")
+    AgentsCommand("evaluate", "no_such_package_for_park_env", "score agents", "Score.").add(
+        subparsers
+    )
+    assert "(needs pip install 'park_env[train]')" in parser.format_help()
+    args = parser.parse_args(["evaluate", "--agents", "expert", "--help"])
+    assert args.func(args) == 2
+    err = capsys.readouterr().err
+    assert "no_such_package_for_park_env" in err and "pip install 'park_env[train]'" in err
 
 
 def test_unknown_preset_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
