@@ -61,9 +61,11 @@ from agents.logs import (
 from agents.manifest import SHIPPED_MANIFEST, shipped_policies
 from agents.replan import ReplanAgent
 from agents.report import by_outcome_table, means_table, paired_table
+from park_env.core.jit import compiled_on_disk
 from park_env.core.plan_file import VEHICLE_FIELDS
 from park_env.core.planner import plan_summary
 from park_env.core.vehicle import vehicle_preset
+from park_env.envs.step_kernel import advance_rows
 from park_env.task.metrics import METRIC_NAMES
 from park_env.task.suites import EVAL_SEEDS, EpisodeSpec, eval_seed, get_suite, sample_episode
 
@@ -74,6 +76,9 @@ BUILTIN_AGENTS = {
     "replan": ReplanAgent,
 }
 DEFAULT_AGENTS = ("expert", "discontinuous")
+# Printed before the progress bar when the step kernel is not compiled yet (a fresh install, or
+# an edited kernel module): the bar then sits at 0 while numba compiles.
+COMPILING_NOTICE = "compiling the numba kernels, ~30 s on a first run (cached afterwards)"
 DEFAULT_SUITE = "standard"
 DEFAULT_EPISODES = 50
 DEFAULT_OUT = Path("results/standard")
@@ -573,6 +578,8 @@ def evaluate(
         else:
             results.append((task.agent_index, task.episode, kept))
     workers = min(workers, max(1, len(todo)))  # no idle processes for a short run
+    if progress and not compiled_on_disk(advance_rows):
+        print(COMPILING_NOTICE, file=sys.stderr)
     bar = tqdm(total=len(tasks), desc="evaluate", unit="episode", disable=not progress)
     bar.update(len(results))
     if backend == "ray" and todo:
@@ -788,8 +795,32 @@ def run_evaluate(args: argparse.Namespace) -> int:
         print(f"park-bench: error: cannot write output: {e}", file=sys.stderr)
         return EXIT_OUTPUT_ERROR
     print(f"wrote {len(result.files)} files to {result.out_dir}", file=sys.stderr)
-    print(result.summary)
+    print(console_summary(result))
     return EXIT_OK
+
+
+def console_summary(result: EvaluationResult) -> str:
+    """A few lines for the terminal: each agent's successes and collisions and where the full
+    tables are (``summary.md``, the metrics CSV)."""
+    agents = list(dict.fromkeys(str(r["agent"]) for r in result.rows))
+    width = max((len(a) for a in agents), default=0)
+    lines = []
+    for agent in agents:
+        rows = [r for r in result.rows if r["agent"] == agent]
+        success = sum(int(float(r["success"])) for r in rows)
+        collision = sum(int(float(r["collision"])) for r in rows)
+        lines.append(
+            f"{agent:<{width}}  success {success}/{len(rows)} ({100 * success / len(rows):.0f} %), "
+            f"collision {collision}/{len(rows)}"
+        )
+    disagree = sum(1 for r in result.rows if not int(r["env_agrees"]))
+    if disagree:
+        lines.append(f"{disagree} episode(s) where the env's metrics disagree with the log")
+    lines.append(
+        f"means with 95 % confidence intervals and paired differences: "
+        f"{result.out_dir / 'summary.md'}; per episode: {result.out_dir / 'metrics.csv'}"
+    )
+    return "\n".join(lines)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

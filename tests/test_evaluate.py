@@ -13,8 +13,10 @@ from scipy import stats
 
 from agents.base import Agent
 from agents.evaluate import (
+    BUILTIN_AGENTS,
     CSV_COLUMNS,
     add_evaluate_arguments,
+    console_summary,
     default_agent_specs,
     evaluate,
     log_path,
@@ -135,6 +137,24 @@ def test_summary_tables_name_every_metric(evaluation):
     for name in METRIC_NAMES:
         assert f"`{name}`" in text
     assert "expert − discontinuous" in text
+
+
+def test_the_console_summary_is_short_and_names_the_tables(evaluation):
+    lines = console_summary(evaluation).splitlines()
+    assert len(lines) == len(AGENTS) + 1  # one line per agent and where the tables are
+    for agent, line in zip(AGENTS, lines, strict=False):
+        successes = sum(r["success"] for r in evaluation.rows if r["agent"] == agent)
+        assert line.startswith(agent) and f"success {successes}/{EPISODES}" in line
+    assert str(evaluation.out_dir / "summary.md") in lines[-1]
+    assert max(len(line) for line in lines) < 200
+
+
+def test_help_lists_every_builtin_agent():
+    parser = argparse.ArgumentParser()
+    add_evaluate_arguments(parser)
+    agents_help = " ".join(parser.format_help().split()).split("--agents LIST", 1)[1]
+    for name in BUILTIN_AGENTS:
+        assert f" {name}," in agents_help or f" {name} " in agents_help, name
 
 
 def test_a_colliding_run_is_scored_as_a_collision(tmp_path):

@@ -37,3 +37,17 @@ def test_kernel_matches_its_python_source():
     )
     np.testing.assert_array_equal(compiled, python)
     assert 0 < compiled.sum() < len(poses)
+
+
+def test_compiled_on_disk_tells_a_cached_kernel_from_an_uncached_one():
+    import numba
+
+    assert pose_collides(0.0, 0.0, 0.0, np.zeros((0, 4)), -2.0, 2.5, 4.0, 1.8, 0.8) in (0, 1)
+    assert jit.compiled_on_disk(pose_collides)  # compiled (or loaded) above, so cached
+
+    @numba.njit(cache=False)
+    def twice(x):
+        return 2 * x
+
+    assert twice(1.0) == 2.0
+    assert not jit.compiled_on_disk(twice)  # no disk cache at all

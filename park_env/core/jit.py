@@ -78,3 +78,15 @@ def kernel(func: F) -> F:
     except RuntimeError:
         pass  # no writable cache directory: compile in every process
     return cast(F, dispatcher)
+
+
+def compiled_on_disk(func: Callable[..., Any]) -> bool:
+    """Whether the disk cache holds a still valid compiled version of the kernel ``func``, so its
+    first call loads it instead of compiling; False where that cannot be told (no writable
+    cache, numba's internals differ). Progress bars use it to say why they sit at 0."""
+    if not hasattr(func, "py_func"):
+        return True  # NUMBA_DISABLE_JIT=1: nothing to compile
+    try:
+        return bool(func._cache._cache_file._load_index())  # type: ignore[attr-defined]
+    except (AttributeError, OSError, EOFError, ValueError):
+        return False
