@@ -801,7 +801,7 @@ def run_evaluate(args: argparse.Namespace) -> int:
 
 def console_summary(result: EvaluationResult) -> str:
     """A few lines for the terminal: each agent's successes and collisions and where the full
-    tables are (``summary.md``, the metrics CSV)."""
+    tables are (``summary.md``; the per-episode CSV is beside it)."""
     agents = list(dict.fromkeys(str(r["agent"]) for r in result.rows))
     width = max((len(a) for a in agents), default=0)
     lines = []
@@ -816,10 +816,7 @@ def console_summary(result: EvaluationResult) -> str:
     disagree = sum(1 for r in result.rows if not int(r["env_agrees"]))
     if disagree:
         lines.append(f"{disagree} episode(s) where the env's metrics disagree with the log")
-    lines.append(
-        f"means with 95 % confidence intervals and paired differences: "
-        f"{result.out_dir / 'summary.md'}; per episode: {result.out_dir / 'metrics.csv'}"
-    )
+    lines.append(f"tables with 95 % confidence intervals: {result.out_dir / 'summary.md'}")
     return "\n".join(lines)
 
 

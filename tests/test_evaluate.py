@@ -145,8 +145,8 @@ def test_the_console_summary_is_short_and_names_the_tables(evaluation):
     for agent, line in zip(AGENTS, lines, strict=False):
         successes = sum(r["success"] for r in evaluation.rows if r["agent"] == agent)
         assert line.startswith(agent) and f"success {successes}/{EPISODES}" in line
-    assert str(evaluation.out_dir / "summary.md") in lines[-1]
-    assert max(len(line) for line in lines) < 200
+    assert lines[-1].endswith(str(evaluation.out_dir / "summary.md"))
+    assert max(len(line) for line in lines[:-1]) < 80
 
 
 def test_help_lists_every_builtin_agent():
