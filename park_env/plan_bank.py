@@ -97,7 +97,7 @@ def cache_dir() -> Path:
 def code_fingerprint() -> str:
     """sha256 of the source of everything a sampled episode depends on."""
     root = Path(__file__).parent
-    files = [*sorted((root / "core").rglob("*.py")), root / "suites.py", Path(__file__)]
+    files = [*sorted((root / "core").rglob("*.py")), root / "task" / "suites.py", Path(__file__)]
     h = hashlib.sha256()
     for f in files:
         h.update(f.relative_to(root).as_posix().encode())
