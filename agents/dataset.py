@@ -1,4 +1,4 @@
-"""The expert's demonstrations as a Minari dataset (the optional extra ``park_env[minari]``).
+"""The expert's demonstrations as a Minari dataset (the optional extra ``park_env[dataset]``).
 
     park-bench dataset --agent expert --suite standard --episodes N --out DIR [--noise SIGMA]
                        [--task free|tracking]
@@ -46,7 +46,7 @@ from agents.base import DEFAULT_VEHICLE, FREE_ENV_ID, Agent
 from agents.command import EXIT_OK, guarded
 from agents.evaluate import BUILTIN_AGENTS, check_action, make_agent
 from park_env.core.vehicle import vehicle_preset
-from park_env.suites import TRAIN_SEEDS, get_suite, train_seed
+from park_env.task.suites import TRAIN_SEEDS, get_suite, train_seed
 
 NOISE_STREAM = 17  # the second word of the noise generator's seed
 DATA_FORMAT = "arrow"  # pyarrow comes with minari; HDF5 would need h5py (minari[hdf5])
@@ -203,7 +203,7 @@ def write_dataset(spec: DatasetSpec, out_dir: str | Path) -> tuple[Any, dict[str
         from minari import create_dataset_from_buffers
     except ImportError:
         raise ValueError(
-            "park-bench dataset needs Minari: pip install 'park_env[minari]'"
+            "park-bench dataset needs Minari: pip install 'park_env[dataset]'"
         ) from None
     out = Path(out_dir)
     target = out / spec.dataset_id

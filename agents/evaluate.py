@@ -13,7 +13,7 @@ Written to ``out_dir``:
 * ``logs/<agent>/episode_<i>.npz``: the trajectory log of every episode (:mod:`agents.logs`);
 * ``metrics.csv``: one row per agent and episode — ``agent``, ``episode``, ``seed`` (the
   ``default_rng`` seed of the episode), ``plan_outcome`` (of the expert plan), the metrics of
-  :data:`park_env.metrics.METRIC_NAMES` recomputed from the log (booleans as 0/1, undefined
+  :data:`park_env.task.metrics.METRIC_NAMES` recomputed from the log (booleans as 0/1, undefined
   values ``nan``) and ``env_agrees`` (1 when the env's own metrics at the episode end agree);
 * ``summary.md``: means with 95 % confidence intervals (:mod:`agents.report`);
 * ``paths.png``, ``profiles.png``, ``outcomes.png`` (:mod:`agents.figures`);
@@ -45,6 +45,7 @@ from tqdm import tqdm
 
 from agents.adaptive import AdaptiveExpertAgent
 from agents.base import DEFAULT_VEHICLE, Agent
+from agents.command import run_standalone
 from agents.discontinuous import DiscontinuousAgent
 from agents.expert import ExpertAgent
 from agents.logs import (
@@ -60,11 +61,13 @@ from agents.logs import (
 from agents.manifest import SHIPPED_MANIFEST, shipped_policies
 from agents.replan import ReplanAgent
 from agents.report import by_outcome_table, means_table, paired_table
+from park_env.core.jit import compiled_on_disk
 from park_env.core.plan_file import VEHICLE_FIELDS
 from park_env.core.planner import plan_summary
 from park_env.core.vehicle import vehicle_preset
-from park_env.metrics import METRIC_NAMES
-from park_env.suites import EVAL_SEEDS, EpisodeSpec, eval_seed, get_suite, sample_episode
+from park_env.envs.step_kernel import advance_rows
+from park_env.task.metrics import METRIC_NAMES
+from park_env.task.suites import EVAL_SEEDS, EpisodeSpec, eval_seed, get_suite, sample_episode
 
 BUILTIN_AGENTS = {
     "expert": ExpertAgent,
@@ -73,6 +76,9 @@ BUILTIN_AGENTS = {
     "replan": ReplanAgent,
 }
 DEFAULT_AGENTS = ("expert", "discontinuous")
+# Printed before the progress bar when the step kernel is not compiled yet (a fresh install, or
+# an edited kernel module): the bar then sits at 0 while numba compiles.
+COMPILING_NOTICE = "compiling the numba kernels, ~30 s on a first run (cached afterwards)"
 DEFAULT_SUITE = "standard"
 DEFAULT_EPISODES = 50
 DEFAULT_OUT = Path("results/standard")
@@ -421,7 +427,7 @@ def summary_markdown(
         f"{tolerance.longitudinal} m longitudinal, {tolerance.lateral} m lateral, "
         f"{math.degrees(tolerance.heading):.1f}° heading, stopped below "
         f"{tolerance.stopped_speed} m/s (the contract's defaults). Metrics are recomputed from "
-        "the trajectory logs with `park_env.metrics.metrics_from_log`; `track_err_*` is the "
+        "the trajectory logs with `park_env.task.metrics.metrics_from_log`; `track_err_*` is the "
         "lateral error to the expert plan's path (progress as in `docs/metrics.md`) for every "
         "agent.",
         "",
@@ -572,6 +578,8 @@ def evaluate(
         else:
             results.append((task.agent_index, task.episode, kept))
     workers = min(workers, max(1, len(todo)))  # no idle processes for a short run
+    if progress and not compiled_on_disk(advance_rows):
+        print(COMPILING_NOTICE, file=sys.stderr)
     bar = tqdm(total=len(tasks), desc="evaluate", unit="episode", disable=not progress)
     bar.update(len(results))
     if backend == "ray" and todo:
@@ -787,14 +795,33 @@ def run_evaluate(args: argparse.Namespace) -> int:
         print(f"park-bench: error: cannot write output: {e}", file=sys.stderr)
         return EXIT_OUTPUT_ERROR
     print(f"wrote {len(result.files)} files to {result.out_dir}", file=sys.stderr)
-    print(result.summary)
+    print(console_summary(result))
     return EXIT_OK
+
+
+def console_summary(result: EvaluationResult) -> str:
+    """A few lines for the terminal: each agent's successes and collisions and where the full
+    tables are (``summary.md``; the per-episode CSV is beside it)."""
+    agents = list(dict.fromkeys(str(r["agent"]) for r in result.rows))
+    width = max((len(a) for a in agents), default=0)
+    lines = []
+    for agent in agents:
+        rows = [r for r in result.rows if r["agent"] == agent]
+        success = sum(int(float(r["success"])) for r in rows)
+        collision = sum(int(float(r["collision"])) for r in rows)
+        lines.append(
+            f"{agent:<{width}}  success {success}/{len(rows)} ({100 * success / len(rows):.0f} %), "
+            f"collision {collision}/{len(rows)}"
+        )
+    disagree = sum(1 for r in result.rows if not int(r["env_agrees"]))
+    if disagree:
+        lines.append(f"{disagree} episode(s) where the env's metrics disagree with the log")
+    lines.append(f"tables with 95 % confidence intervals: {result.out_dir / 'summary.md'}")
+    return "\n".join(lines)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m agents.evaluate``: the same options as ``park-bench evaluate``."""
-    from park_env.cli import run_standalone
-
     return run_standalone(
         "park-bench evaluate", __doc__, add_evaluate_arguments, run_evaluate, argv
     )

@@ -20,7 +20,7 @@ python3 -m venv --clear "$venv"
 . "$venv/bin/activate"
 export MPLBACKEND=Agg SDL_VIDEODRIVER=dummy SDL_AUDIODRIVER=dummy
 python -m pip install --quiet --upgrade pip
-# torch first and pinned: an unpinned torch pulls a multi-gigabyte CUDA build.
+# torch first, pinned, CPU build: a torch that pip resolves from PyPI is the multi-gigabyte CUDA one.
 python -m pip install --quiet torch==2.13.0
 extra=()
 if [[ $rllib == 1 ]]; then extra=("ray[rllib]"); fi

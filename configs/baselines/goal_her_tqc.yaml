@@ -1,7 +1,7 @@
 # Goal-conditioned free parking with TQC (sb3-contrib) and hindsight experience replay, the
 # family that solves highway-env's parking-v0 (about 90 % training success in 20 k steps
 # there; the same 20 k env steps here). Four single envs in one process. Run at a rung of the
-# difficulty ladder (park_env.ladder): `level` sets the training and validation episodes'
+# difficulty ladder (park_env.task.ladder): `level` sets the training and validation episodes'
 # start and tolerance: near_goal_loose, the loose tolerance (at near_goal, the contract's, it
 # parked 4 of 64 and learned to farm the goal bonus: goal_her_tqc_stop.yaml). Three seeds:
 #   park-bench sweep --config configs/baselines/goal_her_tqc.yaml --seeds 0-2

@@ -43,8 +43,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from park_env.core.geometry import FloatArray
 from park_env.core.path import PathSamples
-from park_env.tracking_kernels import SEARCH_WINDOW as SEARCH_WINDOW
-from park_env.tracking_kernels import (
+from park_env.task.tracking_kernels import SEARCH_WINDOW as SEARCH_WINDOW
+from park_env.task.tracking_kernels import (
     error_rows,
     fill_row,
     follow_rows,
@@ -229,10 +229,6 @@ class TrackingErrors:
     lateral: FloatArray  # m, positive: vehicle left of the reference
     heading: FloatArray  # rad, vehicle heading − reference heading, wrapped to (−π, π]
     along: FloatArray  # m, position ahead (+) or behind (−) the reference sample along it
-
-
-def wrap(angle: ArrayLike) -> FloatArray:
-    return np.asarray((np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi)
 
 
 def _rows(a: NDArray[Any], idx: IntArray) -> Any:
