@@ -405,7 +405,8 @@ class ParkingVectorEnv(VectorEnv):
 
     def _step(self, actions: Any) -> tuple[np.ndarray, BatchStep, dict[str, Any], np.ndarray]:
         """The scenes' step in the autoreset mode (restarted scenes: reward 0, not ended) with
-        the infos in gymnasium's layout, and the final observations (same-step mode)."""
+        the infos in gymnasium's layout, and each scene's last observation of the step (same
+        step mode: an ended scene's final observation, not its next episode's first)."""
         same_step = self.autoreset_mode is AutoresetMode.SAME_STEP
         obs, out, scene_infos, final = self.scenes.step(actions, autoreset=same_step)
         done = out.terminated | out.truncated
@@ -431,7 +432,7 @@ class ParkingVectorEnv(VectorEnv):
             "collided": out.collided.copy(),
             "_collided": everyone.copy(),
         }
-        last = np.where(done[:, None], final, obs) if same_step else obs
+        last = np.where(done[:, None], final, obs) if same_step and done.any() else obs
         flags = self._step_flags(last)
         for key, values in flags.items():
             infos[key], infos[f"_{key}"] = values, everyone.copy()
@@ -459,7 +460,7 @@ class ParkingVectorEnv(VectorEnv):
             for key in ("collided", "expert_action", "residual_clipped", *flags):
                 infos.pop(key, None)
                 infos.pop(f"_{key}", None)
-        return obs, out, infos, final
+        return obs, out, infos, last
 
     @property
     def render_index(self) -> int:
@@ -516,11 +517,8 @@ class ParkingGoalVectorEnv(ParkingVectorEnv):
 
     def step(self, actions: Any) -> tuple[Any, Any, Any, Any, dict[str, Any]]:
         restarting = self._pending.copy()  # next-step mode: the scenes this step restarts
-        obs, out, infos, final = self._step(actions)
-        last = obs
-        if self.autoreset_mode is AutoresetMode.SAME_STEP:
-            # An ended scene's reward is that of its last observation, not its next episode's.
-            last = np.where((out.terminated | out.truncated)[:, None], final, obs)
+        obs, out, infos, last = self._step(actions)
+        # An ended scene's reward is that of its last observation, not its next episode's.
         goal = goal_observation(last)
         reward = goal_reward(
             goal["achieved_goal"],
