@@ -53,7 +53,7 @@ import yaml
 
 from agents.command import EXIT_OK, guarded
 from agents.report import t_interval
-from agents.train_config import TrainConfig, load_config
+from agents.train_config import TrainConfig, add_overrides_argument, load_config
 
 BACKENDS = ("local", "ray")
 EXIT_RUNS_FAILED = 3
@@ -429,13 +429,8 @@ def add_sweep_arguments(parser: argparse.ArgumentParser) -> None:
         help="a config entry over values (read as YAML; repeat for a product grid), e.g. "
         "--grid hyperparams.learning_rate=1e-4,3e-4",
     )
-    parser.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a config entry in every run (as park-bench train --set)",
+    add_overrides_argument(
+        parser, "override a config entry in every run (as park-bench train --set)"
     )
     parser.add_argument("--backend", choices=BACKENDS, default="local", help="(default local)")
     parser.add_argument(

@@ -75,7 +75,12 @@ from agents.algorithms import ALGORITHM_CLASSES, ClonePPO
 from agents.checkpoint import read_state, restore_weights, write_checkpoint
 from agents.command import run_standalone
 from agents.policy_file import read_weights
-from agents.train_config import CurriculumConfig, TrainConfig, load_config
+from agents.train_config import (
+    CurriculumConfig,
+    TrainConfig,
+    add_overrides_argument,
+    load_config,
+)
 from park_env.envs.vector import ParkingVecEnv
 from park_env.plan_bank import BankSpec, PlanBank, load_or_build
 from park_env.task.suites import train_seed, validation_seed
@@ -854,13 +859,8 @@ def add_train_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="DIR",
         help=f"output directory (default {DEFAULT_OUT})",
     )
-    parser.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a config entry, e.g. --set hyperparams.n_steps=64 (value read as YAML)",
+    add_overrides_argument(
+        parser, "override a config entry, e.g. --set hyperparams.n_steps=64 (value read as YAML)"
     )
     parser.add_argument(
         "--resume",

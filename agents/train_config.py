@@ -48,6 +48,7 @@ type raises ``ValueError`` naming it; nothing is coerced except an integer for a
 
 from __future__ import annotations
 
+import argparse
 import math
 import types
 import typing
@@ -674,6 +675,13 @@ def parse_override(text: str) -> tuple[list[str], Any]:
     except yaml.YAMLError as e:
         raise ValueError(f"override {text!r}: the value is not valid YAML: {e}") from None
     return key.strip().split("."), value
+
+
+def add_overrides_argument(parser: argparse.ArgumentParser, help: str) -> None:
+    """``--set KEY=VALUE`` (repeatable) into ``args.overrides``, for :func:`load_config`."""
+    parser.add_argument(
+        "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help=help
+    )
 
 
 def apply_overrides(values: Mapping[str, Any], overrides: Sequence[str]) -> dict[str, Any]:
