@@ -9,7 +9,12 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from park_env.core.multi_move import MAX_PATH_SAMPLES, MultiMovePlan, plan_multi_move
+from park_env.core.multi_move import (
+    MAX_PATH_SAMPLES,
+    SEARCH_STAGES,
+    MultiMovePlan,
+    plan_multi_move,
+)
 from park_env.core.path import MAX_SAMPLE_SPACING
 from park_env.core.scene import Scene, SceneParams, build_scene, default_scene_params
 from park_env.core.vehicle import PRESETS, VehicleParams
@@ -64,6 +69,23 @@ def test_parks_below_the_one_shot_limit_in_several_moves(name: str) -> None:
     assert plan.moves > 2  # a one-shot plan is two moves: approach and reverse
     assert plan.speed == PRESETS[name].min_speed
     assert_meets_contract(plan)
+
+
+@pytest.mark.parametrize(("name", "slot_l"), [("romeo-3r", 1.18), ("car", 1.18), ("romeo-4r", 1.2)])
+def test_short_slots_are_parked_with_shuffles_steered_at_their_stops(name: str, slot_l: float):
+    # Below the reach of CC moves (about 1.25 L) the shuffles steer at a standstill at their
+    # stops; the curvature is still zero at every direction change.
+    plan = plan_multi_move(scene_for(PRESETS[name], slot_l))
+    assert plan.feasible, plan.reason
+    assert plan.stop_steers > 0 and not plan.continuous
+    assert_meets_contract(plan)
+    cc_only = plan_multi_move(scene_for(PRESETS[name], slot_l), stages=SEARCH_STAGES[:1])
+    assert not cc_only.feasible
+
+
+def test_cc_moves_come_first_where_they_park():
+    plan = plan_multi_move(scene_for(PRESETS["car"], 1.35))
+    assert plan.feasible and plan.continuous and plan.stop_steers == 0
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))

@@ -95,12 +95,14 @@ def check_plan(plan):
 
 def needed_rate_ratio(plan):
     """max φ̇ / φ̇max the sampled path needs at the planned speed, by finite differences over
-    moving samples (a mean over each ≤ 2 cm step, so at most the planner's exact value)."""
+    moving samples: the mean |dκ/ds| over each ≤ 2 cm step with the larger |κ| of its ends in
+    the denominator, so at most the planner's exact value where κ is monotone in the step (the
+    ends' mean |κ| overshot it by 0.1 % in a found example)."""
     p, v = plan.path, plan.scene.vehicle
     ds = np.diff(p.s)
     moving = (ds > 0) & (p.direction[1:] == p.direction[:-1])
     slope = np.abs(np.diff(p.curvature))[moving] / ds[moving]
-    kappa = 0.5 * (p.curvature[1:] + p.curvature[:-1])[moving]
+    kappa = np.maximum(np.abs(p.curvature[1:]), np.abs(p.curvature[:-1]))[moving]
     need = plan.speed * v.wheelbase * slope / (1 + (v.wheelbase * kappa) ** 2)
     return float(np.max(need, initial=0.0)) / v.max_steer_rate
 

@@ -4,8 +4,12 @@
 # at 90 % training success), a training horizon that grows with it, and training episodes
 # that end where the vehicle leaves the reference path sideways (track_error_limit with the
 # lateral error alone, training only).
-# Validation always from the scene's start pose. Continued by
-# tracking_ppo_curriculum_continued.yaml; results/baselines/README.md. 8 M steps: the
+# Two choices make the first level seed-robust (1.5 M-step probes, results/baselines/README.md):
+# the collision penalty of training episodes lowered to 3 (at 10, stopping was the better bet
+# from starts inside the slot: the policy of seed 1 stood still for 8 M steps at 18 % training
+# success, with log-std -1.5 and -0.5 alike), and the log-std starting at -0.5 (std 0.6).
+# Validation always from the scene's start pose, with the default reward. Continued by
+# tracking_ppo_curriculum_continued.yaml; results/baselines/README.md. 6 M steps: the
 # curriculum reaches the reversing piece in about 4 M and stalls there (a 17.7 M run:
 # runs/tracking_ppo_curriculum_seed0.run.json); stage 2 takes it on. Three seeds:
 #   park-bench sweep --config configs/baselines/tracking_ppo_curriculum.yaml --seeds 0-2
@@ -17,15 +21,17 @@ env_config:
 train_env_config:
   track_error_limit: 0.25
   track_error_along: false  # lateral alone: counted along the path, the first starts never passed
+  reward:
+    collision_penalty: 3.0
 n_envs: 128
 vectorised: batched
-total_timesteps: 8000000
+total_timesteps: 6000000
 seed: 0
 torch_threads: 1
 policy:
   net_arch: [128, 128]
   activation: tanh
-  log_std_init: -1.5
+  log_std_init: -0.5
 hyperparams:
   learning_rate: 3.0e-4
   n_steps: 128

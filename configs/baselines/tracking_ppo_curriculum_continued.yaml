@@ -22,7 +22,7 @@ train_env_config:
     curvature_rate_limit: 0.8
 n_envs: 128
 vectorised: batched
-total_timesteps: 15000000
+total_timesteps: 12000000
 seed: 0
 torch_threads: 1
 policy:

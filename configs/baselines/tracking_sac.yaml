@@ -1,12 +1,18 @@
-# Tracking from scratch with SAC on 32 batched scenes (8 gradient steps per batched step), at a
-# rung of the difficulty ladder: episodes start stopped at the reversing point (the final
-# reverse manoeuvre, no gear change left).
+# Tracking from scratch with SAC on 32 batched scenes (8 gradient steps per batched step), at
+# the first rung of the difficulty ladder: episodes start on the expert's path 90-97 % along it
+# (the last 0.4-1.3 m of the final reverse, a 200-step horizon). At `reversing` (902-step
+# episodes) 400 k steps are ~14 episodes a scene slot and two seeds parked nothing by 57 k.
+# Training episodes end where the vehicle leaves the path sideways by 0.25 m (as PPO stage 1).
+#   park-bench sweep --config configs/baselines/tracking_sac.yaml --seeds 0-2 --evaluate 200
 name: tracking_sac
 algo: sac
 env_id: park_env/ParallelParkingTrack-v0
 env_config:
   suite: standard
-level: reversing
+level: near_goal
+train_env_config:
+  track_error_limit: 0.25
+  track_error_along: false
 n_envs: 32
 vectorised: batched
 total_timesteps: 400000

@@ -20,16 +20,15 @@ from __future__ import annotations
 import math
 import time
 
-import numpy as np
-
 from park_env.core.multi_move import (
-    CLEARANCE_SHARE,
+    SEARCH_STAGES,
     MultiMovePlan,
     TurnLimits,
     _Checker,
     line_move,
     make_move,
     rate_ratios,
+    search_margin,
 )
 from park_env.core.path import PathSamples, arc, concatenate, straight
 from park_env.core.scene import Scene, infeasibility_reason
@@ -133,9 +132,7 @@ def plan_direct(scene: Scene, speed: float | None = None) -> MultiMovePlan:
     early = infeasibility_reason(scene)
     if early is not None:
         return result(False, early)
-    ends = np.array([scene.start_pose, scene.goal_pose])
-    margin = float(min(CLEARANCE_SHARE * v.width, 0.5 * scene.clearance(ends).min()))
-    checker = _Checker(scene, margin)
+    checker = _Checker(scene, search_margin(scene, SEARCH_STAGES[0].clearance_share))
     limits = TurnLimits.at_speed(v, speed)
     candidates = _candidates(scene, limits)
     for path in candidates:

@@ -21,9 +21,19 @@ The design, in three parts (see docs/planner.md, "Multi-move plans and any start
    (then the shortest) is verified by the exact check: ``Scene.collides`` on every sample
    (≤ 2 cm apart), |κ| ≤ 1/Rmin, the rate bound, exact start and goal poses.
 
-The search checks footprints with a small clearance margin (:data:`CLEARANCE_SHARE` of the
-width, less where the start or goal pose is closer than that to an obstacle); the returned path
-is judged by the exact check alone. A scene with no plan gives ``feasible = False`` and a reason.
+The search runs in up to three stages (:data:`SEARCH_STAGES`), each only where the one before
+found no plan: CC moves alone with a clearance margin of 1 % of the width; then shuffles that may
+also **steer at their stops** (an arc at ±κmax from stop to stop: the vehicle stops, steers at a
+standstill, drives the arc, stops and steers back through zero before it changes gear), which turn
+the heading two to six times as far as a CC turn of the same short length; then those shuffles
+with a margin of 0.7 % of the width, a wider beam and longer sequences. The margin keeps the
+search's footprints that far (less where the start or goal pose is closer than that to an
+obstacle) from the obstacles, and a shuffle steered at its stops stays free for one control
+step's roll past its end (:data:`STOP_OVERRUN_TIME`); the returned path is judged by the exact
+check alone. Curvature is zero at every direction change
+in every stage; a plan of the later stages has curvature jumps at stops within a move
+(:meth:`MultiMovePlan.continuous` is false, ``stop_steers`` counts them). A scene with no plan
+gives ``feasible = False`` and a reason.
 """
 
 from __future__ import annotations
@@ -39,7 +49,9 @@ import numpy as np
 from park_env.core.clothoid import CurvaturePiece, clothoid_to, sampled
 from park_env.core.delta import rate_needs
 from park_env.core.path import (
+    CURVATURE_JUMP,
     MAX_SAMPLE_SPACING,
+    PATH_FIELDS,
     SAMPLE_SPACING,
     PathSamples,
     concatenate,
@@ -53,7 +65,6 @@ Pose = tuple[float, float, float]
 
 SHARPNESS_SHARE = 0.9  # σ = 0.9 φ̇max / (l v): the rate bound holds with 10 % to spare
 RATE_TOLERANCE = 1e-9  # round-off allowed in max_rate_ratio ≤ 1
-CLEARANCE_SHARE = 0.01  # × width: the search's footprint margin
 HEADING_CAP = 1.3  # rad: no shuffle ends with |heading| above this
 BISECTION_STEPS = 10  # for the longest collision-free shuffle
 MAX_LEAVE_MOVES = 16  # moves of one leaving sequence (shuffles and the exit)
@@ -67,6 +78,29 @@ EXIT_Y_WEIGHT = 0.7
 LINE_HEADINGS = (0.15, 0.25, 0.35, 0.45, 0.55, 0.7, 0.85, 1.0, 1.15, 1.3)
 MAX_MOVE_LENGTHS = 50.0  # × vehicle length: the longest move the search builds
 MAX_PATH_SAMPLES = 250_000  # bound on the returned path (≈ 4.7 km at SAMPLE_SPACING)
+# s: a shuffle steered at its stops ends millimetres from a parked car; it stays free for the
+# distance rolled in one 10 Hz control step at the planned speed, so that a tracker that stops a
+# step late does not touch (without it the expert hit the car behind in 2 of 50 narrow scenes).
+STOP_OVERRUN_TIME = 0.1
+
+
+@dataclass(frozen=True)
+class SearchStage:
+    """One pass of the search: its footprint margin (× width), whether shuffles may steer at
+    their stops, the nodes kept per depth and the moves of one leaving sequence."""
+
+    clearance_share: float
+    steer_at_stops: bool
+    beam_width: int = BEAM_WIDTH
+    max_moves: int = MAX_LEAVE_MOVES
+
+
+SEARCH_STAGES = (
+    SearchStage(0.01, False),
+    SearchStage(0.01, True),
+    # Slots near 1.15 L: millimetres and more, shorter shuffles decide (docs/planner.md).
+    SearchStage(0.007, True, beam_width=8, max_moves=24),
+)
 
 
 @dataclass(frozen=True)
@@ -116,7 +150,8 @@ class MultiMovePlan:
     """The result of :func:`plan_multi_move`. Lengths in m, speed in m/s.
 
     ``moves``: constant-direction pieces driven (the approach included); ``max_rate_ratio``:
-    the largest v · l · |dκ/ds| / ((1 + (lκ)²) φ̇max) over moving samples at ``speed``.
+    the largest v · l · |dκ/ds| / ((1 + (lκ)²) φ̇max) over moving samples at ``speed``;
+    ``stop_steers``: stops where the vehicle steers at a standstill (curvature jumps).
     """
 
     scene: Scene
@@ -127,6 +162,15 @@ class MultiMovePlan:
     speed: float | None = None
     max_rate_ratio: float | None = None
     timings: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def stop_steers(self) -> int:
+        return 0 if self.path is None else len(self.path.curvature_jumps())
+
+    @property
+    def continuous(self) -> bool:
+        """Feasible, with curvature continuous along every move (no steering at a stop)."""
+        return self.feasible and self.stop_steers == 0
 
     @property
     def stop_points(self) -> list[tuple[float, float]]:
@@ -147,11 +191,11 @@ class _Checker:
         return not self.scene.path_collides(path.poses, self.margin)
 
 
-def search_margin(scene: Scene) -> float:
-    """The search's clearance margin: CLEARANCE_SHARE × width, at most half the clearance of
-    the start and goal poses (so that neither counts as blocked)."""
+def search_margin(scene: Scene, share: float) -> float:
+    """The search's clearance margin: ``share`` × width, at most half the clearance of the
+    start and goal poses (so that neither counts as blocked)."""
     ends = np.array([scene.start_pose, scene.goal_pose])
-    return float(min(CLEARANCE_SHARE * scene.vehicle.width, 0.5 * scene.clearance(ends).min()))
+    return float(min(share * scene.vehicle.width, 0.5 * scene.clearance(ends).min()))
 
 
 # -- primitives -----------------------------------------------------------------------------------
@@ -197,7 +241,22 @@ def length_for_turn(change: float, peak: float, sharpness: float) -> float:
 
 
 def make_move(pose: Pose, pieces: Sequence[CurvaturePiece], direction: int) -> Move:
-    return Move(direction, sampled(pose, pieces, direction))
+    """The move of ``pieces``; one that starts or ends steered gains a zero-curvature sample
+    at that stop (steering at a standstill), so that every direction change is at κ = 0."""
+    path = sampled(pose, pieces, direction)
+    cols = [getattr(path, f) for f in PATH_FIELDS]
+    if abs(path.curvature[0]) > CURVATURE_JUMP:
+        cols = [np.concatenate([c[:1], c]) for c in cols]
+        cols[3][0] = 0.0
+    if abs(path.curvature[-1]) > CURVATURE_JUMP:
+        cols = [np.concatenate([c, c[-1:]]) for c in cols]
+        cols[3][-1] = 0.0
+    return Move(direction, PathSamples(*cols))
+
+
+def arc_by_length(length: float, peak: float) -> list[CurvaturePiece]:
+    """An arc of ``length`` metres at steering curvature ``peak``, steered at its stops."""
+    return [CurvaturePiece(peak, 0.0, length)]
 
 
 @functools.lru_cache(maxsize=4096)
@@ -263,11 +322,17 @@ def longest_free(
     build: Callable[[float], list[CurvaturePiece]],
     checker: _Checker,
     cap: float,
+    overrun: float = 0.0,
 ) -> Move | None:
     """The longest collision-free move ``build(length)`` (length ≤ ``cap`` m) from ``pose``,
-    by bisection on the length; None when it would be shorter than a sample step."""
+    by bisection on the length, that would also be free driven ``overrun`` metres further;
+    None when it would be shorter than a sample step."""
 
     def attempt(length: float) -> Move | None:
+        if overrun > 0 and not checker.free(
+            make_move(pose, build(length + overrun), direction).path
+        ):
+            return None
         move = make_move(pose, build(length), direction)
         return move if checker.free(move.path) else None
 
@@ -285,12 +350,15 @@ def longest_free(
 
 
 def shuffle_builders(
-    direction: int, sense: int, limits: TurnLimits
+    direction: int, sense: int, limits: TurnLimits, steer_at_stops: bool = False
 ) -> list[Callable[[float], list[CurvaturePiece]]]:
     """The shuffle families in ``direction``: CC turns towards SHUFFLE_PEAKS × κmax, signed so
-    that 1 raises ``sense`` · heading (0: a straight)."""
+    that 1 raises ``sense`` · heading (0: a straight), and with ``steer_at_stops`` first the arc
+    at that κmax steered at its stops."""
     k_max, sigma = limits.max_curvature, limits.sharpness
     out: list[Callable[[float], list[CurvaturePiece]]] = []
+    if steer_at_stops:
+        out.append(functools.partial(arc_by_length, peak=sense * direction * k_max))
     for share in SHUFFLE_PEAKS:
         peak = share * sense * direction * k_max
         out.append(functools.partial(cc_by_length, peak=peak, sharpness=sigma))
@@ -338,28 +406,45 @@ def select_beam(nodes: list[_Node], sense: int, width: float, size: int) -> list
     return chosen
 
 
+@dataclass(frozen=True)
+class _Search:
+    """What one stage of the search builds with: turn limits, footprint test, longest move."""
+
+    limits: TurnLimits
+    checker: _Checker
+    max_length: float
+    stage: SearchStage
+    speed: float
+
+    @property
+    def overrun(self) -> float:
+        """How far a shuffle must stay free past its stop (m): none for CC moves, one control
+        step's roll at the planned speed for shuffles steered at their stops."""
+        return STOP_OVERRUN_TIME * self.speed if self.stage.steer_at_stops else 0.0
+
+
 def leave(
     pose: Pose,
     sense: int,
     line: tuple[Sequence[int], Sequence[float]],
     target_y: float,
-    limits: TurnLimits,
-    checker: _Checker,
-    max_length: float,
+    search: _Search,
 ) -> list[Move] | None:
     """The fewest moves from ``pose`` to the driving line at heading 0: a beam search over
-    alternating forward and reverse moves (each the longest free CC turn towards one of
-    SHUFFLE_PEAKS × κmax, signed so that 1 raises ``sense`` · heading), keeping the nodes with
-    the best (heading, y), until an S-curve of ``line`` = (directions, mid headings) is free."""
+    alternating forward and reverse moves (each the longest free move of a
+    :func:`shuffle_builders` family, signed so that it raises ``sense`` · heading), keeping the
+    nodes with the best (heading, y), until an S-curve of ``line`` = (directions, mid headings)
+    is free."""
     exit_directions, headings = line
+    limits, checker = search.limits, search.checker
     cap = SHUFFLE_LENGTHS * checker.scene.vehicle.length
-    builders = {d: shuffle_builders(d, sense, limits) for d in (1, -1)}
+    builders = {d: shuffle_builders(d, sense, limits, search.stage.steer_at_stops) for d in (1, -1)}
     beam = [_Node(pose, ())]
-    for _ in range(MAX_LEAVE_MOVES):
+    for _ in range(search.stage.max_moves):
         for node in beam:
             dirs = [d for d in exit_directions if d != node.direction or not node.moves]
             exit_move = best_line_move(
-                node.pose, dirs, headings, target_y, limits, checker, max_length
+                node.pose, dirs, headings, target_y, limits, checker, search.max_length
             )
             if exit_move is not None:
                 return [*node.moves, exit_move]
@@ -367,12 +452,12 @@ def leave(
         for node in beam:
             for d in (1, -1) if not node.moves else (-node.direction,):
                 for build in builders[d]:
-                    move = longest_free(node.pose, d, build, checker, cap)
+                    move = longest_free(node.pose, d, build, checker, cap, search.overrun)
                     if move is not None and abs(move.end[2]) <= HEADING_CAP:
                         children.append(_Node(move.end, (*node.moves, move)))
         if not children:
             return None
-        beam = select_beam(children, sense, checker.scene.vehicle.width, BEAM_WIDTH)
+        beam = select_beam(children, sense, checker.scene.vehicle.width, search.stage.beam_width)
     return None
 
 
@@ -412,17 +497,12 @@ def path_problem(scene: Scene, path: PathSamples, speed: float) -> str | None:
 
 
 # -- the planner ----------------------------------------------------------------------------------
-def _goal_side(
-    scene: Scene, limits: TurnLimits, checker: _Checker, max_length: float
-) -> list[Move] | None:
+def _goal_side(scene: Scene, search: _Search) -> list[Move] | None:
     """The leaving sequence from the goal pose (heading raised towards the street), exit last."""
-    line = ((1,), LINE_HEADINGS)
-    return leave(scene.goal_pose, 1, line, scene.lateral_offset, limits, checker, max_length)
+    return leave(scene.goal_pose, 1, ((1,), LINE_HEADINGS), scene.lateral_offset, search)
 
 
-def _start_side(
-    scene: Scene, limits: TurnLimits, checker: _Checker, max_length: float
-) -> list[Move] | None:
+def _start_side(scene: Scene, search: _Search) -> list[Move] | None:
     """Moves from the start pose to the driving line at heading 0 (none for a start on it)."""
     if scene.starts_on_driving_line:
         return []
@@ -430,7 +510,7 @@ def _start_side(
     headings = (start[2], *LINE_HEADINGS, *(-h for h in LINE_HEADINGS))
     line = ((1, -1), headings)
     for sense in (1, -1):
-        moves = leave(start, sense, line, scene.lateral_offset, limits, checker, max_length)
+        moves = leave(start, sense, line, scene.lateral_offset, search)
         if moves is not None:
             return moves
     return None
@@ -478,13 +558,17 @@ def _candidate_speeds(vehicle: VehicleParams, speed: float | None) -> tuple[floa
     return (float(speed),)
 
 
-def plan_multi_move(scene: Scene, speed: float | None = None) -> MultiMovePlan:
+def plan_multi_move(
+    scene: Scene, speed: float | None = None, stages: Sequence[SearchStage] = SEARCH_STAGES
+) -> MultiMovePlan:
     """Plan forward and reverse CC moves from ``scene.start_pose`` to the goal pose.
 
     ``speed`` (m/s, ≥ the vehicle's ``min_speed``) is the planned speed that fixes the clothoid
     sharpness σ = 0.9 φ̇max / (l v); ``None`` plans at ``min_speed`` (v_thr), where the clothoids
-    are shortest and the moves in a short slot turn the most. Raises ``ValueError`` only for a bad
-    ``speed``; a valid scene with no plan gives ``feasible = False`` and a reason.
+    are shortest and the moves in a short slot turn the most. ``stages`` are tried in order, each
+    where the ones before found no plan (:data:`SEARCH_STAGES`: CC moves, then shuffles steered
+    at their stops). Raises ``ValueError`` only for a bad ``speed``; a valid scene with no plan
+    gives ``feasible = False`` and a reason.
 
     The returned path runs from the start pose to the goal pose exactly (``PathSamples``, s
     increasing, direction ±1 per sample, two samples at one place at each stop), sampled at
@@ -503,44 +587,49 @@ def plan_multi_move(scene: Scene, speed: float | None = None) -> MultiMovePlan:
     early = infeasibility_reason(scene)
     if early is not None:
         return result(False, early)
-    checker = _Checker(scene, search_margin(scene))
     max_length = MAX_MOVE_LENGTHS * scene.vehicle.length
     reasons = []
     for v in speeds:
-        t = time.perf_counter()
         limits = TurnLimits.at_speed(scene.vehicle, v)
-        goal_moves = _goal_side(scene, limits, checker, max_length)
-        goal_options = [goal_moves] if goal_moves is not None else []
-        start_moves = _start_side(scene, limits, checker, max_length) if goal_options else None
-        timings["search"] += time.perf_counter() - t
-        if not goal_options:
-            reasons.append(f"at {v:.3f} m/s no shuffle sequence leaves the slot")
-            continue
-        if start_moves is None:
-            reasons.append(f"at {v:.3f} m/s no moves take the start pose to the driving line")
-            continue
-        t = time.perf_counter()
-        joined = [_join(scene, start_moves, g, checker) for g in goal_options]
-        paths = [p for p in joined if isinstance(p, PathSamples)]
-        timings["search"] += time.perf_counter() - t
-        if not paths:
-            reasons.append(f"at {v:.3f} m/s {joined[0]}")
-            continue
-        paths.sort(key=lambda p: (_moves(p), p.length))
-        t = time.perf_counter()
-        problem = path_problem(scene, paths[0], v)
-        timings["verify"] += time.perf_counter() - t
-        if problem is not None:
-            reasons.append(f"at {v:.3f} m/s the path fails the exact check: {problem}")
-            continue
-        ratio = float(rate_ratios(paths[0], scene.vehicle, v).max(initial=0.0))
-        moves = _moves(paths[0])
-        return result(
-            True,
-            f"{moves} move(s) with continuous curvature at {v:.3f} m/s",
-            path=paths[0],
-            moves=moves,
-            speed=v,
-            max_rate_ratio=ratio,
-        )
-    return result(False, "; ".join(reasons))
+        for stage in stages:
+            t = time.perf_counter()
+            checker = _Checker(scene, search_margin(scene, stage.clearance_share))
+            search = _Search(limits, checker, max_length, stage, v)
+            goal_moves = _goal_side(scene, search)
+            start_moves = _start_side(scene, search) if goal_moves is not None else None
+            joined = (
+                _join(scene, start_moves, goal_moves, checker)
+                if goal_moves is not None and start_moves is not None
+                else None
+            )
+            timings["search"] += time.perf_counter() - t
+            if goal_moves is None:
+                reasons.append(f"at {v:.3f} m/s no shuffle sequence leaves the slot")
+                continue  # a later stage may find one
+            if start_moves is None:
+                reasons.append(f"at {v:.3f} m/s no moves take the start pose to the driving line")
+                continue
+            if not isinstance(joined, PathSamples):
+                reasons.append(f"at {v:.3f} m/s {joined}")
+                break  # the same straight blocks every stage
+            t = time.perf_counter()
+            problem = path_problem(scene, joined, v)
+            timings["verify"] += time.perf_counter() - t
+            if problem is not None:
+                reasons.append(f"at {v:.3f} m/s the path fails the exact check: {problem}")
+                continue
+            return result(
+                True,
+                _feasible_reason(joined, v),
+                path=joined,
+                moves=_moves(joined),
+                speed=v,
+                max_rate_ratio=float(rate_ratios(joined, scene.vehicle, v).max(initial=0.0)),
+            )
+    return result(False, "; ".join(dict.fromkeys(reasons)))
+
+
+def _feasible_reason(path: PathSamples, speed: float) -> str:
+    steers = len(path.curvature_jumps())
+    how = "continuous curvature" if steers == 0 else f"steered at a standstill at {steers} stop(s)"
+    return f"{_moves(path)} move(s) at {speed:.3f} m/s, {how}"

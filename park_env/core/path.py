@@ -20,6 +20,7 @@ from park_env.core.geometry import FloatArray
 
 MAX_SAMPLE_SPACING = 0.02  # m, the contract's bound on the spacing of path samples
 SAMPLE_SPACING = 0.019  # m, the spacing straights and arcs are sampled at (below the bound)
+CURVATURE_JUMP = 1e-6  # m⁻¹: a larger curvature step between two samples at one place is a jump
 
 
 @dataclass(frozen=True)
@@ -56,6 +57,13 @@ class PathSamples:
     def direction_changes(self) -> np.ndarray:
         """Indices ``i`` where the direction differs between samples ``i`` and ``i + 1``."""
         return np.flatnonzero(np.diff(self.direction) != 0)
+
+    def curvature_jumps(self) -> np.ndarray:
+        """Indices ``i`` where samples ``i`` and ``i + 1`` are at one place, in one direction,
+        with different curvatures: the vehicle steers there at a standstill."""
+        jump = np.abs(np.diff(self.curvature)) > CURVATURE_JUMP
+        same = (np.diff(self.direction) == 0) & (np.diff(self.s) <= 0)
+        return np.flatnonzero(jump & same)
 
     def shifted(self, ds: float) -> PathSamples:
         return PathSamples(

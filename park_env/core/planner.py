@@ -181,8 +181,11 @@ class Plan:
 
     @property
     def continuous(self) -> bool:
-        """Curvature continuous along every constant-direction piece, zero at every stop."""
-        return self.outcome in (Outcome.CONTINUOUS, Outcome.REDUCED_SPEED, Outcome.MULTI_MOVE)
+        """Curvature continuous along every constant-direction piece, zero at every stop (a
+        multi-move plan that steers at a standstill somewhere is not)."""
+        if self.outcome is Outcome.MULTI_MOVE:
+            return self.path is not None and len(self.path.curvature_jumps()) == 0
+        return self.outcome in (Outcome.CONTINUOUS, Outcome.REDUCED_SPEED)
 
     @property
     def moves(self) -> int:

@@ -24,8 +24,9 @@ differs much between presets (the shortest slot the expert parks in one manoeuvr
                        wheelbase 0.92–1.08 × the planner's, start-pose noise std (0.02 L, 0.02 W,
                        1°)
 ``tight_disturbed``    ``tight`` scenes with ``disturbed``'s disturbances
-``narrow``             slot 1.26 L (:data:`NARROW_SLOT_LOW`, the multi-move planner's reach; the
-                       1.15 L asked for is not reached) up to 0.01 L below the one-shot limit,
+``narrow``             slot 1.15 L (:data:`NARROW_SLOT_LOW`; the multi-move planner reaches
+                       1.165–1.185 L at the defaults, so the shortest slots are those of scenes
+                       it parks) up to 0.01 L below the one-shot limit,
                        only scenes the planner parks in several moves (``plan_outcome``), lane
                        gap 0.3–0.7 W, street gap 1.2–2.0 W (street ≥ Δy + 1.7 W), other ranges
                        as ``standard``; time budget 40 L, no disturbance
@@ -346,7 +347,7 @@ STANDARD_SCENES = SceneDistribution(
 )
 
 NARROW_TIME_BUDGET = 40.0  # vehicle lengths: multi-move plans are driven at v_thr
-NARROW_SLOT_LOW = 1.26  # × L: the multi-move planner's reach (1.244–1.256 L at the defaults)
+NARROW_SLOT_LOW = 1.15  # × L; scenes without a multi-move plan are redrawn
 NARROW_SCENES = SceneDistribution(
     slot_length=(NARROW_SLOT_LOW, 2.0),  # capped just below each preset's one-shot limit
     slot_base="below_one_shot_limit",
