@@ -33,9 +33,10 @@ from park_env import ENV_IDS
 from park_env.core.path import PathSamples
 from park_env.core.vehicle import vehicle_preset
 from park_env.envs.config import EnvConfig
+from park_env.registration import FREE_ID
 from park_env.sim.kinematics import ActuatorParams, make_state
 
-FREE_ENV_ID = "park_env/ParallelParking-v0"
+FREE_ENV_ID = FREE_ID
 DEFAULT_VEHICLE = "romeo-4r"
 # Keys of the env config that the evaluation sets for every agent alike.
 EVALUATION_KEYS = ("vehicle", "suite")

@@ -33,12 +33,12 @@ from agents.policy_file import load_policy
 from agents.report import t_interval, wilson_interval
 from agents.train_config import BATCHED_ENV_IDS
 from park_env.envs.vector import ParkingVecEnv
+from park_env.registration import RESIDUAL_ID
 from park_env.task.ladder import level_overrides
 from park_env.task.suites import eval_seed
 
 Act = Callable[[Any], np.ndarray]
 METRICS = ("success", "collision", "time", "max_curv_rate", "dry_steer")
-RESIDUAL_ID = "park_env/ParallelParkingResidual-v0"
 
 
 def level_env(env_id: str, level: str, env_config: dict[str, Any], n: int) -> VecEnv:

@@ -46,6 +46,7 @@ from agents.base import DEFAULT_VEHICLE, FREE_ENV_ID, Agent
 from agents.command import EXIT_OK, guarded
 from agents.evaluate import BUILTIN_AGENTS, check_action, make_agent
 from park_env.core.vehicle import vehicle_preset
+from park_env.registration import FREE_ID, TRACK_ID
 from park_env.task.suites import TRAIN_SEEDS, get_suite, train_seed
 
 NOISE_STREAM = 17  # the second word of the noise generator's seed
@@ -53,7 +54,7 @@ DATA_FORMAT = "arrow"  # pyarrow comes with minari; HDF5 would need h5py (minari
 # Episodes are recorded into Minari's episode buffers directly: its DataCollector wrapper
 # would need jax (minari[create]) to append steps.
 MAX_NOISE = 2.0  # the action box is [-1, 1]: more noise is a random policy
-TASK_ENV_IDS = {"free": FREE_ENV_ID, "tracking": "park_env/ParallelParkingTrack-v0"}
+TASK_ENV_IDS = {"free": FREE_ID, "tracking": TRACK_ID}
 
 
 @dataclass(frozen=True)

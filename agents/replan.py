@@ -54,7 +54,7 @@ from agents.base import DEFAULT_VEHICLE, DrivenPlan, actuator_of, state_from_obs
 from agents.expert import TrackingAgent
 from park_env.core.correction import plan_direct
 from park_env.core.geometry import wrap_angle
-from park_env.core.multi_move import plan_multi_move
+from park_env.core.multi_move import SEARCH_STAGES, plan_multi_move
 from park_env.core.path import PathSamples
 from park_env.core.planner import Plan, PlannerConfig, plan_parking
 from park_env.core.scene import Scene, SceneParams, build_scene
@@ -161,10 +161,11 @@ def plan_from_pose(
     # With a lag measured (drive_speed below v_ini), the stops a centimetre or two from the
     # parked cars are arrived at from v_thr only.
     lagged = drive_speed is not None and drive_speed < v.cruise_speed
-    for speed in (slow,) if lagged else speeds:
-        multi = plan_multi_move(here, speed)
-        if multi.feasible and multi.path is not None:
-            return multi.path, speed, "multi_move"
+    for stage in SEARCH_STAGES:  # continuous moves at either speed before stop-and-steer
+        for speed in (slow,) if lagged else speeds:
+            multi = plan_multi_move(here, speed, (stage,))
+            if multi.feasible and multi.path is not None:
+                return multi.path, speed, "multi_move"
     return None
 
 

@@ -61,17 +61,14 @@ import yaml
 
 from agents.base import check_env_id
 from park_env.envs.config import EnvConfig
+from park_env.registration import BATCHED_IDS, GOAL_IDS
 from park_env.task.ladder import get_level, level_overrides
 
 ALGORITHMS = ("ppo", "sac", "td3", "tqc")
 ACTION_SIZE = 2  # every park_env env: (speed, steering rate)
 VECTORISATIONS = ("batched", "subproc", "dummy")
-GOAL_ENV_IDS = ("park_env/ParallelParkingGoal-v0", "park_env/ParallelParkingTrackGoal-v0")
-BATCHED_ENV_IDS = (
-    "park_env/ParallelParking-v0",
-    "park_env/ParallelParkingTrack-v0",
-    "park_env/ParallelParkingResidual-v0",
-)
+GOAL_ENV_IDS = GOAL_IDS
+BATCHED_ENV_IDS = BATCHED_IDS
 
 
 # -- field checking ------------------------------------------------------------------------------

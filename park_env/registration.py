@@ -17,27 +17,28 @@ import sys
 from collections.abc import Sequence
 from types import ModuleType
 
+# The ids, named once: the rest of the package and the apps use these names.
+FREE_ID = "park_env/ParallelParking-v0"
+TRACK_ID = "park_env/ParallelParkingTrack-v0"
+RESIDUAL_ID = "park_env/ParallelParkingResidual-v0"
+GOAL_ID = "park_env/ParallelParkingGoal-v0"
+TRACK_GOAL_ID = "park_env/ParallelParkingTrackGoal-v0"
+
 ENV_IDS = {
-    "park_env/ParallelParking-v0": "park_env.envs.parallel_parking:ParallelParkingEnv",
-    "park_env/ParallelParkingTrack-v0": (
-        "park_env.envs.parallel_parking_track:ParallelParkingTrackEnv"
-    ),
-    "park_env/ParallelParkingResidual-v0": (
-        "park_env.envs.parallel_parking_residual:ParallelParkingResidualEnv"
-    ),
-    "park_env/ParallelParkingGoal-v0": "park_env.envs.parallel_parking_goal:ParallelParkingGoalEnv",
-    "park_env/ParallelParkingTrackGoal-v0": (
-        "park_env.envs.parallel_parking_goal:ParallelParkingTrackGoalEnv"
-    ),
+    FREE_ID: "park_env.envs.parallel_parking:ParallelParkingEnv",
+    TRACK_ID: "park_env.envs.parallel_parking_track:ParallelParkingTrackEnv",
+    RESIDUAL_ID: "park_env.envs.parallel_parking_residual:ParallelParkingResidualEnv",
+    GOAL_ID: "park_env.envs.parallel_parking_goal:ParallelParkingGoalEnv",
+    TRACK_GOAL_ID: "park_env.envs.parallel_parking_goal:ParallelParkingTrackGoalEnv",
 }
 
 # gym.make_vec(id, num_envs=N) builds the batched vector env (park_env.envs.vector) by default.
 VECTOR_ENTRY_POINTS = {
-    "park_env/ParallelParking-v0": "park_env.envs.vector:free_vector_env",
-    "park_env/ParallelParkingTrack-v0": "park_env.envs.vector:track_vector_env",
-    "park_env/ParallelParkingResidual-v0": "park_env.envs.vector:residual_vector_env",
-    "park_env/ParallelParkingGoal-v0": "park_env.envs.vector:goal_vector_env",
-    "park_env/ParallelParkingTrackGoal-v0": "park_env.envs.vector:track_goal_vector_env",
+    FREE_ID: "park_env.envs.vector:free_vector_env",
+    TRACK_ID: "park_env.envs.vector:track_vector_env",
+    RESIDUAL_ID: "park_env.envs.vector:residual_vector_env",
+    GOAL_ID: "park_env.envs.vector:goal_vector_env",
+    TRACK_GOAL_ID: "park_env.envs.vector:track_goal_vector_env",
 }
 
 # gym.make gives the goal ids unwrapped: gymnasium 1.x wrappers do not forward
@@ -45,7 +46,10 @@ VECTOR_ENTRY_POINTS = {
 # enforces the call order itself (step or render before reset raises); the passive checker
 # stays one argument away (gym.make(id, disable_env_checker=False)).
 # docs/reliability.md#the-gymnasium-interface
-GOAL_IDS = ("park_env/ParallelParkingGoal-v0", "park_env/ParallelParkingTrackGoal-v0")
+GOAL_IDS = (GOAL_ID, TRACK_GOAL_ID)
+# A goal-conditioned id batches the scenes of its underlying id and wraps their observations.
+GOAL_BASES = {GOAL_ID: FREE_ID, TRACK_GOAL_ID: TRACK_ID}
+BATCHED_IDS = (FREE_ID, TRACK_ID, RESIDUAL_ID)  # the ids with a batch variant of their own
 
 
 def register_envs() -> None:

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from park_env.core.multi_move import MultiMovePlan, plan_multi_move
+from park_env.core.multi_move import SEARCH_STAGES, MultiMovePlan, SearchStage, plan_multi_move
 from park_env.core.scene import Scene, SceneParams, build_scene, default_scene_params
 from park_env.core.vehicle import VehicleParams, vehicle_preset
 from park_env.viz.plotting import save_multi_move_figure
@@ -80,6 +80,7 @@ def row(name: str, slot_l: float, street_w: float, start: Any, plan: MultiMovePl
         "start": "driving line" if start is None else str(start),
         "feasible": plan.feasible,
         "moves": plan.moves if plan.feasible else "",
+        "stop_steers": plan.stop_steers if plan.feasible else "",
         "path_m": round(plan.path.length, 2) if plan.path is not None else "",
         "max_rate_ratio": round(plan.max_rate_ratio, 3) if plan.max_rate_ratio else "",
         "speed": plan.speed or "",
@@ -88,11 +89,17 @@ def row(name: str, slot_l: float, street_w: float, start: Any, plan: MultiMovePl
     }
 
 
-def smallest_slot(v: VehicleParams, street_w: float, lo: float, hi: float) -> float:
+def smallest_slot(
+    v: VehicleParams,
+    street_w: float,
+    lo: float,
+    hi: float,
+    stages: tuple[SearchStage, ...] = SEARCH_STAGES,
+) -> float:
     """Smallest slot (× L) with a plan, by bisection between ``lo`` (none) and ``hi`` (one)."""
     while hi - lo > 0.005:
         mid = 0.5 * (lo + hi)
-        if plan_multi_move(scene(v, mid, street_w)).feasible:
+        if plan_multi_move(scene(v, mid, street_w), stages=stages).feasible:
             hi = mid
         else:
             lo = mid
@@ -107,7 +114,8 @@ def main() -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     load0 = os.getloadavg()
     plan_multi_move(scene(vehicle_preset("car"), 1.3, 1.7))  # load the compiled kernels
-    rows, limits, replans = [], {}, []
+    rows, limits, cc_limits, replans = [], {}, {}, []
+    best_plans: dict[str, MultiMovePlan] = {}
     for name in PRESETS:
         v = vehicle_preset(name)
         slots = np.arange(TARGET_SLOT, ONE_SHOT_LIMITS[name] + 1e-9, 0.05)
@@ -122,7 +130,9 @@ def main() -> None:
             limits[name] = smallest_slot(v, STREETS[0], below, min(feasible))
         else:
             limits[name] = min(feasible) if feasible else float("nan")
+        cc_limits[name] = smallest_slot(v, STREETS[0], 1.15, 1.4, SEARCH_STAGES[:1])
         best = plan_multi_move(scene(v, limits[name], STREETS[0]))
+        best_plans[name] = best
         save_multi_move_figure(best, args.out / f"multi_move_{name.replace('-', '')}.png")
         for start in OFF_LINE_STARTS:
             try:
@@ -139,17 +149,20 @@ def main() -> None:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows + [r for r in replans if "error" not in r])
-    write_table(args.out / "multi_move.md", rows, replans, limits, (load0, load1), args.repeats)
+    limit_rows = {name: (limits[name], cc_limits[name], best_plans[name]) for name in limits}
+    write_table(args.out / "multi_move.md", rows, replans, limit_rows, (load0, load1), args.repeats)
 
 
 def write_table(
     path: Path,
     rows: list[dict[str, Any]],
     replans: list[dict[str, Any]],
-    limits: dict[str, float],
+    limits: dict[str, tuple[float, float, MultiMovePlan]],
     loads: tuple[tuple[float, ...], tuple[float, ...]],
     repeats: int,
 ) -> None:
+    """``limits``: per preset the smallest slot, the smallest with CC moves alone (search
+    stage 1) and the plan at the smallest slot."""
     lines = [
         "# Multi-move plans below the one-shot limit",
         "",
@@ -161,11 +174,19 @@ def write_table(
         "",
         "## Smallest slot with a multi-move plan (street Δy + 1.7 W)",
         "",
-        "| preset | smallest slot (× L) | target | two-arc one-shot limit (× L) |",
-        "|---|---|---|---|",
+        "Below the reach of CC moves the shuffles steer at a standstill at their stops "
+        "(docs/planner.md, search stages); *stops steered*: stops with a curvature jump in the "
+        "smallest slot's plan.",
+        "",
+        "| preset | smallest slot (× L) | moves / stops steered there | CC moves alone (× L) "
+        "| target | two-arc one-shot limit (× L) |",
+        "|---|---|---|---|---|---|",
     ]
-    for name, lim in limits.items():
-        lines.append(f"| {name} | {lim:.3f} | {TARGET_SLOT} | {ONE_SHOT_LIMITS[name]} |")
+    for name, (lim, cc, plan) in limits.items():
+        lines.append(
+            f"| {name} | {lim:.3f} | {plan.moves} / {plan.stop_steers} | {cc:.3f} | "
+            f"{TARGET_SLOT} | {ONE_SHOT_LIMITS[name]} |"
+        )
     lines += ["", "## Time per plan (ms, over the sweep's scenes)", ""]
     lines += [
         "| preset | scenes | feasible | median | p90 | median (feasible) |",
@@ -180,7 +201,7 @@ def write_table(
             f"| {name} | {len(sel)} | {len(tf)} | {np.median(t):.0f} | "
             f"{np.percentile(t, 90):.0f} | {med_f} |"
         )
-    lines += ["", "## Sweep: moves per slot and street (– : no plan)", ""]
+    lines += ["", "## Sweep: moves / stops steered per slot and street (– : no plan)", ""]
     for name in limits:
         sel = [r for r in rows if r["vehicle"] == name]
         slots = sorted({r["slot_L"] for r in sel})
@@ -194,7 +215,11 @@ def write_table(
             cells = []
             for s in slots:
                 r = next(r for r in sel if r["slot_L"] == s and r["street_gap_W"] == street_w)
-                cells.append(f"{r['moves']} ({r['time_ms']:.0f} ms)" if r["feasible"] else "–")
+                cells.append(
+                    f"{r['moves']} / {r['stop_steers']} ({r['time_ms']:.0f} ms)"
+                    if r["feasible"]
+                    else "–"
+                )
             lines.append(f"| {street_w} W | " + " | ".join(cells) + " |")
         lines.append("")
     lines += [

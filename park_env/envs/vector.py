@@ -43,22 +43,19 @@ from park_env.envs.parallel_parking_goal import (
     stopped,
 )
 from park_env.plan_bank import PlanBank
+from park_env.registration import (
+    FREE_ID,
+    GOAL_BASES,
+    GOAL_ID,
+    RESIDUAL_ID,
+    TRACK_GOAL_ID,
+    TRACK_ID,
+)
 from park_env.sim.kinematics import HEADING, STEER, X, Y
 from park_env.task.suites import EpisodeSpec
 from park_env.viz.render import ParkingRenderer
 
-VARIANTS = {
-    "park_env/ParallelParking-v0": FREE,
-    "park_env/ParallelParkingTrack-v0": TRACK,
-    "park_env/ParallelParkingResidual-v0": RESIDUAL,
-}
-
-
-# A goal-conditioned id batches the scenes of its underlying id and wraps their observations.
-GOAL_BASES = {
-    "park_env/ParallelParkingGoal-v0": "park_env/ParallelParking-v0",
-    "park_env/ParallelParkingTrackGoal-v0": "park_env/ParallelParkingTrack-v0",
-}
+VARIANTS = {FREE_ID: FREE, TRACK_ID: TRACK, RESIDUAL_ID: RESIDUAL}
 
 
 AUTORESET_MODES = (AutoresetMode.SAME_STEP, AutoresetMode.NEXT_STEP)
@@ -242,7 +239,7 @@ class ParkingVecEnv(VecEnv):
 
     def __init__(
         self,
-        env_id: str = "park_env/ParallelParking-v0",
+        env_id: str = FREE_ID,
         num_envs: int = 64,
         config: dict[str, Any] | None = None,
         render_mode: str | None = None,
@@ -331,7 +328,7 @@ class ParkingVectorEnv(VectorEnv):
 
     def __init__(
         self,
-        env_id: str = "park_env/ParallelParking-v0",
+        env_id: str = FREE_ID,
         num_envs: int = 64,
         config: dict[str, Any] | None = None,
         render_mode: str | None = None,
@@ -483,7 +480,7 @@ class ParkingGoalVectorEnv(ParkingVectorEnv):
 
     def __init__(
         self,
-        env_id: str = "park_env/ParallelParkingGoal-v0",
+        env_id: str = GOAL_ID,
         num_envs: int = 64,
         config: dict[str, Any] | None = None,
         render_mode: str | None = None,
@@ -566,20 +563,20 @@ def make_vector_env(
 # The ids' vector entry points (``park_env.VECTOR_ENTRY_POINTS``): gymnasium calls them with
 # ``num_envs`` and make_vec's keyword arguments.
 def free_vector_env(num_envs: int = 1, **kwargs: Any) -> ParkingVectorEnv:
-    return make_vector_env("park_env/ParallelParking-v0", num_envs, **kwargs)
+    return make_vector_env(FREE_ID, num_envs, **kwargs)
 
 
 def track_vector_env(num_envs: int = 1, **kwargs: Any) -> ParkingVectorEnv:
-    return make_vector_env("park_env/ParallelParkingTrack-v0", num_envs, **kwargs)
+    return make_vector_env(TRACK_ID, num_envs, **kwargs)
 
 
 def residual_vector_env(num_envs: int = 1, **kwargs: Any) -> ParkingVectorEnv:
-    return make_vector_env("park_env/ParallelParkingResidual-v0", num_envs, **kwargs)
+    return make_vector_env(RESIDUAL_ID, num_envs, **kwargs)
 
 
 def goal_vector_env(num_envs: int = 1, **kwargs: Any) -> ParkingVectorEnv:
-    return make_vector_env("park_env/ParallelParkingGoal-v0", num_envs, **kwargs)
+    return make_vector_env(GOAL_ID, num_envs, **kwargs)
 
 
 def track_goal_vector_env(num_envs: int = 1, **kwargs: Any) -> ParkingVectorEnv:
-    return make_vector_env("park_env/ParallelParkingTrackGoal-v0", num_envs, **kwargs)
+    return make_vector_env(TRACK_GOAL_ID, num_envs, **kwargs)
