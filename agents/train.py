@@ -175,6 +175,10 @@ def build_model(config: TrainConfig, env: VecEnv, tensorboard_dir: Path | None) 
         kwargs["replay_buffer_kwargs"] = {
             "n_sampled_goal": config.her.n_sampled_goal,
             "goal_selection_strategy": config.her.goal_selection_strategy,
+            # The goal reward reads the step's info (collided, stopped, the pose before the
+            # step): without the infos HER's relabelled rewards had no collision penalty and
+            # never the stopped bonus.
+            "copy_info_dict": True,
         }
     dict_obs = isinstance(env.observation_space, gym.spaces.Dict)
     cls = ALGORITHM_CLASSES[config.algo]

@@ -14,7 +14,7 @@ import torch
 
 from agents.algorithms import ALGORITHM_CLASSES, ClonePPO
 from agents.baselines import curve_points, expert_driver, level_ends, policy_driver, table_row
-from agents.train import best_evaluation, train
+from agents.train import best_evaluation, build_model, make_env, train
 from agents.train_config import load_config, with_changes
 from park_env.envs.vector import ParkingVecEnv
 from park_env.task.suites import validation_seed
@@ -134,10 +134,10 @@ def test_level_reaches_training_and_validation_but_not_the_sidecar(tmp_path):
             "hyperparams.gradient_steps=1",
         ],
     )
-    assert config.task_env_config()["start_from"] == "reversing_point"
+    assert config.task_env_config()["start_share"] == (0.9, 0.97)  # tracking_sac: near_goal
     result = train(config, tmp_path, command=["test"], progress=False)
-    assert "start_from" not in json.loads(result.sidecar.read_text())["env_config"]
-    assert result.run["resolved_env_config"]["start_from"] == "reversing_point"
+    assert "start_share" not in json.loads(result.sidecar.read_text())["env_config"]
+    assert tuple(result.run["resolved_env_config"]["start_share"]) == (0.9, 0.97)
     with pytest.raises(ValueError, match="unknown level 'easy'"):
         load_config(BASELINES / "tracking_sac.yaml", ["level=easy"])
     with pytest.raises(ValueError, match="curriculum both set"):
@@ -224,3 +224,26 @@ def test_init_policy_names_each_seeds_own_file_and_linear_lr_falls_to_zero(tmp_p
     assert model.lr_schedule(0.0) == 0.0
     first_model = ALGORITHM_CLASSES["ppo"].load(source.policy, device="cpu")
     assert first_model.lr_schedule(0.0) == pytest.approx(3e-4)  # constant by default
+
+
+def test_her_relabels_with_the_step_infos():
+    # The goal reward reads collided / stopped / the pose before the step from the infos, so
+    # HER must keep them: relabelled transitions then pay the collision penalty.
+    config = load_config(
+        BASELINES / "goal_her_tqc_progress.yaml",
+        [
+            "total_timesteps=64",
+            "hyperparams.learning_starts=40",
+            "policy.net_arch=[16, 16]",
+            "env_config.max_episode_steps=8",
+        ],
+    )
+    env = make_env(config, config.n_envs, config.vectorised, training=True)
+    model = build_model(config, env, None)
+    model.learn(64)
+    buffer = model.replay_buffer
+    stored = [i for row in buffer.infos[: buffer.pos] for i in row]
+    assert stored and all("previous_achieved_goal" in i and "collided" in i for i in stored)
+    batch = buffer.sample(32, env=None)
+    assert np.isfinite(batch.rewards.cpu().numpy()).all()
+    env.close()

@@ -557,6 +557,48 @@ def test_goal_needs_stop_pays_the_bonus_once_at_the_success():
     assert moving[-5:].all()  # the crash drives at full speed into the car behind
 
 
+@pytest.mark.parametrize("env_id", GOAL_IDS)
+def test_the_progress_goal_reward_sums_to_the_distance_closed(env_id):
+    """``goal_reward: progress``: each step pays the decrease of the pose distance (the goal
+    and collision terms unchanged), so an episode's distance terms sum to the distance closed;
+    relabelled goals are rewarded from the infos' previous poses, batched as one by one."""
+    steps = _goal_transitions(env_id, goal_reward="progress")
+    env = make(env_id, goal_reward="progress").unwrapped
+    w, length = env.task.reward, env.task.vehicle.length
+
+    def distance(a: np.ndarray, d: np.ndarray) -> float:
+        dtheta = math.atan2(a[3], a[2]) - math.atan2(d[3], d[2])
+        dtheta = (dtheta + math.pi) % (2 * math.pi) - math.pi
+        return (abs(a[0] - d[0]) + abs(a[1] - d[1]) + 0.5 * abs(dtheta)) * length
+
+    achieved = np.stack([s[0] for s in steps])
+    desired = np.stack([s[1] for s in steps])
+    infos = np.array([s[2] for s in steps], dtype=object)
+    rewards = np.array([s[3] for s in steps])
+    before = np.stack([i["previous_achieved_goal"] for i in infos])
+    closed = np.array(
+        [distance(b, d) - distance(a, d) for a, b, d in zip(achieved, before, desired, strict=True)]
+    )
+    collided = np.array([i["collided"] for i in infos])
+    bonus = rewards - w.progress * closed + w.collision_penalty * collided
+    paid = np.isclose(bonus, w.goal_bonus, atol=1e-5)
+    assert np.all(paid | np.isclose(bonus, 0.0, atol=1e-5)) and paid.any()
+    first = next(i for i, s in enumerate(steps) if s[2].get("success")) + 1
+    np.testing.assert_allclose(
+        np.sum(w.progress * closed[:first]),
+        w.progress * (distance(before[0], desired[0]) - distance(achieved[first - 1], desired[0])),
+        atol=1e-6,
+    )
+    relabelled = achieved[np.random.default_rng(1).permutation(len(achieved))]
+    batched = env.compute_reward(achieved, relabelled, infos)
+    single = [
+        env.compute_reward(a, d, i) for a, d, i in zip(achieved, relabelled, infos, strict=True)
+    ]
+    np.testing.assert_allclose(batched, single)
+    with pytest.raises(ValueError, match="previous_achieved_goal"):
+        env.compute_reward(achieved[0], desired[0], {"collided": False})
+
+
 def d_bonus(env: Any, step: tuple[Any, ...]) -> float:
     """The goal bonus in one transition's reward (its reward minus the same without bonus)."""
     achieved, desired, info, reward = step

@@ -241,3 +241,14 @@ def test_the_goal_vector_env_pays_goal_needs_stop_as_the_single_envs(mode):
     batched, sync = batched_and_sync(env_id, cfg, mode, actions)
     assert_same(sync, batched, env_id)
     assert any(step[4]["stopped"].any() for step in batched[1:])
+
+
+@pytest.mark.parametrize("mode", MODES, ids=str)
+def test_the_goal_vector_env_pays_the_progress_reward_as_the_single_envs(mode):
+    """With ``goal_reward: progress`` the batched goal env's rewards and its
+    ``previous_achieved_goal`` infos are those of the single envs, in both autoreset modes."""
+    env_id, n = "park_env/ParallelParkingTrackGoal-v0", 4
+    cfg = {**config_of(env_id), "goal_reward": "progress"}
+    batched, sync = batched_and_sync(env_id, cfg, mode, staggered_actions(n))
+    assert_same(sync, batched, env_id)
+    assert any(np.any(step[1] > 0) for step in batched[1:])  # some steps close the distance

@@ -97,6 +97,7 @@ class TaskParams:
     track_error_along: bool
     observe_curvature_gain: bool
     goal_needs_stop: bool
+    goal_reward: str
     tracker: TrackerParams
 
     @staticmethod
@@ -126,6 +127,7 @@ class TaskParams:
             track_error_along=c.track_error_along,
             observe_curvature_gain=c.observe_curvature_gain,
             goal_needs_stop=c.goal_needs_stop,
+            goal_reward=c.goal_reward,
             tracker=TrackerParams(),
         )
 

@@ -140,6 +140,14 @@ class EnvConfig:
       episode. ``False`` (the default, v0's reward): in every step within the tolerance,
       moving or not, which a policy can farm by driving through the goal box and then
       ending the episode in a collision (results/baselines/README.md).
+    * ``goal_reward``: goal envs only (others ignore it): the distance term of
+      ``compute_reward``. ``"distance"`` (the default, v0's reward): minus ``progress`` × the
+      pose distance to the desired goal in every step, so that every step away costs and an
+      episode ended early by a collision costs less than a long careful one. ``"progress"``:
+      ``progress`` × the decrease of that distance over the step (potential-based shaping:
+      over an episode it sums to the distance closed, whatever the episode's length), from
+      ``info["previous_achieved_goal"]``, the pose before the step, which every goal-env step
+      info carries so that HER's relabelled goals are rewarded the same way.
     * ``start_share``: (lo, hi), a training curriculum's episode starts: each episode starts
       stopped on the expert's planned path with a share drawn uniformly from [lo, hi] of it
       already driven (:func:`park_env.task.suites.started_along_plan`); ``0 ≤ lo ≤ hi < 1``.
@@ -174,6 +182,7 @@ class EnvConfig:
     track_error_along: bool = True
     observe_curvature_gain: bool = False
     goal_needs_stop: bool = False
+    goal_reward: Literal["distance", "progress"] = "distance"
     start_share: tuple[float, float] = (0.0, 0.0)
     start_from: Literal["start_pose", "reversing_point"] = "start_pose"
     reward: RewardWeights = field(default_factory=RewardWeights)

@@ -30,9 +30,16 @@ the episode, instead of in every step that passes through the goal box.
 ``collided`` comes from ``info["collided"]`` (absent: False), ``stopped`` from
 ``info["stopped"]`` (absent: False).
 
+With ``config["goal_reward"] = "progress"`` the distance term is potential-based instead:
+``+ progress × (d(previous, desired) − d(achieved, desired))`` with ``previous`` the achieved goal
+before the step, ``info["previous_achieved_goal"]`` (required then: an info without it is an
+error naming the key). Over an episode it sums to the distance closed, so a collision that ends
+an episode early no longer saves the per-step distance cost that ``"distance"`` charges.
+
 Episode end and info
 --------------------
-As in the underlying env; every step's info also has ``stopped``.
+As in the underlying env; every step's info also has ``stopped`` and
+``previous_achieved_goal``.
 
 Version history
 ---------------
@@ -42,6 +49,8 @@ Version history
   so the id keeps its version (docs/reliability.md#observation-bounds).
 * v0, later: ``info["stopped"]`` and the opt-in ``goal_needs_stop`` (off by default: the
   default reward is unchanged).
+* v0, later: ``info["previous_achieved_goal"]`` and the opt-in ``goal_reward: "progress"``
+  (the default reward is unchanged).
 """
 
 from __future__ import annotations
@@ -75,24 +84,31 @@ class GoalConditionedMixin:
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> Any:
         obs, info = super().reset(seed=seed, options=options)  # type: ignore[misc]
-        return goal_observation(obs), info
+        goal_obs = goal_observation(obs)
+        self.__dict__["_achieved"] = goal_obs["achieved_goal"]
+        return goal_obs, info
 
     def step(self, action: Any) -> Any:
         obs, _, terminated, truncated, info = super().step(action)  # type: ignore[misc]
         goal_obs = goal_observation(obs)
         info["stopped"] = bool(stopped(obs, self.task))
+        info["previous_achieved_goal"] = self.__dict__["_achieved"]
+        self.__dict__["_achieved"] = goal_obs["achieved_goal"]
         reward = self.compute_reward(goal_obs["achieved_goal"], goal_obs["desired_goal"], info)
         return goal_obs, float(reward), terminated, truncated, info
 
     def compute_reward(self, achieved_goal: Any, desired_goal: Any, info: Any) -> Any:
         a = np.asarray(achieved_goal, dtype=float)
         lead = a.shape[:-1]
+        params = self._reward_params()
+        previous = _info_goals(info, lead) if params[PROGRESS_ENTRY] > 0 else a
         return goal_reward(
             a,
             desired_goal,
             _info_flags(info, "collided", lead),
             _info_flags(info, "stopped", lead),
-            self._reward_params(),
+            params,
+            previous,
         )
 
     def _reward_params(self) -> np.ndarray:
@@ -116,8 +132,12 @@ def goal_reward_params(task: TaskParams) -> np.ndarray:
             tol.lateral,
             tol.heading,
             1.0 if task.goal_needs_stop else 0.0,
+            1.0 if task.goal_reward == "progress" else 0.0,
         ]
     )
+
+
+PROGRESS_ENTRY = 8  # of goal_reward_params: 1 for the potential-based distance term
 
 
 def stopped(obs: np.ndarray, task: TaskParams) -> np.ndarray:
@@ -127,19 +147,28 @@ def stopped(obs: np.ndarray, task: TaskParams) -> np.ndarray:
 
 
 def goal_reward(
-    achieved: Any, desired: Any, collided: Any, at_rest: Any, params: np.ndarray
+    achieved: Any,
+    desired: Any,
+    collided: Any,
+    at_rest: Any,
+    params: np.ndarray,
+    previous: Any = None,
 ) -> Any:
     """The goal reward (module docstring) of goals broadcast together: rows ``(..., 4)`` and
-    collision and stopped flags of their leading shape; a float for single goals."""
+    collision and stopped flags of their leading shape; a float for single goals.
+    ``previous``: the achieved goals before the step (the potential-based term; None: the
+    achieved goals, which that term needs only where it is on)."""
     a = np.asarray(achieved, dtype=float)
     d = np.asarray(desired, dtype=float)
+    p = a if previous is None else np.asarray(previous, dtype=float)
     hit = np.asarray(collided, dtype=bool)
     rest = np.asarray(at_rest, dtype=bool)
-    lead = np.broadcast_shapes(a.shape[:-1], d.shape[:-1], hit.shape, rest.shape)
+    lead = np.broadcast_shapes(a.shape[:-1], d.shape[:-1], p.shape[:-1], hit.shape, rest.shape)
     out = np.empty(math.prod(lead))
     _goal_reward_rows(
         broadcast_rows(a, lead, 1),
         broadcast_rows(d, lead, 1),
+        broadcast_rows(p, lead, 1),
         broadcast_rows(hit, lead, 0),
         broadcast_rows(rest, lead, 0),
         params,
@@ -176,9 +205,17 @@ def goal_observation(obs: np.ndarray) -> dict[str, np.ndarray]:
 
 
 @kernel
+def _pose_distance(a: np.ndarray, d: np.ndarray, length: float) -> float:
+    """|Δx| + |Δy| + L/2 · |Δθ| between goal rows ``a`` and ``d`` (x/L, y/L, cos θ, sin θ)."""
+    dtheta = wrapped(np.arctan2(a[3], a[2]) - np.arctan2(d[3], d[2]))
+    return (abs(a[0] - d[0]) + abs(a[1] - d[1]) + 0.5 * abs(dtheta)) * length
+
+
+@kernel
 def _goal_reward_rows(
     achieved: np.ndarray,
     desired: np.ndarray,
+    previous: np.ndarray,
     collided: np.ndarray,
     at_rest: np.ndarray,
     params: np.ndarray,
@@ -187,7 +224,9 @@ def _goal_reward_rows(
     """:meth:`GoalConditionedMixin.compute_reward` of every row (rows ``j % rows``)."""
     length, progress, collision_penalty, goal_bonus = params[0], params[1], params[2], params[3]
     tol_long, tol_lat, tol_heading, needs_stop = params[4], params[5], params[6], params[7]
+    potential = params[8] > 0
     na, nd, nc, nr = achieved.shape[0], desired.shape[0], collided.shape[0], at_rest.shape[0]
+    npv = previous.shape[0]
     for j in range(out.shape[0]):
         a, d = achieved[j % na], desired[j % nd]
         dx, dy = (a[0] - d[0]) * length, (a[1] - d[1]) * length
@@ -195,13 +234,17 @@ def _goal_reward_rows(
         dtheta = wrapped(np.arctan2(a[3], a[2]) - goal_heading)
         c, s = np.cos(goal_heading), np.sin(goal_heading)
         along, across = dx * c + dy * s, -dx * s + dy * c
-        distance = abs(dx) + abs(dy) + 0.5 * length * abs(dtheta)
+        distance = _pose_distance(a, d, length)
+        if potential:
+            term = progress * (_pose_distance(previous[j % npv], d, length) - distance)
+        else:
+            term = -progress * distance
         reached = abs(along) <= tol_long and abs(across) <= tol_lat and abs(dtheta) <= tol_heading
         if needs_stop > 0 and not at_rest[j % nr]:
             reached = False
         hit = 1.0 if collided[j % nc] else 0.0
         bonus = 1.0 if reached else 0.0
-        out[j] = -progress * distance - collision_penalty * hit + goal_bonus * bonus
+        out[j] = term - collision_penalty * hit + goal_bonus * bonus
 
 
 def _info_flags(info: Any, key: str, shape: tuple[int, ...]) -> np.ndarray:
@@ -212,6 +255,22 @@ def _info_flags(info: Any, key: str, shape: tuple[int, ...]) -> np.ndarray:
         return np.array(bool(info.get(key, False)))
     flags = [bool(i.get(key, False)) for i in np.asarray(info, dtype=object).ravel()]
     return np.asarray(flags, dtype=bool).reshape(shape)
+
+
+def _info_goals(info: Any, shape: tuple[int, ...]) -> np.ndarray:
+    """``info["previous_achieved_goal"]`` of one info or of an array of them, ``shape + (4,)``;
+    ``ValueError`` naming the key where an info lacks it."""
+    key = "previous_achieved_goal"
+    infos = [info] if isinstance(info, dict) else list(np.asarray(info, dtype=object).ravel())
+    rows = []
+    for i in infos:
+        if not isinstance(i, dict) or key not in i:
+            raise ValueError(
+                f"goal_reward='progress' needs info[{key!r}] (the achieved goal before the "
+                f"step), which the goal envs' step infos carry; got an info without it: {i!r}"
+            )
+        rows.append(np.asarray(i[key], dtype=float))
+    return np.stack(rows).reshape(*shape, GOAL_SIZE)
 
 
 class ParallelParkingGoalEnv(GoalConditionedMixin, ParallelParkingEnv):

@@ -36,6 +36,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 from park_env.envs.batch import FREE, RESIDUAL, TRACK, BatchStep, ParkingBatch, Variant
 from park_env.envs.parallel_parking import check_action, draw_episode, with_episode_limit
 from park_env.envs.parallel_parking_goal import (
+    GOAL_SIZE,
     goal_observation,
     goal_observation_space,
     goal_reward,
@@ -433,7 +434,8 @@ class ParkingVectorEnv(VectorEnv):
         flags = self._step_flags(last)
         for key, values in flags.items():
             infos[key], infos[f"_{key}"] = values, everyone.copy()
-            for info, value in zip(scene_infos, values.tolist(), strict=True):
+            per_scene = values.tolist() if values.ndim == 1 else list(values.copy())
+            for info, value in zip(scene_infos, per_scene, strict=True):
                 info[key] = value
         if out.expert_action is not None and out.residual_clipped is not None:
             infos.update(
@@ -505,15 +507,19 @@ class ParkingGoalVectorEnv(ParkingVectorEnv):
             self.single_observation_space, num_envs
         )
         self._reward_params = goal_reward_params(self.scenes.batch.task)
+        self._achieved = np.zeros((num_envs, GOAL_SIZE))  # each scene's pose before the step
 
     def reset(
         self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
     ) -> tuple[Any, dict[str, Any]]:
         obs, infos = super().reset(seed=seed, options=options)
-        return goal_observation(obs), infos
+        goal_obs = goal_observation(obs)
+        self._achieved = goal_obs["achieved_goal"].astype(float)
+        return goal_obs, infos
 
     def step(self, actions: Any) -> tuple[Any, Any, Any, Any, dict[str, Any]]:
         restarting = self._pending.copy()  # next-step mode: the scenes this step restarts
+        previous = self._achieved
         obs, out, infos, last = self._step(actions)
         # An ended scene's reward is that of its last observation, not its next episode's.
         goal = goal_observation(last)
@@ -523,15 +529,21 @@ class ParkingGoalVectorEnv(ParkingVectorEnv):
             out.collided,
             stopped(last, self.scenes.batch.task),
             self._reward_params,
+            previous,
         )
         reward = np.where(restarting, 0.0, reward)
-        return goal_observation(obs), reward, out.terminated, out.truncated, infos
+        goal_obs = goal_observation(obs)
+        self._achieved = goal_obs["achieved_goal"].astype(float)
+        return goal_obs, reward, out.terminated, out.truncated, infos
 
     def _final_observation(self, row: np.ndarray) -> Any:
         return goal_observation(row)
 
     def _step_flags(self, last: np.ndarray) -> dict[str, np.ndarray]:
-        return {"stopped": stopped(last, self.scenes.batch.task)}
+        return {
+            "stopped": stopped(last, self.scenes.batch.task),
+            "previous_achieved_goal": self._achieved.copy(),
+        }
 
 
 def make_vector_env(
