@@ -45,15 +45,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import shutil
 import signal
-import subprocess
 import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from importlib import metadata
 from importlib.util import find_spec
 from pathlib import Path
 from typing import Any
@@ -75,6 +72,7 @@ from agents.algorithms import ALGORITHM_CLASSES, ClonePPO
 from agents.checkpoint import read_state, restore_weights, write_checkpoint
 from agents.command import run_standalone
 from agents.policy_file import read_weights
+from agents.provenance import git_sha, versions
 from agents.train_config import (
     CurriculumConfig,
     TrainConfig,
@@ -94,7 +92,6 @@ CLONE_WEIGHTS = "clone.pth"  # the clone regulariser's frozen policy, for a resu
 FROZEN_LOG_STD = -20.0  # a frozen action's noise: e^-20 of the range, nothing in float32 terms
 EXIT_OK, EXIT_OUTPUT_ERROR, EXIT_BAD_INPUT = 0, 1, 2
 EXIT_INTERRUPTED = 130  # as a shell reports a command stopped by Ctrl-C
-VERSIONED_PACKAGES = ("park_env", "stable_baselines3", "torch", "gymnasium", "highway-env", "numpy")
 
 
 # -- seeds and envs ----------------------------------------------------------------------------
@@ -453,35 +450,6 @@ class WallClock(BaseCallback):
 
 
 # -- the run record ----------------------------------------------------------------------------
-def git_sha() -> str | None:
-    """The repository's HEAD commit (``+dirty`` with uncommitted changes), if in a repo."""
-    here = Path(__file__).resolve().parent
-    try:
-        sha = subprocess.run(
-            ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, check=True
-        ).stdout.strip()
-        dirty = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no"],
-            cwd=here,
-            capture_output=True,
-            text=True,
-            check=True,
-        ).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return None
-    return sha + ("+dirty" if dirty else "")
-
-
-def versions() -> dict[str, str | None]:
-    out: dict[str, str | None] = {"python": platform.python_version()}
-    for name in VERSIONED_PACKAGES:
-        try:
-            out[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            out[name] = None
-    return out
-
-
 def resolved_env_config(config: TrainConfig) -> dict[str, Any]:
     env = gym.make(config.env_id, config=config.task_env_config())
     try:

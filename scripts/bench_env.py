@@ -26,7 +26,6 @@ import argparse
 import os
 import platform
 import statistics
-import subprocess
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -38,6 +37,7 @@ import highway_env  # registers parking-v0; its version goes into the report
 import numpy as np
 
 import park_env
+from agents.provenance import git_sha
 from park_env.envs.parallel_parking import ParallelParkingEnv
 from park_env.sim.kinematics import ActuatorParams
 from park_env.task.suites import eval_seed
@@ -156,12 +156,7 @@ def report(items: list[Bench], seconds: float, rounds: int) -> str:
     base = statistics.median(next(b for b in items if b.name == BASELINE).rates)
     worst = min(statistics.median(b.rates) for b in ours) / base
     verdict = "meets" if worst >= TARGET_RATIO else "does not meet"
-    try:
-        commit = subprocess.run(
-            ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
-        ).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        commit = "unknown"
+    commit = git_sha(short=True) or "unknown"
     return "\n".join(
         [
             "# Env step speed",

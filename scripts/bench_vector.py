@@ -34,7 +34,6 @@ import math
 import os
 import platform
 import statistics
-import subprocess
 import tempfile
 import time
 from collections.abc import Callable
@@ -52,6 +51,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import SubprocVecEnv, VecEnv
 
 import park_env  # noqa: F401  (registers the env ids)
+from agents.provenance import git_sha
 from park_env.envs.parallel_parking import ParallelParkingEnv
 from park_env.envs.turnover import StepRun, TurnoverCase, measure
 from park_env.envs.vector import ParkingVecEnv
@@ -548,12 +548,7 @@ def verdicts(envs: list[EnvBench], ppo: list[PPOBench]) -> list[str]:
 
 
 def git_commit() -> str:
-    try:
-        return subprocess.run(
-            ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
-        ).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
+    return git_sha(short=True) or "unknown"
 
 
 def short_ppo_lines(ppo: list[PPOBench]) -> list[str]:
