@@ -19,13 +19,35 @@ steering-rate command (rad/s). The actuator saturates at its physical limits (re
 
 Observation space
 -----------------
-``Box((12 + S,), float32)``: ego pose relative to the goal, speed, steering angle, six scene
-features and S range-sensor readings (layout in :mod:`park_env.sim.sensors`); the exact list
-is in :mod:`park_env.envs.batch`. Bounds: cos θ, sin θ, speed and steering (over their
-limits) in [−1, 1], scene features in [0, ∞), range readings in [0, 1], the position
-unbounded. With ``config["observe_curvature_gain"]`` one
-more entry: the odometry's estimate of the plant's curvature gain
-(:mod:`park_env.sim.odometry`), which tells a wheelbase mismatch once the vehicle turns.
+``Box((12 + S,), float32)`` (S = 10 range sensors by default: 22 entries; layout in
+:mod:`park_env.envs.batch`, sensors in :mod:`park_env.sim.sensors`). L is the vehicle's length,
+W its width, positions are of the rear-axle midpoint in the goal's frame:
+
+=========  ==========================================================  ============
+index      observation                                                 bounds
+=========  ==========================================================  ============
+0, 1       ``x / L``, ``y / L``                                        (−∞, ∞)
+2, 3       ``cos θ``, ``sin θ`` (θ the heading)                        [−1, 1]
+4          speed ``v / v_max`` (negative: reversing)                   [−1, 1]
+5          steering angle ``φ / φmax``                                 [−1, 1]
+6          slot length ``/ L``                                         [0, ∞)
+7          front gap ``/ L`` (goal pose to the car ahead)              [0, ∞)
+8          rear gap ``/ L`` (goal pose to the car behind)              [0, ∞)
+9          lateral offset of the driving line ``/ L``                  [0, ∞)
+10         street width ``/ L``                                        [0, ∞)
+11         kerb gap ``/ W``                                            [0, ∞)
+12 … 11+S  range sensor i: ``range / max_range`` (1: nothing in range)  [0, 1]
+12 + S     with ``config["observe_curvature_gain"]``: ``10 (ĝ − 1)``,  (−∞, ∞)
+           the odometry's estimate of the plant's curvature gain
+           (:mod:`park_env.sim.odometry`; 0 until the vehicle turns)
+=========  ==========================================================  ============
+
+Starting state
+--------------
+Stopped (speed 0, steering 0) at the scene's start pose: on the driving line (``y`` = the
+lateral offset), heading 0, ``x`` shifted by the suite's start shift (``standard``: −0.5…0 L
+from the plan's own start); the ``disturbed`` suites add start-pose noise. With the training
+options ``start_share`` / ``start_from`` (below) it starts stopped on the expert's path instead.
 
 Rewards
 -------

@@ -13,6 +13,22 @@ share one box: the position unbounded, cos θ and sin θ in [−1, 1].
 ``disable_env_checker=True``): gymnasium 1.x wrappers do not forward ``compute_reward``, which
 SB3's ``check_env`` calls on the env it is given. The env enforces reset-before-step itself.
 
+Observation space
+-----------------
+``Dict``:
+
+=================  =====================================================  ===============
+key                observation                                            bounds
+=================  =====================================================  ===============
+``observation``    the underlying env's vector (its table)                (its bounds)
+``achieved_goal``  ``x/L, y/L, cos θ, sin θ`` of the ego pose             (−∞, ∞)², [−1, 1]²
+``desired_goal``   the goal pose in the same form: ``(0, 0, 1, 0)``       (−∞, ∞)², [−1, 1]²
+=================  =====================================================  ===============
+
+Starting state
+--------------
+As the underlying env (``park_env/ParallelParking-v0`` or ``park_env/ParallelParkingTrack-v0``).
+
 Rewards
 -------
 ``compute_reward(achieved_goal, desired_goal, info)`` works on single goals and on batches

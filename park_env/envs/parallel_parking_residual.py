@@ -15,6 +15,15 @@ Action space
 ``info["expert_action"]`` holds ``a_expert``. The observation ends with ``a_expert`` (2
 entries; bounds: speed within ± cruise speed / v_max, at least 1, steering rate in [−1, 1]).
 
+Observation space
+-----------------
+``Box((12 + S + 8 + 2K + 2,), float32)`` (48 entries by default): the tracking env's entries
+(its table), then the expert's normalised action ``a_expert`` (speed, steering rate).
+
+Starting state
+--------------
+As ``park_env/ParallelParkingTrack-v0``.
+
 Rewards, episode end, info
 --------------------------
 As in ``park_env/ParallelParkingTrack-v0``.

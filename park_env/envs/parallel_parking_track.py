@@ -9,16 +9,35 @@ stop-and-steer two-arc manoeuvre) into the slot.
 
 Observation space
 -----------------
-``Box((12 + S + 8 + 2K,), float32)``: the free env's observation, then the lateral
-error to the reference (``e_y / W``), ``sin e_θ``, ``cos e_θ``, the reference speed
-``v_ref / v_max`` (signed by the direction of travel), the current piece's length driven so
-far ``q / L`` and remaining ``r / L`` to its stop, the next piece's initial curvature
-``κ_next · Rmin`` and direction (±1; 0 on the last piece, with its final curvature), and for
-K = ``preview_points`` points ahead along the reference, ``preview_spacing`` metres apart, the
-reference curvature ``κ · Rmin`` and direction (±1). Progress along the reference moves to the
-next piece (after a gear change or a stop-and-steer point) once the vehicle drives in that
-piece's direction. Bounds: sines, cosines, curvatures × Rmin and directions in [−1, 1], the
-reference speed within ± cruise speed / v_max (at least 1), errors and lengths unbounded.
+``Box((12 + S + 8 + 2K,), float32)`` (S = 10 sensors, K = ``preview_points`` = 8 by default:
+46 entries): the free env's 12 + S entries (its table), then the reference. Progress along
+the reference moves to the next piece (after a gear change or a stop-and-steer point) once the
+vehicle drives in that piece's direction; Rmin is the vehicle's minimum turning radius.
+
+==============  ===========================================================  ============
+index           observation                                                  bounds
+==============  ===========================================================  ============
+0 … 11+S        as ``park_env/ParallelParking-v0``                           (its table)
+12+S            lateral error to the reference ``e_y / W`` (left positive)   (−∞, ∞)
+13+S, 14+S      ``sin e_θ``, ``cos e_θ`` (heading error)                     [−1, 1]
+15+S            reference speed ``v_ref / v_max``, signed by the direction   [−1, 1] (*)
+16+S            current piece driven so far ``q / L``                        (−∞, ∞)
+17+S            current piece remaining to its stop ``r / L`` (negative      (−∞, ∞)
+                past it)
+18+S            next piece's initial curvature ``κ_next · Rmin`` (last       [−1, 1]
+                piece: its final curvature)
+19+S            next piece's direction (±1; 0 on the last piece)             [−1, 1]
+20+S+2k,        preview point k (``preview_spacing`` m apart, ahead of the   [−1, 1]
+21+S+2k         progress): reference curvature ``κ · Rmin`` and direction
+last            with ``config["observe_curvature_gain"]``: ``10 (ĝ − 1)``    (−∞, ∞)
+==============  ===========================================================  ============
+
+(*) within ± cruise speed / v_max, at least 1.
+
+Starting state
+--------------
+As ``park_env/ParallelParking-v0``: stopped at the scene's start pose, which is the start of
+the expert's reference (the progress point starts there).
 
 Rewards
 -------
