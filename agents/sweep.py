@@ -163,6 +163,15 @@ def train_run(_: Any, run: SweepRun) -> dict[str, Any]:
     return {"record": result.run, "files": files}
 
 
+def completed_record(out: Path, run: SweepRun) -> dict[str, Any] | None:
+    """The run record of ``run`` in ``out`` if it completed there with its policy, else None."""
+    path = out / f"{run.name}.run.json"
+    if not path.is_file() or not (out / f"{run.name}.zip").is_file():
+        return None
+    record = json.loads(path.read_text())
+    return record if record.get("status") == "completed" else None
+
+
 def bring_back(out: Path, files: dict[str, bytes]) -> None:
     """Write a run's returned files into ``out`` where they are missing or differ (a worker
     on a node that does not share ``out``)."""
@@ -320,11 +329,15 @@ def sweep(
     address: str | None = None,
     overwrite: bool = False,
     evaluate: int = 0,
+    reuse: bool = False,
 ) -> SweepResult:
     """Train every run of :func:`plan_runs` and write the table and the curves (see the
     module docstring). ``workers``: Ray tasks at once (default ``min(2, cpu count)`` on a
     local Ray, every CPU of the cluster at ``address``). ``evaluate``: held-out episodes per
-    run's policy (0: none)."""
+    run's policy (0: none). ``reuse``: runs already completed in the folder (their run record
+    says so) are taken as they are, not trained again; the rest train."""
+    if reuse and overwrite:
+        raise ValueError("reuse and overwrite exclude each other: reuse keeps completed runs")
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {list(BACKENDS)}, got {backend!r}")
     if address is not None and backend != "ray":
@@ -340,16 +353,23 @@ def sweep(
     out.mkdir(parents=True, exist_ok=True)
     started = time.monotonic()
     outcomes: list[tuple[SweepRun, Any]] = []
-    if backend == "ray":
+    if reuse:
+        for run in [r for r in runs if completed_record(out, r) is not None]:
+            outcomes.append((run, {"record": completed_record(out, run), "files": {}}))
+            _progress(run, outcomes[-1][1], len(outcomes), len(runs))
+        runs_to_train = [r for r in runs if completed_record(out, r) is None]
+    else:
+        runs_to_train = list(runs)
+    if backend == "ray" and runs_to_train:
         from agents.ray_backend import map_tasks  # Ray only when asked for
 
         local = workers if workers is not None else min(2, os.cpu_count() or 1)
         cap = workers if address is not None else local
-        for run, outcome in map_tasks(train_run, None, runs, cap, address, False):
+        for run, outcome in map_tasks(train_run, None, runs_to_train, cap, address, False):
             outcomes.append((run, outcome))
             _progress(run, outcome, len(outcomes), len(runs))
     else:
-        for run in runs:
+        for run in runs_to_train:
             try:
                 outcomes.append((run, train_run(None, run)))
             except Exception as e:  # reported by run, like a failed Ray task
@@ -453,6 +473,12 @@ def add_sweep_arguments(parser: argparse.ArgumentParser) -> None:
         help="remove earlier runs' files of the same names in DIR first (else they are refused)",
     )
     parser.add_argument(
+        "--reuse",
+        action="store_true",
+        help="take runs already completed in DIR as they are (e.g. to evaluate or tabulate "
+        "them again) and train only the others",
+    )
+    parser.add_argument(
         "--evaluate",
         type=int,
         default=0,
@@ -486,6 +512,7 @@ def sweep_configs(args: argparse.Namespace) -> list[SweepResult]:
                 args.address,
                 args.overwrite,
                 args.evaluate,
+                args.reuse,
             )
         )
     rows = [row for result in results for row in result.evaluation]

@@ -77,6 +77,13 @@ def test_a_two_run_sweep_runs_one_after_another(tmp_path):
     assert [name for name, _ in again.failures] == ["residual_ppo_seed0", "residual_ppo_seed1"]
     assert "already has files" in again.failures[0][1] and not again.rows
     assert "| `residual_ppo` | 2 |" in (tmp_path / "local" / "sweep.md").read_text()  # kept
+    # With reuse the completed runs are taken as they are and only a new seed trains.
+    (tmp_path / "local" / "sweep.md").unlink()
+    reused = sweep(RESIDUAL, [0, 1, 2], (), TINY, tmp_path / "local", reuse=True)
+    assert not reused.failures and [r["run"] for r in reused.rows][-1] == "residual_ppo_seed2"
+    assert "| `residual_ppo` | 3 |" in (tmp_path / "local" / "sweep.md").read_text()
+    with pytest.raises(ValueError, match="reuse and overwrite"):
+        sweep(RESIDUAL, [0], (), TINY, tmp_path / "local", reuse=True, overwrite=True)
 
 
 def test_a_two_run_sweep_runs_on_a_local_ray(tmp_path):
