@@ -49,17 +49,17 @@ type raises ``ValueError`` naming it; nothing is coerced except an integer for a
 from __future__ import annotations
 
 import argparse
-import math
 import types
 import typing
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
-from typing import Any, Literal, Union
+from typing import Any, Literal
 
 import yaml
 
 from agents.base import check_env_id
+from park_env.core.fields import check_value
 from park_env.envs.config import EnvConfig
 from park_env.registration import BATCHED_IDS, GOAL_IDS
 from park_env.task.ladder import get_level, level_overrides
@@ -72,52 +72,6 @@ BATCHED_ENV_IDS = BATCHED_IDS
 
 
 # -- field checking ------------------------------------------------------------------------------
-def _check_value(where: str, value: Any, hint: Any) -> Any:
-    """``value`` checked against the type ``hint``; ``ValueError`` naming ``where`` if wrong."""
-    origin = typing.get_origin(hint)
-    if origin in (Union, types.UnionType):
-        args = typing.get_args(hint)
-        if value is None and type(None) in args:
-            return None
-        errors = []
-        for arg in (a for a in args if a is not type(None)):
-            try:
-                return _check_value(where, value, arg)
-            except ValueError as e:
-                errors.append(str(e))
-        raise ValueError(" or ".join(errors))
-    if origin is Literal:
-        choices = typing.get_args(hint)
-        if value not in choices:
-            raise ValueError(f"{where} must be one of {list(choices)}, got {value!r}")
-        return value
-    if origin is tuple:
-        (inner, _) = typing.get_args(hint)
-        if not isinstance(value, (list, tuple)):
-            raise ValueError(f"{where} must be a list, got {value!r}")
-        return tuple(_check_value(f"{where}[{i}]", v, inner) for i, v in enumerate(value))
-    if hint is float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            hint_text = " (YAML reads 1e-4 as text: write 1.0e-4)" if isinstance(value, str) else ""
-            raise ValueError(f"{where} must be a number, got {value!r}{hint_text}")
-        if not math.isfinite(value):
-            raise ValueError(f"{where} must be finite, got {value!r}")
-        return float(value)
-    if hint is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise ValueError(f"{where} must be an integer, got {value!r}")
-        return value
-    if hint is bool:
-        if not isinstance(value, bool):
-            raise ValueError(f"{where} must be true or false, got {value!r}")
-        return value
-    if hint is str:
-        if not isinstance(value, str):
-            raise ValueError(f"{where} must be a string, got {value!r}")
-        return value
-    raise TypeError(f"unsupported field type {hint!r} for {where}")  # a bug here, not input
-
-
 def _check_fields(obj: Any, section: str) -> None:
     hints = typing.get_type_hints(type(obj))
     for f in fields(obj):
@@ -126,7 +80,7 @@ def _check_fields(obj: Any, section: str) -> None:
         value = getattr(obj, f.name)
         if hasattr(type(value), "__dataclass_fields__"):
             continue  # nested sections check themselves
-        object.__setattr__(obj, f.name, _check_value(f"{section}.{f.name}", value, hints[f.name]))
+        object.__setattr__(obj, f.name, check_value(f"{section}.{f.name}", value, hints[f.name]))
 
 
 def _positive(obj: Any, section: str, names: Sequence[str], strict: bool = True) -> None:
