@@ -23,8 +23,8 @@
 - algorithm: the same earlier stage 2, seed 1 (from the same stage 1)
   task: tracking
   level: start
-  policies: [results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed1.zip]
-  records: [results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed1.run.json]
+  policies: [results/baselines/runs/tracking_ppo_curriculum_continued_seed1.zip]
+  records: [results/baselines/runs/tracking_ppo_curriculum_continued_seed1.run.json]
 - algorithm: BC + DAgger residual clone, shipped (reference, 0 RL steps)
   task: residual
   level: start_disturbed
@@ -50,11 +50,11 @@
   level: start
   policies: [results/policies/free_bc_clone_ppo_backplay_seed0.zip]
   records: [results/policies/free_bc_clone_ppo_backplay_seed0.run.json]
-- algorithm: PPO from scratch, two stages, 3 seeds (stage 2 with decaying LR and the excess curvature-rate term)
+- algorithm: PPO from scratch, two stages, 3 seeds (stage 1 with collision penalty 10, log-std -1.5, 8 M; stage 2 with decaying LR and the excess curvature-rate term, 15 M)
   task: tracking
   level: start
-  policies: [results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed0.zip, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed1.zip, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed2.zip]
-  records: [results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed0.run.json, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed1.run.json, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed2.run.json]
+  policies: [results/baselines/sweeps/tracking_ppo_curriculum_continued_cp10/tracking_ppo_curriculum_continued_seed0.zip, results/baselines/sweeps/tracking_ppo_curriculum_continued_cp10/tracking_ppo_curriculum_continued_seed1.zip, results/baselines/sweeps/tracking_ppo_curriculum_continued_cp10/tracking_ppo_curriculum_continued_seed2.zip]
+  records: [results/baselines/sweeps/tracking_ppo_curriculum_continued_cp10/tracking_ppo_curriculum_continued_seed0.run.json, results/baselines/sweeps/tracking_ppo_curriculum_continued_cp10/tracking_ppo_curriculum_continued_seed1.run.json, results/baselines/sweeps/tracking_ppo_curriculum_continued_cp10/tracking_ppo_curriculum_continued_seed2.run.json]
 - algorithm: the same stage 2 from the earlier 17.7 M stage-1 run (seed 0)
   task: tracking
   level: start
@@ -73,3 +73,21 @@
   level: near_goal
   policies: [runs/sweep_goal_her_tqc_stop/goal_her_tqc_stop_seed0.zip, runs/sweep_goal_her_tqc_stop/goal_her_tqc_stop_seed1.zip, runs/sweep_goal_her_tqc_stop/goal_her_tqc_stop_seed2.zip]
   records: [results/baselines/sweeps/goal_her_tqc_stop/goal_her_tqc_stop_seed0.run.json, results/baselines/sweeps/goal_her_tqc_stop/goal_her_tqc_stop_seed1.run.json, results/baselines/sweeps/goal_her_tqc_stop/goal_her_tqc_stop_seed2.run.json]
+- algorithm: PPO from scratch, two stages, 3 seeds (stage 1 with training collision penalty 3, log-std -0.5, 6 M; stage 2 as above, 12 M)
+  task: tracking
+  level: start
+  policies: [results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed0.zip, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed1.zip, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed2.zip]
+  records: [results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed0.run.json, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed1.run.json, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed2.run.json]
+# SAC and the TQC progress rows: policies (3.5 MB each) not committed; remade in runs/ by
+#   park-bench sweep --config configs/baselines/tracking_sac.yaml --seeds 0
+#   park-bench sweep --config configs/baselines/goal_her_tqc_progress.yaml --seeds 0-2
+- algorithm: SAC from scratch (1 seed)
+  task: tracking
+  level: near_goal
+  policies: [runs/sweep_tracking_sac/tracking_sac_seed0.zip]
+  records: [results/baselines/sweeps/tracking_sac/tracking_sac_seed0.run.json]
+- algorithm: TQC + HER, potential-based goal reward and the stopped bonus, HER with the step infos (3 seeds)
+  task: goal
+  level: near_goal
+  policies: [runs/sweep_goal_her_tqc_progress/goal_her_tqc_progress_seed0.zip, runs/sweep_goal_her_tqc_progress/goal_her_tqc_progress_seed1.zip, runs/sweep_goal_her_tqc_progress/goal_her_tqc_progress_seed2.zip]
+  records: [results/baselines/sweeps/goal_her_tqc_progress/goal_her_tqc_progress_seed0.run.json, results/baselines/sweeps/goal_her_tqc_progress/goal_her_tqc_progress_seed1.run.json, results/baselines/sweeps/goal_her_tqc_progress/goal_her_tqc_progress_seed2.run.json]
