@@ -30,10 +30,10 @@ with a margin of 0.7 % of the width, a wider beam and longer sequences. The marg
 search's footprints that far (less where the start or goal pose is closer than that to an
 obstacle) from the obstacles, and a shuffle steered at its stops stays free for one control
 step's roll past its end (:data:`STOP_OVERRUN_TIME`); the returned path is judged by the exact
-check alone. Curvature is zero at every direction change
-in every stage; a plan of the later stages has curvature jumps at stops within a move
-(:meth:`MultiMovePlan.continuous` is false, ``stop_steers`` counts them). A scene with no plan
-gives ``feasible = False`` and a reason.
+check alone. Curvature is zero at every direction change in every stage; a plan of the later
+stages has curvature jumps at stops within a move (:attr:`MultiMovePlan.continuous` is false,
+:attr:`MultiMovePlan.stop_steers` counts them). A scene with no plan gives ``feasible = False``
+and a reason.
 """
 
 from __future__ import annotations

@@ -240,7 +240,7 @@ def _goal_reward_rows(
     """:meth:`GoalConditionedMixin.compute_reward` of every row (rows ``j % rows``)."""
     length, progress, collision_penalty, goal_bonus = params[0], params[1], params[2], params[3]
     tol_long, tol_lat, tol_heading, needs_stop = params[4], params[5], params[6], params[7]
-    potential = params[8] > 0
+    potential = params[PROGRESS_ENTRY] > 0
     na, nd, nc, nr = achieved.shape[0], desired.shape[0], collided.shape[0], at_rest.shape[0]
     npv = previous.shape[0]
     for j in range(out.shape[0]):
@@ -281,9 +281,10 @@ def _info_goals(info: Any, shape: tuple[int, ...]) -> np.ndarray:
     rows = []
     for i in infos:
         if not isinstance(i, dict) or key not in i:
+            got = sorted(i) if isinstance(i, dict) else repr(i)
             raise ValueError(
                 f"goal_reward='progress' needs info[{key!r}] (the achieved goal before the "
-                f"step), which the goal envs' step infos carry; got an info without it: {i!r}"
+                f"step), which the goal envs' step infos carry; got an info with keys {got}"
             )
         rows.append(np.asarray(i[key], dtype=float))
     return np.stack(rows).reshape(*shape, GOAL_SIZE)
