@@ -109,7 +109,8 @@ def test_plot_writes_a_png(tmp_path: Path) -> None:
 
 
 def test_infeasible_scene_is_written_not_an_error(tmp_path: Path) -> None:
-    code, data = run_plan(tmp_path, "--vehicle", "romeo-4r", "--slot-length", "2.5")
+    # 1.14 L: below the one-shot limit and the multi-move planner's reach (1.18 L)
+    code, data = run_plan(tmp_path, "--vehicle", "romeo-4r", "--slot-length", "2.4")
     assert code == 0
     assert data["feasible"] is False
     assert data["reason"]
