@@ -353,13 +353,14 @@ def sweep(
     out.mkdir(parents=True, exist_ok=True)
     started = time.monotonic()
     outcomes: list[tuple[SweepRun, Any]] = []
-    if reuse:
-        for run in [r for r in runs if completed_record(out, r) is not None]:
-            outcomes.append((run, {"record": completed_record(out, run), "files": {}}))
+    runs_to_train = []
+    for run in runs:
+        completed = completed_record(out, run) if reuse else None
+        if completed is None:
+            runs_to_train.append(run)
+        else:
+            outcomes.append((run, {"record": completed, "files": {}}))
             _progress(run, outcomes[-1][1], len(outcomes), len(runs))
-        runs_to_train = [r for r in runs if completed_record(out, r) is None]
-    else:
-        runs_to_train = list(runs)
     if backend == "ray" and runs_to_train:
         from agents.ray_backend import map_tasks  # Ray only when asked for
 

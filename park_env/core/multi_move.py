@@ -245,12 +245,13 @@ def make_move(pose: Pose, pieces: Sequence[CurvaturePiece], direction: int) -> M
     at that stop (steering at a standstill), so that every direction change is at κ = 0."""
     path = sampled(pose, pieces, direction)
     cols = [getattr(path, f) for f in PATH_FIELDS]
+    k = PATH_FIELDS.index("curvature")
     if abs(path.curvature[0]) > CURVATURE_JUMP:
         cols = [np.concatenate([c[:1], c]) for c in cols]
-        cols[3][0] = 0.0
+        cols[k][0] = 0.0
     if abs(path.curvature[-1]) > CURVATURE_JUMP:
         cols = [np.concatenate([c, c[-1:]]) for c in cols]
-        cols[3][-1] = 0.0
+        cols[k][-1] = 0.0
     return Move(direction, PathSamples(*cols))
 
 
