@@ -1,14 +1,25 @@
-"""The RL algorithms a training config names, and PPO held near a behaviour-cloned start.
+"""The RL algorithms a training config names, and PPO with proximal regularisers.
 
 ``ALGORITHM_CLASSES`` maps a config's ``algo`` to its class: SB3's PPO, SAC and TD3 and
 sb3-contrib's TQC (truncated quantile critics). One table for training and for loading a model
 (:mod:`agents.learned`).
 
-:class:`ClonePPO` is PPO whose every update is followed by a proximal step back towards a frozen
-copy of the behaviour-cloned policy (``clone_regulariser`` in a config,
-:class:`agents.train_config.CloneRegulariserConfig`): RL may change what the clone does where
-it pays, while the squared distance to the clone's deterministic action on the states the
-policy visits is pulled down. Its files are PPO files (``PPO.load`` reads them).
+:class:`RegularisedPPO` is PPO whose every update (SB3's, unchanged) is followed by a few passes
+over the rollout's observations that pull down up to two terms:
+
+* **towards a clone** (``clone_regulariser`` in a config,
+  :class:`agents.train_config.CloneRegulariserConfig`): the squared distance from the policy's
+  deterministic action to a frozen copy of the behaviour-cloned policy's. RL may change what
+  the clone does where it pays; elsewhere the policy stays near it.
+* **the action mean inside its bounds** (``action_bound``,
+  :class:`agents.train_config.ActionBoundConfig`): ``Σ max(0, |μ| − limit)²`` over the action
+  entries of the Gaussian's mean μ (the bounds loss of rl_games). PPO's Gaussian is clipped to
+  the action box only when acting, so nothing stops its mean from drifting far outside it: a
+  tracking policy that has only ever reversed holds its speed mean near −2.5, and even with its
+  exploration noise reset to σ = 1 it tries a forward step once in a hundred (P(N(−2.5, 1) > 0)).
+  Pulled back to the bound, its noise reaches the other gear again.
+
+Its files are PPO files (``PPO.load`` reads them).
 """
 
 from __future__ import annotations
@@ -25,12 +36,19 @@ ALGORITHM_CLASSES: dict[str, type[BaseAlgorithm]] = {"ppo": PPO, "sac": SAC, "td
 OFF_POLICY = ("sac", "td3", "tqc")
 
 
-class ClonePPO(PPO):
-    """PPO with a regulariser towards a frozen clone (see the module docstring)."""
+def mean_excess(mean: torch.Tensor, limit: float) -> torch.Tensor:
+    """``Σ max(0, |μ| − limit)²`` per row: how far an action mean sits outside ±limit."""
+    return (torch.relu(mean.abs() - limit) ** 2).sum(dim=-1)
+
+
+class RegularisedPPO(PPO):
+    """PPO with a regulariser towards a frozen clone and one on the action mean (see above)."""
 
     clone: Any = None
     clone_weight: float = 0.0
-    clone_epochs: int = 0
+    bound_weight: float = 0.0
+    bound_limit: float = 1.0
+    regulariser_epochs: int = 0
 
     def hold_to_clone(self, weight: float, epochs: int) -> None:
         """Freeze a copy of the current policy (the clone) and regularise towards it."""
@@ -42,28 +60,44 @@ class ClonePPO(PPO):
         for p in self.clone.parameters():
             p.requires_grad_(False)
         self.clone_weight = weight
-        self.clone_epochs = epochs
+        self.regulariser_epochs = max(self.regulariser_epochs, epochs)
+
+    def bound_action_mean(self, weight: float, limit: float, epochs: int) -> None:
+        """Pull the Gaussian's mean back inside ``±limit`` after every update."""
+        self.bound_weight = weight
+        self.bound_limit = limit
+        self.regulariser_epochs = max(self.regulariser_epochs, epochs)
 
     def train(self) -> None:
         super().train()
-        if self.clone is None:
+        if self.regulariser_epochs == 0:
             return
         self.policy.set_training_mode(True)
-        losses = []
-        for _ in range(self.clone_epochs):
+        clone_losses, bound_losses = [], []
+        for _ in range(self.regulariser_epochs):
             for batch in self.rollout_buffer.get(self.batch_size):
                 obs = batch.observations
-                with torch.no_grad():
-                    target = self.clone._predict(obs, deterministic=True)
-                error = (self.policy._predict(obs, deterministic=True) - target) ** 2
-                loss = self.clone_weight * error.mean()
+                mean = self.policy._predict(obs, deterministic=True)  # the unclipped mean
+                loss = torch.zeros(())
+                if self.clone is not None:
+                    with torch.no_grad():
+                        target = self.clone._predict(obs, deterministic=True)
+                    clone_loss = self.clone_weight * ((mean - target) ** 2).mean()
+                    clone_losses.append(float(clone_loss.detach()))
+                    loss = loss + clone_loss
+                if self.bound_weight > 0:
+                    bound_loss = self.bound_weight * mean_excess(mean, self.bound_limit).mean()
+                    bound_losses.append(float(bound_loss.detach()))
+                    loss = loss + bound_loss
                 self.policy.optimizer.zero_grad()
                 loss.backward()
                 torch.nn.utils.clip_grad_norm_(self.policy.parameters(), self.max_grad_norm)
                 self.policy.optimizer.step()
-                losses.append(float(loss.detach()))
         self.policy.set_training_mode(False)
-        self.logger.record("train/clone_loss", sum(losses) / max(1, len(losses)))
+        if clone_losses:
+            self.logger.record("train/clone_loss", sum(clone_losses) / len(clone_losses))
+        if bound_losses:
+            self.logger.record("train/action_bound_loss", sum(bound_losses) / len(bound_losses))
 
     def _excluded_save_params(self) -> list[str]:
         return [*super()._excluded_save_params(), "clone"]

@@ -68,7 +68,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv,
 from tqdm import tqdm
 
 import park_env  # noqa: F401  (registers the env ids)
-from agents.algorithms import ALGORITHM_CLASSES, ClonePPO
+from agents.algorithms import ALGORITHM_CLASSES, RegularisedPPO
 from agents.checkpoint import read_state, restore_weights, write_checkpoint
 from agents.command import run_standalone
 from agents.policy_file import read_weights
@@ -179,8 +179,8 @@ def build_model(config: TrainConfig, env: VecEnv, tensorboard_dir: Path | None) 
         }
     dict_obs = isinstance(env.observation_space, gym.spaces.Dict)
     cls = ALGORITHM_CLASSES[config.algo]
-    if config.clone_regulariser is not None:
-        cls = ClonePPO
+    if config.clone_regulariser is not None or config.action_bound is not None:
+        cls = RegularisedPPO
     model = cls(
         "MultiInputPolicy" if dict_obs else "MlpPolicy",
         env,
@@ -191,6 +191,10 @@ def build_model(config: TrainConfig, env: VecEnv, tensorboard_dir: Path | None) 
         tensorboard_log=None if tensorboard_dir is None else str(tensorboard_dir),
         **kwargs,
     )
+    if config.action_bound is not None:
+        assert isinstance(model, RegularisedPPO)
+        b = config.action_bound
+        model.bound_action_mean(b.weight, b.limit, b.epochs)
     initialise_actor(model, config)
     return model
 
@@ -795,7 +799,7 @@ def warm_start_model(
             with torch.no_grad():
                 log_std.copy_(torch.tensor(config.init_log_std))
     if config.clone_regulariser is not None:
-        assert isinstance(model, ClonePPO)
+        assert isinstance(model, RegularisedPPO)
         model.hold_to_clone(config.clone_regulariser.weight, config.clone_regulariser.epochs)
         torch.save(model.policy.state_dict(), run_dir / CLONE_WEIGHTS)
     return bc_record, bc_time
@@ -804,7 +808,7 @@ def warm_start_model(
 def restore_start(config: TrainConfig, model: BaseAlgorithm, run_dir: Path) -> None:
     """A resumed run's model: the clone regulariser's copy, then the checkpoint's weights."""
     if config.clone_regulariser is not None:
-        assert isinstance(model, ClonePPO)
+        assert isinstance(model, RegularisedPPO)
         clone = torch.load(run_dir / CLONE_WEIGHTS, map_location="cpu", weights_only=True)
         model.policy.load_state_dict(clone)
         model.hold_to_clone(config.clone_regulariser.weight, config.clone_regulariser.epochs)

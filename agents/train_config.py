@@ -23,6 +23,8 @@ A config file holds one mapping::
     eval_envs: 16
     bc: null                           # behaviour-cloning warm start, see BCConfig
     clone_regulariser: null            # PPO after bc: steps back towards the clone
+    action_bound: null                 # PPO: pull the Gaussian's mean back inside the action
+                                       # box, see ActionBoundConfig
     init_policy: null                  # start from this model file's policy (instead of bc);
                                        # "{seed}" in it stands for the run's seed (a sweep's
                                        # second stage starts each seed from its own first)
@@ -359,6 +361,26 @@ class CloneRegulariserConfig:
 
 
 @dataclass(frozen=True)
+class ActionBoundConfig:
+    """PPO with its Gaussian's mean held inside the action box (rl_games' bounds loss).
+
+    After each PPO update, ``epochs`` passes over the rollout's observations in minibatches of
+    PPO's ``batch_size`` take Adam steps on ``weight`` × the mean over the batch of
+    ``Σ max(0, |μ| − limit)²`` (μ: the policy's unclipped mean action). Inside ``±limit`` the
+    term is zero and PPO's update is untouched; outside it the mean is pulled back, so that the
+    exploration noise still reaches both signs of an action (:mod:`agents.algorithms`).
+    """
+
+    weight: float = 1.0
+    limit: float = 1.0
+    epochs: int = 1
+
+    def __post_init__(self) -> None:
+        _check_fields(self, "action_bound")
+        _positive(self, "action_bound", ("weight", "limit", "epochs"))
+
+
+@dataclass(frozen=True)
 class CurriculumConfig:
     """A reverse curriculum along the expert's path, for the batched envs.
 
@@ -443,6 +465,7 @@ class TrainConfig:
     eval_envs: int = 16
     bc: BCConfig | None = None
     clone_regulariser: CloneRegulariserConfig | None = None
+    action_bound: ActionBoundConfig | None = None
     init_policy: str | None = None
     init_log_std: tuple[float, ...] | None = None
     curriculum: CurriculumConfig | None = None
@@ -520,6 +543,8 @@ class TrainConfig:
             raise ValueError(
                 "clone_regulariser needs algo: ppo and a bc warm start or init_policy to hold to"
             )
+        if self.action_bound is not None and self.algo != "ppo":
+            raise ValueError(f"action_bound needs algo: ppo, got algo {self.algo!r}")
         if self.init_policy is not None and self.bc is not None:
             raise ValueError("init_policy and bc both set the starting policy; keep one")
         if self.init_policy is not None:
@@ -605,6 +630,7 @@ def config_from_dict(values: Any, where: str = "config") -> TrainConfig:
         ("her", HERConfig),
         ("bc", BCConfig),
         ("clone_regulariser", CloneRegulariserConfig),
+        ("action_bound", ActionBoundConfig),
         ("curriculum", CurriculumConfig),
     )
     for key, cls in sections:

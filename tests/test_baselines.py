@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import torch
 
-from agents.algorithms import ALGORITHM_CLASSES, ClonePPO
+from agents.algorithms import ALGORITHM_CLASSES, RegularisedPPO
 from agents.baselines import curve_points, expert_driver, level_ends, policy_driver, table_row
 from agents.train import best_evaluation, build_model, make_env, train
 from agents.train_config import load_config, with_changes
@@ -107,7 +107,7 @@ def test_clone_regulariser_needs_ppo_and_bc():
     with pytest.raises(ValueError, match="clone_regulariser needs algo: ppo and a bc"):
         load_config(BASELINES / "free_bc_clone_ppo.yaml", ["bc=null"])
     model_cls = ALGORITHM_CLASSES["ppo"]
-    assert issubclass(ClonePPO, model_cls)
+    assert issubclass(RegularisedPPO, model_cls)
 
 
 def test_best_evaluation_by_success_takes_the_first_best_score():

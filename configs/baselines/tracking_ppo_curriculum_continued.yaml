@@ -7,8 +7,11 @@
 # not enough: runs/..._lownoise_seed0.run.json), a learning rate falling linearly to 0 (with
 # a constant one validation swung between 0.8 and 0.98), and in training episodes the excess
 # curvature-rate term beyond 0.8 m^-2 (the expert's plans stay below the steering-rate limit;
-# a policy that steers faster than them while driving pays for it). Three seeds, after the
-# first stage's sweep:
+# a policy that steers faster than them while driving pays for it), and the action mean held
+# inside the action box (action_bound): stage 1 leaves the speed mean at -2.3 to -2.6, far
+# outside [-1, 1], so that even with the noise reset a forward step was tried about once in a
+# hundred; two of three seeds never learned the gear change in 12 M steps
+# (results/baselines/README.md). Three seeds, after the first stage's sweep:
 #   park-bench sweep --config configs/baselines/tracking_ppo_curriculum_continued.yaml --seeds 0-2
 name: tracking_ppo_curriculum_continued
 algo: ppo
@@ -47,6 +50,10 @@ eval_envs: 64
 select_by: success
 init_policy: runs/sweep_tracking_ppo_curriculum/tracking_ppo_curriculum_seed{seed}/final_model.zip
 init_log_std: [0.0, -2.0]
+action_bound:
+  weight: 1.0
+  limit: 1.0
+  epochs: 1
 curriculum:
   start_share: [0.0, 0.97]
   step: 0.05
