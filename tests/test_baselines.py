@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import torch
 
-from agents.algorithms import ALGORITHM_CLASSES, RegularisedPPO
+from agents.algorithms import ALGORITHM_CLASSES, RegularisedPPO, mean_excess
 from agents.baselines import curve_points, expert_driver, level_ends, policy_driver, table_row
 from agents.train import best_evaluation, build_model, make_env, train
 from agents.train_config import load_config, with_changes
@@ -247,3 +247,49 @@ def test_her_relabels_with_the_step_infos():
     batch = buffer.sample(32, env=None)
     assert np.isfinite(batch.rewards.cpu().numpy()).all()
     env.close()
+
+
+def test_action_bound_pulls_a_mean_outside_the_box_back_and_trains_deterministically(tmp_path):
+    """A stage-1 tracking policy leaves its speed mean far outside [-1, 1], where clipping makes
+    every sample the same action; ``action_bound`` pulls it back (rl_games' bounds loss)."""
+    m = torch.tensor([[0.5, -0.9], [-3.0, 1.5], [1.0, -1.0]])
+    assert mean_excess(m, 1.0).tolist() == pytest.approx([0.0, 4.25, 0.0])
+    small = [*TINY, *PPO_TINY, "policy.net_arch=[32, 32]"]
+    first = load_config(BASELINES / "tracking_ppo_curriculum.yaml", [*small, "total_timesteps=64"])
+    source = train(first, tmp_path / "first", command=["test"], progress=False)
+    ppo = ALGORITHM_CLASSES["ppo"]
+    shifted = ppo.load(source.policy, device="cpu")
+    with torch.no_grad():
+        shifted.policy.action_net.bias[0] -= 3.0  # the speed mean, far below -1
+    shifted.save(tmp_path / "shifted.zip")
+    config = load_config(
+        BASELINES / "tracking_ppo_curriculum_continued.yaml",
+        [
+            *small,
+            f"init_policy={tmp_path / 'shifted.zip'}",
+            "total_timesteps=512",
+            "hyperparams.learning_rate=1.0e-2",
+            "action_bound.epochs=10",
+        ],
+    )
+    assert config.action_bound is not None and config.action_bound.limit == 1.0
+    obs = torch.as_tensor(_probe(config))
+
+    def speed_mean(result) -> float:
+        model = ppo.load(result.policy, device="cpu")
+        with torch.no_grad():
+            return float(model.policy.get_distribution(obs).distribution.mean[:, 0].mean())
+
+    bounded = [
+        speed_mean(train(config, tmp_path / run, command=["test"], progress=False))
+        for run in ("a", "b")
+    ]
+    unbounded = speed_mean(
+        train(replace(config, action_bound=None), tmp_path / "c", command=["test"], progress=False)
+    )
+    assert bounded[0] == bounded[1]
+    assert unbounded < -2.0 < -1.5 < bounded[0]
+    with pytest.raises(ValueError, match="action_bound needs algo: ppo"):
+        load_config(BASELINES / "tracking_sac.yaml", ["action_bound.weight=1.0"])
+    with pytest.raises(ValueError, match=r"action_bound\.limit must be > 0"):
+        load_config(BASELINES / "tracking_ppo_curriculum.yaml", ["action_bound.limit=0"])

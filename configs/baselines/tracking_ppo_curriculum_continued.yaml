@@ -8,10 +8,14 @@
 # a constant one validation swung between 0.8 and 0.98), and in training episodes the excess
 # curvature-rate term beyond 0.8 m^-2 (the expert's plans stay below the steering-rate limit;
 # a policy that steers faster than them while driving pays for it), and the action mean held
-# inside the action box (action_bound): stage 1 leaves the speed mean at -2.3 to -2.6, far
-# outside [-1, 1], so that even with the noise reset a forward step was tried about once in a
-# hundred; two of three seeds never learned the gear change in 12 M steps
-# (results/baselines/README.md). Three seeds, after the first stage's sweep:
+# within +-2 (action_bound): stage 1 leaves the speed mean at -2.3 to -2.6, outside the action
+# box [-1, 1], where clipping makes almost every sample the same full-speed reverse: no
+# gradient towards the other gear, and without the bound two of three seeds drifted further
+# out (-3.4, -3.9) and never learned the gear change in 12 M steps. At +-2 with the noise
+# reset a sixth of the samples fall inside the box. A bound at +-1 cost the training success
+# of the first million steps (0.4 -> 0.1, probes at log-std 0, -1 and -1.5); at +-1 with
+# weight 0.01 and at +-2 the 5 M-step probes reached 0.56-0.63 (results/baselines/README.md).
+# Three seeds, after the first stage's sweep:
 #   park-bench sweep --config configs/baselines/tracking_ppo_curriculum_continued.yaml --seeds 0-2
 name: tracking_ppo_curriculum_continued
 algo: ppo
@@ -52,7 +56,7 @@ init_policy: runs/sweep_tracking_ppo_curriculum/tracking_ppo_curriculum_seed{see
 init_log_std: [0.0, -2.0]
 action_bound:
   weight: 1.0
-  limit: 1.0
+  limit: 2.0
   epochs: 1
 curriculum:
   start_share: [0.0, 0.97]
