@@ -270,6 +270,7 @@ def test_action_bound_pulls_a_mean_outside_the_box_back_and_trains_deterministic
             "total_timesteps=512",
             "hyperparams.learning_rate=1.0e-2",
             "action_bound.epochs=10",
+            "action_bound.limit=1.0",
         ],
     )
     assert config.action_bound is not None and config.action_bound.limit == 1.0
