@@ -15,6 +15,9 @@
 # reset a sixth of the samples fall inside the box. A bound at +-1 cost the training success
 # of the first million steps (0.4 -> 0.1, probes at log-std 0, -1 and -1.5); at +-1 with
 # weight 0.01 and at +-2 the 5 M-step probes reached 0.56-0.63 (results/baselines/README.md).
+# With the mean back in reach of 0, standing still became the safe bet as in stage 1 (a full
+# sweep at the default collision penalty 10: seed 0's episodes ran to the limit at -4.5 from
+# 4 M steps on, success 0.01): the training collision penalty is 3, as in stage 1.
 # Three seeds, after the first stage's sweep:
 #   park-bench sweep --config configs/baselines/tracking_ppo_curriculum_continued.yaml --seeds 0-2
 name: tracking_ppo_curriculum_continued
@@ -25,6 +28,7 @@ env_config:
 train_env_config:
   track_error_limit: 0.25
   reward:
+    collision_penalty: 3.0
     excess_curvature_rate: 1.0
     curvature_rate_limit: 0.8
 n_envs: 128
