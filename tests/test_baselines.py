@@ -263,7 +263,7 @@ def test_action_bound_pulls_a_mean_outside_the_box_back_and_trains_deterministic
         shifted.policy.action_net.bias[0] -= 3.0  # the speed mean, far below -1
     shifted.save(tmp_path / "shifted.zip")
     config = load_config(
-        BASELINES / "tracking_ppo_curriculum_continued.yaml",
+        BASELINES / "tracking_ppo_curriculum_continued_bound.yaml",
         [
             *small,
             f"init_policy={tmp_path / 'shifted.zip'}",

@@ -91,3 +91,8 @@
   level: near_goal
   policies: [runs/sweep_goal_her_tqc_progress/goal_her_tqc_progress_seed0.zip, runs/sweep_goal_her_tqc_progress/goal_her_tqc_progress_seed1.zip, runs/sweep_goal_her_tqc_progress/goal_her_tqc_progress_seed2.zip]
   records: [results/baselines/sweeps/goal_her_tqc_progress/goal_her_tqc_progress_seed0.run.json, results/baselines/sweeps/goal_her_tqc_progress/goal_her_tqc_progress_seed1.run.json, results/baselines/sweeps/goal_her_tqc_progress/goal_her_tqc_progress_seed2.run.json]
+- algorithm: PPO from scratch, two stages, 3 seeds, stage 2 with the action mean bounded at ±2 and training collision penalty 3 (a negative result)
+  task: tracking
+  level: start
+  policies: [results/baselines/sweeps/tracking_ppo_curriculum_continued_bound/tracking_ppo_curriculum_continued_seed0.zip, results/baselines/sweeps/tracking_ppo_curriculum_continued_bound/tracking_ppo_curriculum_continued_seed1.zip, results/baselines/sweeps/tracking_ppo_curriculum_continued_bound/tracking_ppo_curriculum_continued_seed2.zip]
+  records: [results/baselines/sweeps/tracking_ppo_curriculum_continued_bound/tracking_ppo_curriculum_continued_seed0.run.json, results/baselines/sweeps/tracking_ppo_curriculum_continued_bound/tracking_ppo_curriculum_continued_seed1.run.json, results/baselines/sweeps/tracking_ppo_curriculum_continued_bound/tracking_ppo_curriculum_continued_seed2.run.json]
