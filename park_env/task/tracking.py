@@ -365,19 +365,12 @@ def follow_progress(
     n = len(tstate.index)
     index, piece = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
     follow_rows(
-        ref.x,
-        ref.y,
-        ref.direction,
-        ref.piece_start,
-        ref.piece_end,
-        ref.piece_count,
-        tstate.index,
-        tstate.piece,
+        ref.kernel_rows(),
+        tstate.kernel_rows(),
         xy,
         speed,
         rest_speed,
-        index,
-        piece,
+        TrackerRows(index, piece, tstate.done),
     )
     return TrackerState(index, piece, tstate.done)
 
