@@ -71,7 +71,6 @@ from park_env.task.tracking import (
     errors_at,
     track,
 )
-from park_env.task.tracking_kernels import TrackerRows
 
 SCENE_FEATURES = 6
 BASE_FEATURES = 6 + SCENE_FEATURES  # + sensors
@@ -511,11 +510,19 @@ def observe_into(
         assert ref is not None
         if rows is not None:
             ref = ref.rows(rows)
-        tracker = state.tracker
         step_kernel.reference_rows(
-            ref.kernel_rows(),
-            TrackerRows(pick(tracker.index), pick(tracker.piece), pick(tracker.done)),
-            (pick(err.lateral), pick(err.heading), pick(err.along)),
+            ref.s,
+            ref.curvature,
+            ref.direction,
+            ref.piece_start,
+            ref.piece_end,
+            ref.piece_count,
+            ref.speed,
+            pick(state.tracker.index),
+            pick(state.tracker.piece),
+            pick(err.lateral),
+            pick(err.heading),
+            pick(err.along),
             task.reference_scale,
             task.preview_spacing,
             task.preview_points,

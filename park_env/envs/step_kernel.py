@@ -128,7 +128,9 @@ def advance_rows(
     collided, progress, goal_measure = episode.collided, episode.progress, episode.goal_measure
     speed_cmd, rate_cmd, act, lagged = commands
     boxes, kerb_y, far_y, vehicle = scene
-    rx, ry, rh, rs = ref.x, ref.y, ref.heading, ref.s
+    rx, ry, rh, rs, rdir = ref.x, ref.y, ref.heading, ref.s, ref.direction
+    piece_start, piece_end, piece_count = ref.piece_start, ref.piece_end, ref.piece_count
+    index, piece = tracker.sample, tracker.piece
     dt, substeps, weights = rules.dt, rules.substeps, rules.weights
     new_index, new_piece, errors, reward, outcome = (
         out.new_index,
@@ -185,7 +187,21 @@ def advance_rows(
         rate = (phi - phi_start) / dt
         steps[j] += 1
         # Progress along the reference, the same for every driver (so a log replays it).
-        i, p = follow_row(j, ref, tracker, x, y, speed, rest_speed)
+        i, p = follow_row(
+            j,
+            rx,
+            ry,
+            rdir,
+            piece_start,
+            piece_end,
+            piece_count,
+            index,
+            piece,
+            x,
+            y,
+            speed,
+            rest_speed,
+        )
         new_index[j], new_piece[j] = i, p
         lateral, heading_error, along = error_row(rx[j], ry[j], rh[j], i, x, y, heading)
         track_error = abs(lateral)
@@ -270,9 +286,18 @@ def observe_rows(
 
 @kernel
 def reference_rows(
-    ref: ReferenceRows,
-    tracker: TrackerRows,
-    errors: tuple[FloatArray, FloatArray, FloatArray],
+    s: FloatArray,
+    curvature: FloatArray,
+    direction: FloatArray,
+    piece_start: IntArray,
+    piece_end: IntArray,
+    piece_count: IntArray,
+    speed: FloatArray,
+    index: IntArray,
+    piece: IntArray,
+    lateral: FloatArray,
+    heading_error: FloatArray,
+    along: FloatArray,
     scale: FloatArray,
     preview_spacing: float,
     preview_points: int,
@@ -282,17 +307,12 @@ def reference_rows(
     """The reference observation (see :mod:`park_env.envs.batch`) into
     ``out[:, column : column + 8 + 2K]``.
 
-    ``errors``: (lateral, heading, along) of each row. ``scale``: ``[width, max_speed,
-    length, min_radius]``. Preview point k is the first
+    ``scale``: ``[width, max_speed, length, min_radius]``. Preview point k is the first
     reference sample at or after the progress whose arc length reaches ``s + k · spacing``
     (the last sample where none does): never behind the progress, so at a curvature jump (two
     samples at one arc length) it is the new piece's sample, not the end of the piece left.
     """
     width, max_speed, length, min_radius = scale[0], scale[1], scale[2], scale[3]
-    s, curvature, direction, speed = ref.s, ref.curvature, ref.direction, ref.speed
-    piece_start, piece_end, piece_count = ref.piece_start, ref.piece_end, ref.piece_count
-    index, piece = tracker.sample, tracker.piece
-    lateral, heading_error, along = errors
     m = s.shape[1]
     for j in range(index.shape[0]):
         i, p = index[j], piece[j]

@@ -365,12 +365,19 @@ def follow_progress(
     n = len(tstate.index)
     index, piece = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
     follow_rows(
-        ref.kernel_rows(),
-        tstate.kernel_rows(),
+        ref.x,
+        ref.y,
+        ref.direction,
+        ref.piece_start,
+        ref.piece_end,
+        ref.piece_count,
+        tstate.index,
+        tstate.piece,
         xy,
         speed,
         rest_speed,
-        TrackerRows(index, piece, tstate.done),
+        index,
+        piece,
     )
     return TrackerState(index, piece, tstate.done)
 

@@ -97,40 +97,66 @@ def nearest_rows(
 @kernel
 def follow_row(
     j: int,
-    ref: ReferenceRows,
-    tracker: TrackerRows,
+    x: FloatArray,
+    y: FloatArray,
+    direction: FloatArray,
+    piece_start: IntArray,
+    piece_end: IntArray,
+    piece_count: IntArray,
+    index: IntArray,
+    piece: IntArray,
     px: float,
     py: float,
     speed: float,
     rest_speed: float,
 ) -> tuple[int, int]:
     """:func:`park_env.task.tracking.follow_progress` of row ``j``: its new (index, piece)."""
-    x, y, piece_start, piece_end = ref.x[j], ref.y[j], ref.piece_start[j], ref.piece_end[j]
-    p = tracker.piece[j]
-    last = ref.piece_count[j] - 1
+    p = piece[j]
+    last = piece_count[j] - 1
     following = min(p + 1, last)
-    end = piece_end[p]
-    here, d_here = nearest_in_window(x, y, tracker.sample[j], end, px, py)
-    there, d_there = nearest_in_window(x, y, piece_start[following], piece_end[following], px, py)
+    end = piece_end[j, p]
+    here, d_here = nearest_in_window(x[j], y[j], index[j], end, px, py)
+    there, d_there = nearest_in_window(
+        x[j], y[j], piece_start[j, following], piece_end[j, following], px, py
+    )
     moving = 0.0 if abs(speed) < rest_speed else np.sign(speed)
-    if p < last and moving == ref.direction[j, there] and (here >= end or d_there < d_here):
+    if p < last and moving == direction[j, there] and (here >= end or d_there < d_here):
         return there, following
     return here, p
 
 
 @kernel
 def follow_rows(
-    ref: ReferenceRows,
-    tracker: TrackerRows,
+    x: FloatArray,
+    y: FloatArray,
+    direction: FloatArray,
+    piece_start: IntArray,
+    piece_end: IntArray,
+    piece_count: IntArray,
+    index: IntArray,
+    piece: IntArray,
     xy: FloatArray,
     speed: FloatArray,
     rest_speed: float,
-    out: TrackerRows,
+    new_index: IntArray,
+    new_piece: IntArray,
 ) -> None:
-    """:func:`follow_row` of every row, into ``out``'s sample and piece."""
-    for j in range(tracker.sample.shape[0]):
-        out.sample[j], out.piece[j] = follow_row(
-            j, ref, tracker, xy[j, 0], xy[j, 1], speed[j], rest_speed
+    """:func:`follow_row` of every row."""
+    for j in range(index.shape[0]):
+        new_index[j], new_piece[j] = follow_row(
+            j,
+            x,
+            y,
+            direction,
+            piece_start,
+            piece_end,
+            piece_count,
+            index,
+            piece,
+            xy[j, 0],
+            xy[j, 1],
+            speed[j],
+            rest_speed,
         )
 
 
