@@ -142,22 +142,6 @@ class TaskParams:
         """The reward weights in :data:`step_kernel.WEIGHT_NAMES` order, for the kernels."""
         return np.array([getattr(self.reward, name) for name in step_kernel.WEIGHT_NAMES])
 
-    def step_rules(
-        self, progress_along_reference: bool, reference_shaping: bool
-    ) -> step_kernel.StepRules:
-        """The step kernel's constants (typed as the kernel is compiled for)."""
-        return step_kernel.StepRules(
-            float(self.dt),
-            int(self.collision_substeps),
-            self.kernel_weights,
-            bool(progress_along_reference),
-            bool(reference_shaping),
-            bool(self.terminate_on_collision),
-            float(self.track_error_limit),
-            bool(self.track_error_along),
-            int(self.max_episode_steps),
-        )
-
     @cached_property
     def observation_scale(self) -> FloatArray:
         """``[length, max_speed, max_steer]``: the base observation's scales."""
@@ -386,30 +370,50 @@ def advance(
     reward = np.empty(n)
     outcome = np.empty((4, n), dtype=bool)
     ok = step_kernel.advance_rows(
-        step_kernel.EpisodeArrays(
-            state.kin,
-            state.steer_command,
-            state.steps,
-            state.collided,
-            state.progress,
-            state.goal_measure,
+        state.kin,
+        state.steer_command,
+        speed_cmd,
+        rate_cmd,
+        lagged,
+        act.reshape(-1, act.shape[-1]),
+        task.dt,
+        task.collision_substeps,
+        state.boxes,
+        state.kerb_y,
+        state.far_y,
+        task.kernel_vehicle,
+        (
+            ref.x,
+            ref.y,
+            ref.heading,
+            ref.s,
+            ref.direction,
+            ref.piece_start,
+            ref.piece_end,
+            ref.piece_count,
         ),
-        step_kernel.Commands(speed_cmd, rate_cmd, act.reshape(-1, act.shape[-1]), lagged),
-        step_kernel.SceneArrays(state.boxes, state.kerb_y, state.far_y, task.kernel_vehicle),
-        ref.kernel_rows(),
-        state.tracker.kernel_rows(),
+        state.tracker.index,
+        state.tracker.piece,
         state.metrics.state_arrays(),
-        task.step_rules(progress_along_reference, reference_shaping),
-        step_kernel.StepOutput(
-            new_index,
-            new_piece,
-            errors,
-            reward,
-            outcome,
-            np.empty((task.collision_substeps, n, 3)),
-            np.empty((n, 3), dtype=bool),
-            np.empty(n),
-        ),
+        state.steps,
+        state.collided,
+        state.progress,
+        state.goal_measure,
+        task.kernel_weights,
+        progress_along_reference,
+        reference_shaping,
+        task.terminate_on_collision,
+        task.track_error_limit,
+        task.track_error_along,
+        task.max_episode_steps,
+        np.empty((task.collision_substeps, n, 3)),
+        np.empty((n, 3), dtype=bool),
+        np.empty(n),
+        new_index,
+        new_piece,
+        errors,
+        reward,
+        outcome,
     )
     if not ok:
         kinematics.validate(

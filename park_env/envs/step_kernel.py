@@ -12,7 +12,7 @@ integration (:func:`park_env.sim.kinematics.step_row`), the SAT footprint check
 
 from __future__ import annotations
 
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,7 +22,7 @@ from park_env.core.jit import kernel
 from park_env.sim.kinematics import step_row
 from park_env.sim.sensors import range_row
 from park_env.task.metrics import in_goal, update_row
-from park_env.task.tracking_kernels import ReferenceRows, TrackerRows, error_row, follow_row
+from park_env.task.tracking_kernels import error_row, follow_row
 
 IntArray = NDArray[np.int64]
 
@@ -51,96 +51,55 @@ def goal_measure_rows(poses: FloatArray, length: float, out: FloatArray) -> None
         out[j] = goal_measure_of(poses[j, 0], poses[j, 1], poses[j, 2], length)
 
 
-class EpisodeArrays(NamedTuple):
-    """What a step changes in every scene (arrays over the N scenes, written in place)."""
-
-    kin: FloatArray  # (N, 5) kinematics.make_state's layout
-    steer_command: FloatArray
-    steps: IntArray
-    collided: BoolArray
-    progress: FloatArray  # m along the reference (tracking rewards)
-    goal_measure: FloatArray  # m (free rewards)
-
-
-class Commands(NamedTuple):
-    """The step's commands and the actuator that follows them."""
-
-    speed: FloatArray  # m/s
-    rate: FloatArray  # rad/s
-    actuator: FloatArray  # ActuatorParams/ActuatorArrays.kernel_rows
-    lagged: bool
-
-
-class SceneArrays(NamedTuple):
-    """The scenes' obstacles and the planner's vehicle model."""
-
-    boxes: FloatArray
-    kerb_y: FloatArray
-    far_y: FloatArray
-    vehicle: FloatArray  # [length, width, rear_overhang, wheelbase]
-
-
-class StepRules(NamedTuple):
-    """The task's constants of a step: time, reward weights and when an episode ends."""
-
-    dt: float
-    substeps: int  # collision checks per step
-    weights: FloatArray  # in WEIGHT_NAMES order
-    progress_along_reference: bool
-    reference_shaping: bool
-    terminate_on_collision: bool
-    track_error_limit: float
-    track_error_along: bool
-    max_episode_steps: int
-
-
-class StepOutput(NamedTuple):
-    """What a step writes besides the episode arrays, and its scratch space."""
-
-    new_index: IntArray
-    new_piece: IntArray
-    errors: FloatArray  # (4, N): lateral, heading, along, |lateral|
-    reward: FloatArray
-    outcome: BoolArray  # (4, N): terminated, truncated, success, collided during the step
-    poses: FloatArray  # scratch: (substeps, N, 3)
-    flags: BoolArray  # scratch: (N, 3)
-    steer_rate: FloatArray  # scratch: (N,)
-
-
 @kernel
 def advance_rows(
-    episode: EpisodeArrays,
-    commands: Commands,
-    scene: SceneArrays,
-    ref: ReferenceRows,
-    tracker: TrackerRows,
+    kin: FloatArray,
+    steer_command: FloatArray,
+    speed_cmd: FloatArray,
+    rate_cmd: FloatArray,
+    lagged: bool,
+    act: FloatArray,
+    dt: float,
+    substeps: int,
+    boxes: FloatArray,
+    kerb_y: FloatArray,
+    far_y: FloatArray,
+    vehicle: FloatArray,
+    ref: tuple[Any, ...],
+    index: IntArray,
+    piece: IntArray,
     acc: tuple[Any, ...],
-    rules: StepRules,
-    out: StepOutput,
+    steps: IntArray,
+    collided: BoolArray,
+    progress: FloatArray,
+    goal_measure: FloatArray,
+    weights: FloatArray,
+    progress_along_reference: bool,
+    reference_shaping: bool,
+    terminate_on_collision: bool,
+    track_error_limit: float,
+    track_error_along: bool,
+    max_episode_steps: int,
+    poses: FloatArray,
+    flags: BoolArray,
+    steer_rate: FloatArray,
+    new_index: IntArray,
+    new_piece: IntArray,
+    errors: FloatArray,
+    reward: FloatArray,
+    outcome: BoolArray,
 ) -> bool:
     """One policy step of every scene, in place (see :func:`park_env.envs.batch.advance`).
 
-    ``tracker``: each scene's progress on its reference (``done`` unused);
-    ``acc``: :meth:`park_env.task.metrics.MetricsAccumulator.state_arrays`. Writes
-    ``episode`` and ``out``. False at an input that is not finite (then nothing is valid).
+    ``vehicle``: the planner's model ``[length, width, rear_overhang, wheelbase]``; ``ref``:
+    the reference arrays ``(x, y, heading, s, direction, piece_start, piece_end,
+    piece_count)``; ``acc``: :meth:`park_env.task.metrics.MetricsAccumulator.state_arrays`.
+    Writes ``errors`` (4, N: lateral, heading, along, |lateral|), ``reward`` and ``outcome``
+    (4, N: terminated, truncated, success, collided during the step). False at an input that is not
+    finite (then nothing is valid).
     """
-    kin, steer_command, steps = episode.kin, episode.steer_command, episode.steps
-    collided, progress, goal_measure = episode.collided, episode.progress, episode.goal_measure
-    speed_cmd, rate_cmd, act, lagged = commands
-    boxes, kerb_y, far_y, vehicle = scene
-    rx, ry, rh, rs, rdir = ref.x, ref.y, ref.heading, ref.s, ref.direction
-    piece_start, piece_end, piece_count = ref.piece_start, ref.piece_end, ref.piece_count
-    index, piece = tracker.sample, tracker.piece
-    dt, substeps, weights = rules.dt, rules.substeps, rules.weights
-    new_index, new_piece, errors, reward, outcome = (
-        out.new_index,
-        out.new_piece,
-        out.errors,
-        out.reward,
-        out.outcome,
-    )
-    poses, flags, steer_rate = out.poses, out.flags, out.steer_rate
     length, width, rear_overhang, wheelbase = vehicle[0], vehicle[1], vehicle[2], vehicle[3]
+    rx, ry, rh, rs, rdir, piece_start, piece_end, piece_count = ref
     tolerance = acc[2]
     rest_speed = tolerance[3]
     time_penalty, w_progress, curvature_change = weights[0], weights[1], weights[2]
@@ -213,7 +172,7 @@ def advance_rows(
         success = in_goal(x, y, heading, speed, tolerance) and not collided[j]
 
         r = -time_penalty * dt * 1.0
-        if rules.progress_along_reference:
+        if progress_along_reference:
             s_now = rs[j, i]
             r += w_progress * (s_now - progress[j])
             progress[j] = s_now
@@ -228,20 +187,20 @@ def advance_rows(
             excess = abs(kappa_after - kappa_before) - rate_limit * driven
             if excess > 0:
                 r -= excess_rate * excess
-        if rules.reference_shaping:
+        if reference_shaping:
             r -= shaping * track_error * dt
         if success:
             r += goal_bonus
         # Off the path, or (track_error_along) behind or past its progress point (driving the
         # wrong way).
-        error = np.hypot(lateral, along) if rules.track_error_along else abs(lateral)
-        off_track = error > rules.track_error_limit and not success
+        error = np.hypot(lateral, along) if track_error_along else abs(lateral)
+        off_track = error > track_error_limit and not success
         if hit or off_track:
             r -= collision_penalty
         reward[j] = r
-        terminated = success or (hit and rules.terminate_on_collision) or off_track
+        terminated = success or (hit and terminate_on_collision) or off_track
         outcome[0, j] = terminated
-        outcome[1, j] = not terminated and steps[j] >= rules.max_episode_steps
+        outcome[1, j] = not terminated and steps[j] >= max_episode_steps
         outcome[2, j] = success
         outcome[3, j] = hit
     return True

@@ -45,10 +45,6 @@ from park_env.core.geometry import FloatArray
 from park_env.core.path import PathSamples
 from park_env.task.tracking_kernels import SEARCH_WINDOW as SEARCH_WINDOW
 from park_env.task.tracking_kernels import (
-    ControllerModel,
-    ReferenceRows,
-    TrackerRows,
-    TrackOutput,
     error_rows,
     fill_row,
     follow_rows,
@@ -128,21 +124,6 @@ class ReferenceBatch:
             piece_end=end.astype(np.int64),
             piece_count=np.array([len(pc) for pc in pieces], dtype=np.int64),
             speed=np.array(speeds, dtype=float),
-        )
-
-    def kernel_rows(self) -> ReferenceRows:
-        """The arrays as the kernels take them."""
-        return ReferenceRows(
-            self.x,
-            self.y,
-            self.heading,
-            self.curvature,
-            self.s,
-            self.direction,
-            self.piece_start,
-            self.piece_end,
-            self.piece_count,
-            self.speed,
         )
 
     def with_rows(
@@ -240,10 +221,6 @@ class TrackerState:
             np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=bool)
         )
 
-    def kernel_rows(self) -> TrackerRows:
-        """The arrays as the kernels take them."""
-        return TrackerRows(self.index, self.piece, self.done)
-
 
 @dataclass(frozen=True)
 class TrackingErrors:
@@ -322,16 +299,30 @@ def track(
     errors = np.empty((n, 3))
     track_rows(
         state,
-        ref.kernel_rows(),
-        tstate.kernel_rows(),
-        ControllerModel(
-            _per_row(wheelbase, n),
-            _per_row(max_steer, n),
-            _per_row(max_steer_rate, n),
-            _per_row(max_accel, n),
-        ),
+        ref.x,
+        ref.y,
+        ref.heading,
+        ref.curvature,
+        ref.s,
+        ref.direction,
+        ref.piece_start,
+        ref.piece_end,
+        ref.piece_count,
+        ref.speed,
+        tstate.index,
+        tstate.piece,
+        tstate.done,
+        _per_row(wheelbase, n),
+        _per_row(max_steer, n),
+        _per_row(max_steer_rate, n),
+        _per_row(max_accel, n),
         _gains(params),
-        TrackOutput(speed, rate, TrackerRows(index, piece, done), errors),
+        speed,
+        rate,
+        index,
+        piece,
+        done,
+        errors,
     )
     err = TrackingErrors(lateral=errors[:, 0], heading=errors[:, 1], along=errors[:, 2])
     return speed, rate, TrackerState(index, piece, done), err

@@ -8,8 +8,6 @@ switching, the control law) are documented there. Reference arrays are the field
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
 import numpy as np
 from numpy.typing import NDArray
 
@@ -19,47 +17,6 @@ from park_env.core.jit import kernel
 IntArray = NDArray[np.int64]
 
 SEARCH_WINDOW = 16  # reference samples (≈ 30 cm) ahead of the progress searched each step
-
-
-class ReferenceRows(NamedTuple):
-    """The arrays of a :class:`park_env.task.tracking.ReferenceBatch`, as kernels take them."""
-
-    x: FloatArray  # (N, M)
-    y: FloatArray
-    heading: FloatArray
-    curvature: FloatArray
-    s: FloatArray
-    direction: FloatArray
-    piece_start: IntArray  # (N, P)
-    piece_end: IntArray
-    piece_count: IntArray  # (N,)
-    speed: FloatArray  # (N,) plan speed, m/s
-
-
-class TrackerRows(NamedTuple):
-    """Each row's progress on its reference: sample, piece, and whether it has finished."""
-
-    sample: IntArray
-    piece: IntArray
-    done: BoolArray
-
-
-class ControllerModel(NamedTuple):
-    """The tracker's model of each vehicle (arrays of one entry apply to every row)."""
-
-    wheelbase: FloatArray
-    max_steer: FloatArray
-    max_steer_rate: FloatArray
-    max_accel: FloatArray
-
-
-class TrackOutput(NamedTuple):
-    """What :func:`track_rows` writes: the commands, the new progress and the errors."""
-
-    speed_command: FloatArray
-    rate_command: FloatArray
-    tracker: TrackerRows
-    errors: FloatArray  # (N, 3): lateral, heading, along
 
 
 @kernel
@@ -202,19 +159,34 @@ def error_rows(
 @kernel
 def track_rows(
     state: FloatArray,
-    ref: ReferenceRows,
-    tracker: TrackerRows,
-    model: ControllerModel,
+    x: FloatArray,
+    y: FloatArray,
+    heading: FloatArray,
+    curvature: FloatArray,
+    s: FloatArray,
+    direction: FloatArray,
+    piece_start: IntArray,
+    piece_end: IntArray,
+    piece_count: IntArray,
+    plan_speed: FloatArray,
+    index: IntArray,
+    piece: IntArray,
+    done: BoolArray,
+    wheelbase: FloatArray,
+    max_steer: FloatArray,
+    max_steer_rate: FloatArray,
+    max_accel: FloatArray,
     gains: FloatArray,
-    out: TrackOutput,
+    speed_command: FloatArray,
+    rate_command: FloatArray,
+    new_index: IntArray,
+    new_piece: IntArray,
+    new_done: BoolArray,
+    errors: FloatArray,
 ) -> None:
-    """:func:`park_env.task.tracking.track` of every row (``state``: (N, 5) kinematic states);
-    ``gains`` holds the :class:`~park_env.task.tracking.TrackerParams` fields in order."""
-    x, y, heading, curvature, s, direction, piece_start, piece_end, piece_count, plan_speed = ref
-    index, piece, done = tracker
-    wheelbase, max_steer, max_steer_rate, max_accel = model
-    speed_command, rate_command, errors = out.speed_command, out.rate_command, out.errors
-    new_index, new_piece, new_done = out.tracker
+    """:func:`park_env.task.tracking.track` of every row. Vehicle arrays of one entry apply to all
+    rows; ``gains`` holds the :class:`~park_env.task.tracking.TrackerParams` fields in order;
+    ``errors`` (N, 3) receives (lateral, heading, along)."""
     omega_wheelbases, damping, steer_gain, brake_fraction = gains[0], gains[1], gains[2], gains[3]
     creep_fraction, arrive_tolerance, rest_speed, steer_tolerance = (
         gains[4],
