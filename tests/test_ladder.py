@@ -123,8 +123,10 @@ def test_expert_parks_from_the_level_starts(level):
     assert all(ends), ends
 
 
-def _rewards_and_states(weights: dict, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    env = gym.make("park_env/ParallelParking-v0", config={"reward": weights})
+def _rewards_and_states(
+    weights: dict, actions: np.ndarray, env_id: str = "park_env/ParallelParking-v0"
+) -> tuple[np.ndarray, np.ndarray]:
+    env = gym.make(env_id, config={"reward": weights})
     env.reset(seed=eval_seed(1))
     base = env.unwrapped
     states = [base.state.kin[0].copy()]  # type: ignore[attr-defined]
@@ -153,6 +155,25 @@ def test_excess_curvature_rate_term_charges_steering_while_creeping_not_at_rest(
     assert np.all(expected[:5] == 0)  # steering at a standstill: free
     assert expected[6:15].min() > 0.5 * 2.0 * np.abs(np.diff(kappa))[6:15].min()  # creeping
     assert np.all(expected[16:] == 0)  # driving with a gentle steering rate: free
+
+
+def test_wrong_way_term_charges_the_metres_driven_against_the_reference_piece():
+    # From the start pose the first piece is the forward straight: reverse along it, then drive
+    # forward along it.
+    actions = np.array([[-0.5, 0.0]] * 12 + [[0.0, 0.0]] * 12 + [[0.5, 0.0]] * 12)
+    track = "park_env/ParallelParkingTrack-v0"
+    plain, states = _rewards_and_states({}, actions, track)
+    charged, states_too = _rewards_and_states({"wrong_way": 3.0}, actions, track)
+    np.testing.assert_array_equal(states, states_too)
+    driven = np.hypot(np.diff(states[:, 0]), np.diff(states[:, 1]))
+    backwards = states[1:, 3] <= -0.01  # reversing after the step, on the forward piece
+    np.testing.assert_allclose(plain - charged, np.where(backwards, 3.0 * driven, 0.0), atol=1e-9)
+    assert backwards[:12].sum() >= 8 and not backwards[24:].any()
+    assert (plain - charged)[:12].sum() > 3.0 * 0.1  # more than 10 cm reversed, charged
+    # The free env has no reference progress: the weight changes nothing there.
+    free, _ = _rewards_and_states({}, actions)
+    free_charged, _ = _rewards_and_states({"wrong_way": 3.0}, actions)
+    np.testing.assert_array_equal(free, free_charged)
 
 
 def test_bad_curvature_rate_limit_is_named():

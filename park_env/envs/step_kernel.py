@@ -36,6 +36,7 @@ WEIGHT_NAMES = (
     "collision_penalty",
     "excess_curvature_rate",
     "curvature_rate_limit",
+    "wrong_way",
 )
 
 
@@ -104,7 +105,7 @@ def advance_rows(
     rest_speed = tolerance[3]
     time_penalty, w_progress, curvature_change = weights[0], weights[1], weights[2]
     shaping, goal_bonus, collision_penalty = weights[3], weights[4], weights[5]
-    excess_rate, rate_limit = weights[6], weights[7]
+    excess_rate, rate_limit, wrong_way = weights[6], weights[7], weights[8]
     for j in range(kin.shape[0]):
         phi_start = kin[j, 4]
         x_start, y_start, speed_start = kin[j, 0], kin[j, 1], kin[j, 3]
@@ -176,6 +177,8 @@ def advance_rows(
             s_now = rs[j, i]
             r += w_progress * (s_now - progress[j])
             progress[j] = s_now
+            if wrong_way > 0 and abs(speed) >= rest_speed and np.sign(speed) != rdir[j, i]:
+                r -= wrong_way * np.hypot(x - x_start, y - y_start)
         else:
             measure = goal_measure_of(x, y, heading, length)
             r += w_progress * (goal_measure[j] - measure)
