@@ -17,7 +17,8 @@ over the rollout's observations that pull down up to two terms:
   the action box only when acting, so nothing stops its mean from drifting far outside it: a
   tracking policy that has only ever reversed holds its speed mean near −2.5, and even with its
   exploration noise reset to σ = 1 it tries a forward step once in a hundred (P(N(−2.5, 1) > 0)).
-  Pulled back to the bound, its noise reaches the other gear again.
+  Pulled back to the bound, its noise reaches the other gear again (for that task it did not
+  make the gear change seed-robust: results/baselines/README.md).
 
 Its files are PPO files (``PPO.load`` reads them).
 """
