@@ -79,13 +79,13 @@
   policies: [results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed0.zip, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed1.zip, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed2.zip]
   records: [results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed0.run.json, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed1.run.json, results/baselines/sweeps/tracking_ppo_curriculum_continued/tracking_ppo_curriculum_continued_seed2.run.json]
 # SAC and the TQC progress rows: policies (3.5 MB each) not committed; remade in runs/ by
-#   park-bench sweep --config configs/baselines/tracking_sac.yaml --seeds 0-1
+#   park-bench sweep --config configs/baselines/tracking_sac.yaml --seeds 0-2
 #   park-bench sweep --config configs/baselines/goal_her_tqc_progress.yaml --seeds 0-2
-- algorithm: SAC from scratch (2 seeds)
+- algorithm: SAC from scratch (3 seeds)
   task: tracking
   level: near_goal
-  policies: [runs/sweep_tracking_sac/tracking_sac_seed0.zip, runs/sweep_tracking_sac/tracking_sac_seed1.zip]
-  records: [results/baselines/sweeps/tracking_sac/tracking_sac_seed0.run.json, results/baselines/sweeps/tracking_sac/tracking_sac_seed1.run.json]
+  policies: [runs/sweep_tracking_sac/tracking_sac_seed0.zip, runs/sweep_tracking_sac/tracking_sac_seed1.zip, runs/sweep_tracking_sac/tracking_sac_seed2.zip]
+  records: [results/baselines/sweeps/tracking_sac/tracking_sac_seed0.run.json, results/baselines/sweeps/tracking_sac/tracking_sac_seed1.run.json, results/baselines/sweeps/tracking_sac/tracking_sac_seed2.run.json]
 - algorithm: TQC + HER, potential-based goal reward and the stopped bonus, HER with the step infos (3 seeds)
   task: goal
   level: near_goal
