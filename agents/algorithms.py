@@ -21,6 +21,14 @@ over the rollout's observations that pull down up to two terms:
   make the gear change seed-robust: results/baselines/README.md).
 
 Its files are PPO files (``PPO.load`` reads them).
+
+:class:`ClippedActionPolicy` is SB3's PPO policy whose log-probabilities are those of the
+*clipped* action (clipped action policy gradient, Fujita & Maeda 2018): a sample beyond a bound
+of the action box has the probability of everything beyond it, ``Φ((low − μ)/σ)`` or
+``1 − Φ((high − μ)/σ)``, instead of the Gaussian's density there. With the density, samples of
+−3 and −4 that both drive as −1 carry different log-probabilities, so PPO moves a saturated mean
+towards whichever had the better (noisy) advantage: a random walk beyond the bound. Rollouts
+and updates both use it (the ratio stays consistent).
 """
 
 from __future__ import annotations
@@ -32,6 +40,8 @@ import torch
 from sb3_contrib import TQC
 from stable_baselines3 import PPO, SAC, TD3
 from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.distributions import DiagGaussianDistribution
+from stable_baselines3.common.policies import ActorCriticPolicy
 
 ALGORITHM_CLASSES: dict[str, type[BaseAlgorithm]] = {"ppo": PPO, "sac": SAC, "td3": TD3, "tqc": TQC}
 OFF_POLICY = ("sac", "td3", "tqc")
@@ -102,3 +112,39 @@ class RegularisedPPO(PPO):
 
     def _excluded_save_params(self) -> list[str]:
         return [*super()._excluded_save_params(), "clone"]
+
+
+def clipped_log_prob(
+    mean: torch.Tensor, std: torch.Tensor, actions: torch.Tensor, low: float, high: float
+) -> torch.Tensor:
+    """Log-probability per row of ``actions`` clipped to [low, high] under independent
+    Gaussians: the density inside, the tail mass at and beyond each bound."""
+    inside = torch.distributions.Normal(mean, std).log_prob(actions.clamp(low, high))
+    below = torch.special.log_ndtr((low - mean) / std)
+    above = torch.special.log_ndtr((mean - high) / std)
+    per_entry = torch.where(actions <= low, below, torch.where(actions >= high, above, inside))
+    return per_entry.sum(dim=-1)
+
+
+class ClippedDiagGaussian(DiagGaussianDistribution):
+    """A diagonal Gaussian scored as the action it drives: clipped to [−1, 1]."""
+
+    LOW, HIGH = -1.0, 1.0
+
+    def log_prob(self, actions: torch.Tensor) -> torch.Tensor:
+        d = self.distribution
+        return clipped_log_prob(d.mean, d.stddev, actions, self.LOW, self.HIGH)
+
+
+class ClippedActionPolicy(ActorCriticPolicy):
+    """SB3's ``MlpPolicy`` with :class:`ClippedDiagGaussian` (see the module docstring)."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        if not isinstance(self.action_dist, DiagGaussianDistribution):
+            raise ValueError("ClippedActionPolicy needs a Box action space without gSDE")
+        low, high = self.action_space.low, self.action_space.high  # type: ignore[attr-defined]
+        box = ClippedDiagGaussian.LOW, ClippedDiagGaussian.HIGH
+        if not ((low == box[0]).all() and (high == box[1]).all()):
+            raise ValueError(f"ClippedActionPolicy needs actions in [-1, 1], got {low}..{high}")
+        self.action_dist = ClippedDiagGaussian(self.action_dist.action_dim)

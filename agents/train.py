@@ -68,7 +68,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv,
 from tqdm import tqdm
 
 import park_env  # noqa: F401  (registers the env ids)
-from agents.algorithms import ALGORITHM_CLASSES, RegularisedPPO
+from agents.algorithms import ALGORITHM_CLASSES, ClippedActionPolicy, RegularisedPPO
 from agents.checkpoint import read_state, restore_weights, write_checkpoint
 from agents.command import run_standalone
 from agents.policy_file import read_weights
@@ -181,8 +181,11 @@ def build_model(config: TrainConfig, env: VecEnv, tensorboard_dir: Path | None) 
     cls = ALGORITHM_CLASSES[config.algo]
     if config.clone_regulariser is not None or config.action_bound is not None:
         cls = RegularisedPPO
+    policy: str | type = "MultiInputPolicy" if dict_obs else "MlpPolicy"
+    if p.clipped_log_prob:
+        policy = ClippedActionPolicy
     model = cls(
-        "MultiInputPolicy" if dict_obs else "MlpPolicy",
+        policy,
         env,
         policy_kwargs=policy_kwargs,
         seed=config.seed,

@@ -122,6 +122,9 @@ class PolicyConfig:
       zeroed and frozen, their exploration noise off). In the residual env ``[0]`` leaves the
       speed to the expert: its tracker waits at a stop until |v| < 1 mm/s, so any deterministic
       speed residual above about 1 % of the residual range stalls it there.
+    * ``clipped_log_prob``: PPO: score each sampled action as the clipped action it drives
+      (:class:`agents.algorithms.ClippedActionPolicy`), so that a mean beyond a bound of the
+      action box does not random-walk there.
     """
 
     net_arch: tuple[int, ...] = (64, 64)
@@ -129,6 +132,7 @@ class PolicyConfig:
     log_std_init: float | None = None
     zero_init_action: bool = False
     frozen_actions: tuple[int, ...] = ()
+    clipped_log_prob: bool = False
 
     def __post_init__(self) -> None:
         _check_fields(self, "policy")
@@ -542,6 +546,11 @@ class TrainConfig:
         if self.clone_regulariser is not None and (not start or self.algo != "ppo"):
             raise ValueError(
                 "clone_regulariser needs algo: ppo and a bc warm start or init_policy to hold to"
+            )
+        if self.policy.clipped_log_prob and (self.algo != "ppo" or self.env_id in GOAL_ENV_IDS):
+            raise ValueError(
+                f"policy.clipped_log_prob needs algo: ppo on a Box-observation env, "
+                f"got {self.algo!r} on {self.env_id!r}"
             )
         if self.action_bound is not None and self.algo != "ppo":
             raise ValueError(f"action_bound needs algo: ppo, got algo {self.algo!r}")

@@ -5,6 +5,7 @@ level key reaches the envs, and the table's helpers score drivers on a level."""
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import replace
 from pathlib import Path
 
@@ -12,7 +13,13 @@ import numpy as np
 import pytest
 import torch
 
-from agents.algorithms import ALGORITHM_CLASSES, RegularisedPPO, mean_excess
+from agents.algorithms import (
+    ALGORITHM_CLASSES,
+    ClippedActionPolicy,
+    RegularisedPPO,
+    clipped_log_prob,
+    mean_excess,
+)
 from agents.baselines import curve_points, expert_driver, level_ends, policy_driver, table_row
 from agents.train import best_evaluation, build_model, make_env, train
 from agents.train_config import load_config, with_changes
@@ -294,3 +301,37 @@ def test_action_bound_pulls_a_mean_outside_the_box_back_and_trains_deterministic
         load_config(BASELINES / "tracking_sac.yaml", ["action_bound.weight=1.0"])
     with pytest.raises(ValueError, match=r"action_bound\.limit must be > 0"):
         load_config(BASELINES / "tracking_ppo_curriculum.yaml", ["action_bound.limit=0"])
+
+
+def test_clipped_log_prob_scores_the_driven_action_and_trains_deterministically(tmp_path):
+    mean, std = torch.tensor([[-2.5, 0.0]]), torch.tensor([[1.0, 0.5]])
+    lp = [
+        float(clipped_log_prob(mean, std, torch.tensor([a]), -1.0, 1.0))
+        for a in ([-3.0, 0.2], [-4.0, 0.2], [-0.5, 2.0])
+    ]
+    steer = float(torch.distributions.Normal(0.0, 0.5).log_prob(torch.tensor(0.2)))
+    below = math.log(0.5 * (1 + math.erf(1.5 / math.sqrt(2))))  # P(a <= -1) = Φ(1.5)
+    assert lp[0] == pytest.approx(below + steer, abs=1e-5)
+    assert lp[1] == lp[0]  # -3 and -4 both drive -1: one probability
+    speed = float(torch.distributions.Normal(-2.5, 1.0).log_prob(torch.tensor(-0.5)))
+    above = math.log(0.5 * (1 - math.erf(2.0 / math.sqrt(2))))  # P(a >= 1) = 1 - Φ(2)
+    assert lp[2] == pytest.approx(speed + above, abs=1e-5)
+    config = load_config(
+        BASELINES / "tracking_ppo_curriculum.yaml",
+        [
+            *TINY,
+            *PPO_TINY,
+            "total_timesteps=128",
+            "policy.net_arch=[32, 32]",
+            "policy.clipped_log_prob=true",
+        ],
+    )
+    obs = _probe(config)
+    ppo = ALGORITHM_CLASSES["ppo"]
+    runs = [train(config, tmp_path / run, command=["test"], progress=False) for run in "ab"]
+    models = [ppo.load(r.policy, device="cpu") for r in runs]
+    assert all(isinstance(m.policy, ClippedActionPolicy) for m in models)
+    actions = [m.predict(obs, deterministic=True)[0] for m in models]
+    np.testing.assert_array_equal(actions[0], actions[1])
+    with pytest.raises(ValueError, match="clipped_log_prob needs algo: ppo"):
+        load_config(BASELINES / "tracking_sac.yaml", ["policy.clipped_log_prob=true"])
