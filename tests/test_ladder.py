@@ -179,3 +179,29 @@ def test_wrong_way_term_charges_the_metres_driven_against_the_reference_piece():
 def test_bad_curvature_rate_limit_is_named():
     with pytest.raises(ValueError, match="curvature_rate_limit must be > 0"):
         EnvConfig.from_overrides(None, {"reward": {"curvature_rate_limit": 0.0}})
+
+
+def test_wrong_way_term_charges_driving_on_past_the_reversing_point():
+    """Full speed forward along the straight and on past its stop (the reversing point)."""
+    track = "park_env/ParallelParkingTrack-v0"
+    runs = []
+    for weights in ({}, {"wrong_way": 3.0}):
+        env = gym.make(track, config={"reward": weights})
+        obs, _ = env.reset(seed=eval_seed(1))
+        base = env.unwrapped
+        remaining, rewards = [], []
+        states = [base.state.kin[0].copy()]  # type: ignore[attr-defined]
+        for _ in range(400):
+            obs, r, terminated, truncated, _ = env.step(np.array([1.0, 0.0], dtype=np.float32))
+            rewards.append(r)
+            remaining.append(obs[17 + base.batch.task.sensors.size])  # type: ignore[attr-defined]
+            states.append(base.state.kin[0].copy())  # type: ignore[attr-defined]
+            if terminated or truncated:
+                break
+        runs.append((np.array(rewards), np.array(remaining), np.array(states)))
+    (plain, remaining, states), (charged, _, states_too) = runs
+    np.testing.assert_array_equal(states, states_too)
+    driven = np.hypot(np.diff(states[:, 0]), np.diff(states[:, 1]))
+    past = remaining < 0  # the observation's "remaining to the stop", negative past it
+    assert past.any() and not past[:10].any()
+    np.testing.assert_allclose(plain - charged, np.where(past, 3.0 * driven, 0.0), atol=1e-6)

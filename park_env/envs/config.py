@@ -62,10 +62,11 @@ class RewardWeights:
       about the steering-rate limit at cruise speed for ROMEO-4R, 0.38 rad/s / (0.3 m/s ·
       1.64 m) = 0.77 m⁻² straight ahead, more when steered).
     * ``wrong_way``: reward subtracted per metre driven against the direction of the reference
-      piece the progress point is on (tracking and residual envs; the others ignore it). The
-      progress term pays for metres gained and its progress point never moves back, so without
-      this term reversing along a forward piece costs nothing until the episode ends. 0 (the
-      default): no term.
+      piece the progress point is on, or on in its direction past the piece's stop (tracking
+      and residual envs; the others ignore it). The progress term pays for metres gained and
+      its progress point never moves back, so without this term reversing along a forward
+      piece, or driving on past the reversing point, costs nothing until the episode ends. 0
+      (the default): no term.
     """
 
     progress: float = 1.0

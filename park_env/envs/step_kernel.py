@@ -177,8 +177,12 @@ def advance_rows(
             s_now = rs[j, i]
             r += w_progress * (s_now - progress[j])
             progress[j] = s_now
-            if wrong_way > 0 and abs(speed) >= rest_speed and np.sign(speed) != rdir[j, i]:
-                r -= wrong_way * np.hypot(x - x_start, y - y_start)
+            if wrong_way > 0 and abs(speed) >= rest_speed:
+                # Against the piece's direction, or on in it past the piece's stop.
+                d = rdir[j, i]
+                past_stop = rs[j, piece_end[j, p]] - rs[j, i] - d * along < 0
+                if np.sign(speed) != d or past_stop:
+                    r -= wrong_way * np.hypot(x - x_start, y - y_start)
         else:
             measure = goal_measure_of(x, y, heading, length)
             r += w_progress * (goal_measure[j] - measure)
