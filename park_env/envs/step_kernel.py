@@ -22,7 +22,7 @@ from park_env.core.jit import kernel
 from park_env.sim.kinematics import step_row
 from park_env.sim.sensors import range_row
 from park_env.task.metrics import in_goal, update_row
-from park_env.task.tracking_kernels import error_row, follow_row
+from park_env.task.tracking_kernels import error_row, follow_row, remaining_row
 
 IntArray = NDArray[np.int64]
 
@@ -180,7 +180,7 @@ def advance_rows(
             if wrong_way > 0 and abs(speed) >= rest_speed:
                 # Against the piece's direction, or on in it past the piece's stop.
                 d = rdir[j, i]
-                past_stop = rs[j, piece_end[j, p]] - rs[j, i] - d * along < 0
+                past_stop = remaining_row(rs[j], piece_end[j, p], i, d, along) < 0
                 if np.sign(speed) != d or past_stop:
                     r -= wrong_way * np.hypot(x - x_start, y - y_start)
         else:
@@ -291,7 +291,7 @@ def reference_rows(
         out[j, column + 2] = np.cos(heading_error[j])
         out[j, column + 3] = d * speed[j] / max_speed
         out[j, column + 4] = (s[j, i] - s[j, piece_start[j, p]] + d * along[j]) / length
-        out[j, column + 5] = (s[j, end] - s[j, i] - d * along[j]) / length
+        out[j, column + 5] = remaining_row(s[j], end, i, d, along[j]) / length
         if last:
             out[j, column + 6] = curvature[j, end] * min_radius
             out[j, column + 7] = 0.0

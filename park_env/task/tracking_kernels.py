@@ -118,6 +118,13 @@ def follow_rows(
 
 
 @kernel
+def remaining_row(s: FloatArray, end: int, i: int, direction: float, along: float) -> float:
+    """m of the current piece left to its stop (sample ``end`` of the row's arc lengths ``s``)
+    from a pose at progress sample ``i`` with along-path error ``along``; negative past it."""
+    return s[end] - s[i] - direction * along
+
+
+@kernel
 def error_row(
     x: FloatArray,
     y: FloatArray,
@@ -215,7 +222,7 @@ def track_rows(
         speed, phi = state[j, 3], state[j, 4]
 
         # Progress along the piece: remaining distance to its end, corrected by the along error.
-        remaining = s[j, end] - s[j, i] - d * along
+        remaining = remaining_row(s[j], end, i, d, along)
         arrived = i >= end and remaining <= arrive_tolerance
         at_rest = abs(speed) < rest_speed
         last_piece = p >= piece_count[j] - 1
