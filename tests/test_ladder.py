@@ -205,3 +205,28 @@ def test_wrong_way_term_charges_driving_on_past_the_reversing_point():
     past = remaining < 0  # the observation's "remaining to the stop", negative past it
     assert past.any() and not past[:10].any()
     np.testing.assert_allclose(plain - charged, np.where(past, 3.0 * driven, 0.0), atol=1e-6)
+
+
+def test_piece_bonus_is_paid_once_per_piece_the_progress_point_moves_on_to():
+    """The expert (the residual env with a zero residual) from the start pose: forward, the gear
+    change at the reversing point, then reverse into the slot."""
+    residual = "park_env/ParallelParkingResidual-v0"
+    runs = []
+    for weights in ({}, {"piece_bonus": 4.0}):
+        env = gym.make(residual, config={"reward": weights})
+        env.reset(seed=eval_seed(1))
+        base = env.unwrapped
+        pieces = [int(base.state.tracker.piece[0])]  # type: ignore[attr-defined]
+        rewards = []
+        done = False
+        while not done:
+            _, r, terminated, truncated, _ = env.step(np.zeros(2, dtype=np.float32))
+            rewards.append(r)
+            pieces.append(int(base.state.tracker.piece[0]))  # type: ignore[attr-defined]
+            done = terminated or truncated
+        runs.append((np.array(rewards), np.array(pieces)))
+    (plain, pieces), (paid, pieces_too) = runs
+    np.testing.assert_array_equal(pieces, pieces_too)
+    moved_on = np.diff(pieces)
+    assert moved_on.min() == 0 and moved_on.sum() >= 1  # at least the gear change
+    np.testing.assert_allclose(paid - plain, 4.0 * moved_on, atol=1e-9)

@@ -61,11 +61,17 @@ def test_the_checks_catch_every_kind_of_violation():
     not_finite[0] = math.nan
     check_step(counts, "nan", space, not_finite, math.inf, {"final_err": {"lat": math.nan}})
     check_step(counts, "no move", space, obs, 0.0, {"path_length": 0.0, "max_curv_rate": math.nan})
+    # Crept below the rest speed only: a path length but no moving step, both metrics NaN.
+    crept = {"path_length": 0.004, "max_curv_rate": math.nan, "steer_rate_sat": math.nan}
+    check_step(counts, "crept", space, obs, 0.0, crept)
+    # A moving step defines both: one NaN beside a number is a violation.
+    half = {"path_length": 1.0, "max_curv_rate": 0.5, "steer_rate_sat": math.nan}
+    check_step(counts, "half", space, obs, 0.0, half)
     assert dict(counts.violations) == {
         "observation outside the declared space": 1,
         "non-finite observation": 1,
         "non-finite reward": 1,
-        "non-finite info": 1,
+        "non-finite info": 2,
     }
 
 

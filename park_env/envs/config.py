@@ -67,6 +67,13 @@ class RewardWeights:
       its progress point never moves back, so without this term reversing along a forward
       piece, or driving on past the reversing point, costs nothing until the episode ends. 0
       (the default): no term.
+    * ``piece_bonus``: reward, once per piece, when the progress point moves on to the next
+      piece of the reference (tracking and residual envs; the others ignore it): the gear
+      change at the reversing point and each stop-and-steer point passed. The progress term
+      pays nothing for stopping there, and the goal bonus lies a whole reverse manoeuvre
+      later, so without it nothing near the reversing point says "stop here and change gear".
+      The progress point never moves back, so it is paid at most once per piece. 0 (the
+      default): no term.
     """
 
     progress: float = 1.0
@@ -78,6 +85,7 @@ class RewardWeights:
     excess_curvature_rate: float = 0.0
     curvature_rate_limit: float = 1.0
     wrong_way: float = 0.0
+    piece_bonus: float = 0.0
 
     def __post_init__(self) -> None:
         check_fields(self)

@@ -188,9 +188,18 @@ def check_step(
         counts.violation("observation outside the declared space", where)
     if reward is not None and not math.isfinite(float(reward)):
         counts.violation("non-finite reward", f"{where}: {reward!r}")
-    moved = not isinstance(info, dict) or info.get("path_length", 1.0) > 0
-    for path, number in numbers({k: v for k, v in info.items() if k != "plan"}):
-        undefined_ok = not moved and path.split(".")[-1] in UNDEFINED_WITHOUT_MOVING
+    found = list(numbers({k: v for k, v in info.items() if k != "plan"}))
+    # The metrics undefined without a moving step (a vehicle that only crept below the rest
+    # speed has a path length but none) are NaN together or not at all: one moving step
+    # defines both.
+    defined_by_parent: dict[str, list[bool]] = {}
+    for path, number in found:
+        parent, _, name = path.rpartition(".")
+        if name in UNDEFINED_WITHOUT_MOVING:
+            defined_by_parent.setdefault(parent, []).append(not math.isnan(number))
+    for path, number in found:
+        parent, _, name = path.rpartition(".")
+        undefined_ok = name in UNDEFINED_WITHOUT_MOVING and not any(defined_by_parent[parent])
         if not math.isfinite(number) and not (undefined_ok and math.isnan(number)):
             counts.violation("non-finite info", f"{where}: {path} = {number}")
 

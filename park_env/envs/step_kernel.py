@@ -37,6 +37,7 @@ WEIGHT_NAMES = (
     "excess_curvature_rate",
     "curvature_rate_limit",
     "wrong_way",
+    "piece_bonus",
 )
 
 
@@ -106,6 +107,7 @@ def advance_rows(
     time_penalty, w_progress, curvature_change = weights[0], weights[1], weights[2]
     shaping, goal_bonus, collision_penalty = weights[3], weights[4], weights[5]
     excess_rate, rate_limit, wrong_way = weights[6], weights[7], weights[8]
+    piece_bonus = weights[9]
     for j in range(kin.shape[0]):
         phi_start = kin[j, 4]
         x_start, y_start, speed_start = kin[j, 0], kin[j, 1], kin[j, 3]
@@ -183,6 +185,7 @@ def advance_rows(
                 past_stop = remaining_row(rs[j], piece_end[j, p], i, d, along) < 0
                 if np.sign(speed) != d or past_stop:
                     r -= wrong_way * np.hypot(x - x_start, y - y_start)
+            r += piece_bonus * (p - piece[j])  # the progress point's pieces only move on
         else:
             measure = goal_measure_of(x, y, heading, length)
             r += w_progress * (goal_measure[j] - measure)
