@@ -85,6 +85,13 @@ class ReplanRules:
     # the longest time constant it has measured of its steering and speed response.
     lag_travel: float = 0.05
     lookahead: float = 0.3  # × L: how far along its plan the clearance trigger looks
+    # With a lag measured, the clearance trigger also fires where the carried footprint comes
+    # nearer than clearance_near (× W) to an obstacle and keeps less than clearance_share of
+    # the plan's own clearance there: a lagged steering meets the plan's curvature late, so the
+    # error grows on ahead. (Without a lag the error is the tracker's own transient, which it
+    # takes out: the rule would stop undisturbed episodes.)
+    clearance_share: float = 0.5
+    clearance_near: float = 0.1
     reach_margin: float = 0.01  # share of κmax: plans this far beyond the steering's reach re-plan
     max_replans: int = 12
 
@@ -206,6 +213,7 @@ class ReplanAgent(TrackingAgent):
         self._step = 0
         self._attempts = 0  # re-plans tried this episode, found or not
         self._stopping: str | None = None  # the trigger it brakes for
+        self._aligning = False  # a re-plan found: steering at rest to its first curvature
         self._reach = np.zeros(1)  # the current plan's largest |κ| from each sample to its end
 
     @property
@@ -222,6 +230,7 @@ class ReplanAgent(TrackingAgent):
         self._step = 0
         self._attempts = 0
         self._stopping = None
+        self._aligning = False
         path, speed = self.reference(plan)
         kind = plan.outcome.value if plan.outcome else ""
         wheelbase = plan.scene.vehicle.wheelbase
@@ -300,6 +309,9 @@ class ReplanAgent(TrackingAgent):
             stopped_for = self._stopping
             self._stopping = None
             self._replan(state, wheelbase, stopped_for)
+        align = self._align_rate(state, wheelbase)
+        if align is not None:
+            return 0.0, align
         before = self._tracker
         speed, rate, after, errors = track(
             state[None, :],
@@ -338,6 +350,9 @@ class ReplanAgent(TrackingAgent):
         if after.done[0] and not self._parked(state, config):
             trigger = "correction"
         if trigger is not None and can_replan and self._replan(state, wheelbase, trigger):
+            align = self._align_rate(state, wheelbase)
+            if align is not None:
+                return 0.0, align
             speed, rate, self._tracker, errors = track(
                 state[None, :],
                 self._reference,
@@ -353,6 +368,25 @@ class ReplanAgent(TrackingAgent):
         return self._lead_stop(float(speed[0]), float(state[3]), float(errors.along[0])), float(
             rate[0]
         )
+
+    def _align_rate(self, state: np.ndarray, wheelbase: float) -> float | None:
+        """rad/s: after a re-plan, the steering rate, at rest, that turns the commanded angle to
+        the new plan's first curvature; None once the measured angle is there too (a lagged
+        steering follows its command late), and for a plan already aligned. A re-plan starts
+        where the vehicle stopped, with its wheels wherever they were: driven off at once, it
+        would leave its path (often a centimetre from a parked car) turning."""
+        if not self._aligning:
+            return None
+        assert self._config is not None and self._reference is not None
+        v, dt = self._config.vehicle_params, self._config.dt
+        kappa = float(self._reference.curvature[0, 0])
+        target = float(np.clip(math.atan(kappa * wheelbase), -v.max_steer, v.max_steer))
+        tolerance = self.tracker_params.steer_tolerance
+        command = self._angle_command(state)
+        if abs(state[4] - target) <= tolerance and abs(command - target) <= tolerance:
+            self._aligning = False
+            return None
+        return float(np.clip((target - command) / dt, -v.max_steer_rate, v.max_steer_rate))
 
     def _params_now(self) -> TrackerParams:
         """The tracker's parameters for the current plan: the episode's plan is tracked as the
@@ -402,15 +436,27 @@ class ReplanAgent(TrackingAgent):
     def _heading_for_contact(self, index: int, lateral: float, heading: float) -> bool:
         """Whether the plan's next ``lookahead`` metres, carried with the pose error the vehicle
         has now (``lateral`` m across the path, ``heading`` rad), bring the footprint into
-        contact with an obstacle."""
-        ref, scene = self._reference, self._scene
+        contact with an obstacle, or, with a lag measured, near one with less than
+        ``clearance_share`` of the plan's own clearance left there."""
+        ref, scene, rules = self._reference, self._scene, self.rules
         assert ref is not None and scene is not None
-        ahead = ref.s[0, index] + self.rules.lookahead * scene.vehicle.length
+        ahead = ref.s[0, index] + rules.lookahead * scene.vehicle.length
         stop = int(np.searchsorted(ref.s[0], ahead, side="right"))
         h = ref.heading[0, index:stop]
-        x = ref.x[0, index:stop] - lateral * np.sin(h)
-        y = ref.y[0, index:stop] + lateral * np.cos(h)
-        return bool(len(h)) and scene.path_collides(np.stack([x, y, h + heading], axis=1))
+        if not len(h):
+            return False
+        x, y = ref.x[0, index:stop], ref.y[0, index:stop]
+        carried = np.stack([x - lateral * np.sin(h), y + lateral * np.cos(h), h + heading], axis=1)
+        if scene.path_collides(carried):
+            return True
+        if max(self.lag_estimates()) <= 0:
+            return False
+        left = scene.clearance(carried)
+        near = left < rules.clearance_near * scene.vehicle.width
+        if not np.any(near):
+            return False
+        planned = scene.clearance(np.stack([x[near], y[near], h[near]], axis=1))
+        return bool(np.any(left[near] < rules.clearance_share * planned))
 
     def _parked(self, state: np.ndarray, config: EnvConfig) -> bool:
         tol = config.success  # the suite's tolerance (every suite keeps the contract's)
@@ -438,5 +484,6 @@ class ReplanAgent(TrackingAgent):
         self._reference = ReferenceBatch.from_paths([path], [min(speed, self.drive_speed())])
         self._tracker = TrackerState.start(1)
         self._reach = suffix_reach(path)
+        self._aligning = True
         self.plans.append(DrivenPlan(self._step - 1, trigger, kind, path, speed, planned_for))
         return True
