@@ -185,6 +185,16 @@ def near_line(scene: Scene, pose: tuple[float, float, float]) -> bool:
     )
 
 
+def coast_distance(speed: float, lag: float, max_accel: float) -> float:
+    """m: how far a first-order speed lag ``lag`` (s) limited to ``max_accel`` (m/s²) rolls
+    from ``speed`` (m/s) once the command drops to 0: at the limit down to ``max_accel`` ×
+    ``lag``, then the lag's exponential approach (``speed`` × ``lag`` below that speed)."""
+    knee = max_accel * lag
+    if speed <= knee:
+        return speed * lag
+    return (speed**2 - knee**2) / (2 * max_accel) + knee * lag
+
+
 def suffix_reach(path: PathSamples) -> np.ndarray:
     """The largest |curvature| of ``path`` from each sample to its end (m⁻¹)."""
     return np.maximum.accumulate(np.abs(path.curvature)[::-1])[::-1].copy()
@@ -404,17 +414,18 @@ class ReplanAgent(TrackingAgent):
 
     def _lead_stop(self, command: float, speed: float, along: float) -> float:
         """``command``, or 0 where the vehicle, with the speed lag it has measured, would coast
-        to the end of the current piece: a first-order lag τ rolls on |v| · τ after the
-        command drops to 0, so the stop is commanded that far before the end."""
-        ref, tracker = self._reference, self._tracker
-        assert ref is not None
+        past the end of the current piece if the stop were commanded a control step later
+        (:func:`coast_distance`; the tracker creeps the rest of a stop commanded early)."""
+        ref, tracker, config = self._reference, self._tracker, self._config
+        assert ref is not None and config is not None
         lag = self._speed_lag.time_constant
         creep = self._params_now().creep_fraction * float(ref.speed[0])
         if command == 0 or lag <= 0 or abs(speed) <= 2 * creep:  # creeping: a short coast
             return command
         i, end = int(tracker.index[0]), int(ref.piece_end[0, tracker.piece[0]])
         remaining = ref.s[0, end] - ref.s[0, i] - ref.direction[0, i] * along
-        return 0.0 if remaining <= abs(speed) * lag else command
+        coast = coast_distance(abs(speed), lag, actuator_of(config).max_accel)
+        return 0.0 if remaining - abs(speed) * config.dt <= coast else command
 
     # -- helpers ----------------------------------------------------------------------------
     def _off_by(self, state: np.ndarray, sample: int) -> bool:

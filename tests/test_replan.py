@@ -13,7 +13,7 @@ import pytest
 from agents.evaluate import env_overrides, make_agent, run_episode
 from agents.expert import ExpertAgent
 from agents.logs import agent_plan_problems, read_log, write_log
-from agents.replan import LagEstimate, ReplanAgent, ReplanRules, plan_from_pose
+from agents.replan import LagEstimate, ReplanAgent, ReplanRules, coast_distance, plan_from_pose
 from park_env.core.correction import plan_direct
 from park_env.core.multi_move import path_problem
 from park_env.core.scene import SceneParams, build_scene
@@ -97,6 +97,40 @@ def test_on_the_standard_suite_it_drives_the_experts_episode():
     for column in ("x", "y", "heading"):
         assert np.allclose(expert.columns[column], replanned.columns[column], atol=1e-4)
     assert agent.lag_estimates() == (0.0, 0.0)
+
+
+@pytest.mark.parametrize("seed", [359, 826])
+def test_on_disturbed_training_scenes_of_the_car_it_parks_without_touching(seed):
+    # Two training scenes where the car's reverse arc passes a centimetre or two from the
+    # parked car ahead: with the lags, the front swung into it (826: on the episode's plan,
+    # the contact seen too late to brake; 359: after a re-plan driven off with the wheels still
+    # turned). The lag-aware clearance trigger stops it earlier, and every re-plan is steered
+    # to at rest before the vehicle moves.
+    spec = sample_episode(np.random.default_rng(train_seed(seed)), "car", "disturbed")
+    agent = ReplanAgent("car")
+    log = drive(agent, spec, "disturbed")
+    outcome = log.meta["outcome"]
+    assert not outcome["collision"] and outcome["success"]
+    assert "clearance" in [p.trigger for p in agent.plans]
+    speed, steer = log.columns["speed"], log.columns["steer"]
+    rest = agent.tracker_params.rest_speed
+    for plan in agent.plans[1:]:
+        moving = np.flatnonzero(np.abs(speed[plan.step + 1 :]) >= rest)
+        first = plan.step + int(moving[0])  # the last logged state at rest
+        wheelbase = plan.wheelbase / agent.rules.plan_margin  # the tracker's l / ĝ
+        target = math.atan(plan.path.curvature[0] * wheelbase)
+        assert abs(steer[first] - target) <= 2 * agent.tracker_params.steer_tolerance
+
+
+@pytest.mark.parametrize("speed", [0.2, 0.5, 1.0])
+def test_coast_distance_is_the_distance_a_lagged_limited_stop_rolls(speed):
+    lag, accel, h = 0.2, 2.0, 1e-5
+    v, rolled = speed, 0.0
+    while v > 1e-7:  # v' = −v / τ, limited to the deceleration ``accel``
+        v_next = max(v - h * min(v / lag, accel), 0.0)
+        rolled += 0.5 * (v + v_next) * h
+        v = v_next
+    assert coast_distance(speed, lag, accel) == pytest.approx(rolled, rel=1e-3)
 
 
 def test_lag_estimate_recovers_a_first_order_time_constant():
