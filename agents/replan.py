@@ -9,7 +9,10 @@ it stands, stopped, when
   it brakes to rest first, holding the steering;
 * **clearance**: the footprint, carried along the next :attr:`ReplanRules.lookahead` (× L)
   of the plan with the lateral and heading error it has now, would touch an obstacle of the
-  scene (the vehicle sees the parked cars and the kerb); it brakes to rest first;
+  scene (the vehicle sees the parked cars and the kerb), or, once a lag is measured, would come
+  nearer than :attr:`ReplanRules.clearance_near` (× W) to one with less than
+  :attr:`ReplanRules.clearance_share` of the plan's own clearance there; it brakes to rest
+  first;
 * **reach**: the rest of its plan asks for more curvature than the steering reaches with the
   wheelbase the odometry now estimates (by more than :attr:`ReplanRules.reach_margin`); it
   brakes to rest first;
@@ -30,6 +33,7 @@ planned at ``speed_share`` × v_ini (or the lag-capped speed, below) and else at
 lag is measured, multi-move plans at v_thr only. A re-plan creeps into its stops at the
 tracker's creep share of v_thr whatever its speed: multi-move plans stop a centimetre or two
 from the parked cars, and a stop arrived at faster ends farther from where it was commanded.
+A re-plan starts at rest: the vehicle steers to its first curvature before it drives.
 It plans for a vehicle with :attr:`ReplanRules.plan_margin` × the wheelbase the odometry
 estimates, ``l / ĝ`` (the env's ``observe_curvature_gain`` entry), and tracks with ``l / ĝ``;
 it knows nothing else of the
