@@ -230,3 +230,22 @@ def test_piece_bonus_is_paid_once_per_piece_the_progress_point_moves_on_to():
     moved_on = np.diff(pieces)
     assert moved_on.min() == 0 and moved_on.sum() >= 1  # at least the gear change
     np.testing.assert_allclose(paid - plain, 4.0 * moved_on, atol=1e-9)
+
+
+def test_free_env_progress_along_reference_pays_the_tracking_env_reward():
+    """With the option (and the tracking env's reference shaping) the free env's reward is the
+    tracking env's, step for step, for the same driving: forward, stop, reverse."""
+    actions = np.array([[1.0, 0.0]] * 30 + [[0.0, 0.3]] * 10 + [[-0.6, -0.2]] * 30)
+    weights = {"reference_shaping": 1.0, "wrong_way": 2.0, "piece_bonus": 3.0}
+    track, states = _rewards_and_states(weights, actions, "park_env/ParallelParkingTrack-v0")
+    free, states_too = _rewards_and_states(weights, actions)
+    along = _rewards_and_states_with({"progress_along_reference": True, "reward": weights}, actions)
+    np.testing.assert_array_equal(states, states_too)
+    np.testing.assert_allclose(along, track, atol=1e-12)
+    assert np.abs(free - track).max() > 0.01  # the default free reward is another one
+
+
+def _rewards_and_states_with(config: dict, actions: np.ndarray) -> np.ndarray:
+    env = gym.make("park_env/ParallelParking-v0", config=config)
+    env.reset(seed=eval_seed(1))
+    return np.array([env.step(a.astype(np.float32))[1] for a in actions])

@@ -641,7 +641,9 @@ class ParkingBatch:
             speed,
             rate,
             self.task,
-            progress_along_reference=self.variant.progress_along_reference,
+            progress_along_reference=(
+                self.variant.progress_along_reference or self.config.progress_along_reference
+            ),
             reference_shaping=self.config.reward.reference_shaping > 0,
             expert_action=expert,
             residual_clipped=clipped_flags,
