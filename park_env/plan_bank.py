@@ -42,11 +42,12 @@ import zlib
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field, fields
-from functools import cache
+from functools import cache, cached_property
 from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
+from numpy.typing import NDArray
 from tqdm import tqdm
 
 from park_env.core.path import PathSamples
@@ -286,6 +287,31 @@ TABLES = {
     "where": np.int64,
 }
 _SCENE_END = len(SCENE_FIELDS)
+_START_POSE = _SCENE_END + 6  # the start pose's three columns in "values", then the speed
+POSE_NOISE_FIELDS = ("pose_noise_x", "pose_noise_y", "pose_noise_heading")
+START_POSE_FIELDS = ("start_pose_x", "start_pose_y", "start_pose_heading")
+# Column of each value in the "values" table, and of each entry in the "where" table.
+VALUE_COLUMNS = {
+    name: k
+    for k, name in enumerate(
+        (*SCENE_FIELDS, *DISTURBANCE_FIELDS, *POSE_NOISE_FIELDS, *START_POSE_FIELDS, "plan_speed")
+    )
+}
+WHERE_COLUMNS = {
+    name: k
+    for k, name in enumerate(
+        (
+            "path_byte",
+            "samples",
+            "full_byte",
+            "full_length",
+            "reason_byte",
+            "reason_length",
+            "piece_first",
+            "piece_count",
+        )
+    )
+}
 
 
 def build(spec: BankSpec, path: Path, workers: int | None = None, progress: bool = True) -> None:
@@ -409,6 +435,19 @@ for _name in LAZY_PLAN_FIELDS:
     setattr(BankedPlan, _name, _lazy(_name))
 
 
+class ResetTables(NamedTuple):
+    """A bank's tables as a batch's reset reads them (:meth:`PlanBank.reset_tables`): rows
+    of ``values`` and ``where`` by episode (columns: :data:`VALUE_COLUMNS`,
+    :data:`WHERE_COLUMNS`), the paths' pieces and the file's float64 words, where the path of
+    episode e has ``where[e, samples]`` values per field of :data:`PATH_FIELDS`, field after
+    field, from word ``where[e, path_byte] // 8``."""
+
+    values: NDArray[np.float64]
+    where: NDArray[np.int64]
+    piece_bounds: NDArray[np.int64]
+    words: NDArray[np.float64]
+
+
 @dataclass
 class PlanBank:
     """Episodes by generator state, read from a bank file: its tables are read once (memory-
@@ -419,6 +458,7 @@ class PlanBank:
     _entries: dict[StateKey, int] = field(repr=False)
     _tables: dict[str, np.ndarray] = field(repr=False)
     _data: mmap.mmap = field(repr=False)
+    _after: list[StateKey] = field(repr=False)  # each episode's generator state after its draw
     hits: int = 0
     misses: int = 0
 
@@ -438,7 +478,8 @@ class PlanBank:
             count = math.prod(shape)
             tables[name] = np.frombuffer(data, np.dtype(dtype), count, offset).reshape(shape)
         entries = {_state_key(w): e for e, w in enumerate(tables["before"].tolist())}
-        return PlanBank(BankSpec.from_dict(header["spec"]), path, entries, tables, data)
+        after = [_state_key(w) for w in tables["after"].tolist()]
+        return PlanBank(BankSpec.from_dict(header["spec"]), path, entries, tables, data, after)
 
     def __len__(self) -> int:
         return len(self._entries)
@@ -449,15 +490,35 @@ class PlanBank:
     def draw(self, rng: np.random.Generator) -> EpisodeSpec | None:
         """The episode ``sample_episode(rng, vehicle, suite)`` draws, with ``rng`` moved on as
         it would be; ``None`` (and ``rng`` untouched) if the bank never reached its state."""
-        key = state_key(rng)
-        e = self._entries.get(key) if key is not None else None
-        if e is None:
-            self.misses += 1
-            return None
-        episode = self.episode(e)
-        set_state(rng, _state_key(self._tables["after"][e].tolist()))
-        self.hits += 1
-        return episode
+        (e,) = self.draw_rows([rng]).tolist()
+        return None if e < 0 else self.episode(e)
+
+    def draw_rows(self, rngs: list[np.random.Generator]) -> NDArray[np.int64]:
+        """:meth:`draw` of each generator as the episode's row in the tables (−1 where the bank
+        never reached its state, that generator untouched), no episode object built."""
+        out = np.empty(len(rngs), dtype=np.int64)
+        entries, after = self._entries, self._after
+        for j, rng in enumerate(rngs):
+            key = state_key(rng)
+            e = entries.get(key, -1) if key is not None else -1
+            if e >= 0:
+                set_state(rng, after[e])
+            out[j] = e
+        missed = int(np.count_nonzero(out < 0))
+        self.misses += missed
+        self.hits += len(rngs) - missed
+        return out
+
+    @cached_property
+    def reset_tables(self) -> ResetTables:
+        """The tables a batch's reset reads (read in place, never written)."""
+        t, data = self._tables, self._data
+        if t["values"].shape[1:] != (len(VALUE_COLUMNS),):
+            raise ValueError(f"{self.path}: its values table is not of {list(VALUE_COLUMNS)}")
+        if np.any(t["where"][:, WHERE_COLUMNS["path_byte"]] % 8):
+            raise ValueError(f"{self.path}: a path's columns are not 8-byte aligned")
+        words = np.frombuffer(data, np.float64, len(data) // 8)
+        return ResetTables(t["values"], t["where"], t["piece_bounds"], words)
 
     def episode(self, e: int) -> EpisodeSpec:
         """Episode ``e`` of the bank (its row in the tables)."""
@@ -477,7 +538,7 @@ class PlanBank:
         path = PathSamples(*columns.reshape(len(PATH_FIELDS), samples))
         pieces = t["piece_bounds"][first : first + count]
         reason = data[reason_at : reason_at + reason_length].decode()
-        x, y, heading, speed = values[_SCENE_END + 6 :]
+        x, y, heading, speed = values[_START_POSE:]
         plan = BankedPlan.read(scene, reason, speed, path, pieces, (data, full_at, full_length))
         return EpisodeSpec(scene, disturbance, (x, y, heading), plan)
 

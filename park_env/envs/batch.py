@@ -34,6 +34,7 @@ the curvature jumps and set off in the next gear; progress and pieces are those 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from typing import Any
@@ -44,10 +45,10 @@ from numpy.typing import ArrayLike, NDArray
 from park_env.core.geometry import BoolArray, FloatArray
 from park_env.core.path import MAX_SAMPLE_SPACING
 from park_env.core.scene import Scene
-from park_env.core.vehicle import VehicleParams
+from park_env.core.vehicle import VehicleParams, vehicle_preset
 from park_env.envs import step_kernel
 from park_env.envs.config import EnvConfig, RewardWeights
-from park_env.plan_bank import BankedPlan
+from park_env.plan_bank import VALUE_COLUMNS, WHERE_COLUMNS, BankedPlan, PlanBank
 from park_env.sim import kinematics
 from park_env.sim.kinematics import (
     ACTUATOR_FIELDS,
@@ -64,6 +65,7 @@ from park_env.task.metrics import MetricsAccumulator
 from park_env.task.success import SuccessTolerance
 from park_env.task.suites import EpisodeSpec
 from park_env.task.tracking import (
+    PATH_FIELDS,
     ReferenceBatch,
     TrackerParams,
     TrackerState,
@@ -162,12 +164,44 @@ class TaskParams:
         return REFERENCE_FEATURES + 2 * self.preview_points
 
 
+class EpisodeSlots:
+    """The episode of each of N scenes: an :class:`EpisodeSpec`, or a plan bank's row that
+    becomes one when it is first read (a reset from the bank's tables builds no objects)."""
+
+    def __init__(self, n: int) -> None:
+        self._specs: list[EpisodeSpec | None] = [None] * n
+        self._banked: dict[int, tuple[PlanBank, int]] = {}
+
+    def __len__(self) -> int:
+        return len(self._specs)
+
+    def __getitem__(self, i: int) -> EpisodeSpec | None:
+        banked = self._banked.pop(i, None)
+        if banked is not None:
+            bank, row = banked
+            self._specs[i] = bank.episode(row)
+        return self._specs[i]
+
+    def __setitem__(self, i: int, episode: EpisodeSpec) -> None:
+        self._banked.pop(i, None)
+        self._specs[i] = episode
+
+    def __iter__(self) -> Iterator[EpisodeSpec | None]:
+        return (self[i] for i in range(len(self)))
+
+    def set_banked(self, scenes: list[int], bank: PlanBank, rows: list[int]) -> None:
+        """Scene ``scenes[j]`` plays the bank's episode ``rows[j]``."""
+        for i, row in zip(scenes, rows, strict=True):
+            self._banked[i] = (bank, row)
+
+
 class BatchState:
     """Changing state of N scenes (arrays with leading dimension N)."""
 
     def __init__(self, n: int, task: TaskParams) -> None:
         v = task.vehicle
         self.n = n
+        self.all_rows = np.arange(n)
         self.kin = np.zeros((n, kinematics.STATE_SIZE))
         self.steer_command = np.zeros(n)
         self.steps = np.zeros(n, dtype=np.int64)
@@ -180,7 +214,7 @@ class BatchState:
         self.goal_measure = np.zeros(n)
         self.progress = np.zeros(n)  # m, arc length of the reference reached
         self.collided = np.zeros(n, dtype=bool)
-        self.episodes: list[EpisodeSpec | None] = [None] * n
+        self.episodes = EpisodeSlots(n)
         self.reference: ReferenceBatch | None = None
         self.tracker = TrackerState.start(n)  # progress of whoever drives (follow_progress)
         self.expert_tracker = TrackerState.start(n)  # the expert controller's own progress
@@ -245,8 +279,6 @@ def reset_scenes(
     state.collided[index] = False
     full = state.reference is None or len(index) == state.n
     state.actuator = _shared_actuator(state.actuators) if full else _updated_actuator(state, rows)
-    if state.curvature_gain is not None:
-        state.curvature_gain.restart(index)
     specs = state.episodes if full else episodes
     paths, speeds, pieces = [], [], []
     for spec in specs:
@@ -261,8 +293,23 @@ def reset_scenes(
         rewritten = np.arange(state.n) if full else index
         state.reference = state.reference.with_rows(rewritten, paths, speeds, pieces)
     # Progress along the reference at the start: 0, or a curriculum episode's start on the path.
-    ref = state.reference
     start_progress = np.array([ep.start_progress for ep in episodes])
+    _start_tracking(state, task, index, start_progress, full)
+
+
+def _start_tracking(
+    state: BatchState,
+    task: TaskParams,
+    index: NDArray[np.int64],
+    start_progress: FloatArray,
+    full: bool,
+) -> None:
+    """The trackers' progress, tracking errors, goal measure and metrics of the scenes
+    ``index``, which start their episodes ``start_progress`` m along their references (read
+    already); ``full``: every scene restarts."""
+    ref = state.reference
+    assert ref is not None
+    rows = index.tolist()
     start_index = np.zeros(len(index), dtype=np.int64)
     start_piece = np.zeros(len(index), dtype=np.int64)
     # Progress 0 on a path from s = 0 is its first sample and piece: searched only otherwise.
@@ -289,6 +336,115 @@ def reset_scenes(
     state.goal_measure[index] = goal_measure(poses, task.vehicle.length)
     state.progress[index] = start_progress
     state.metrics.reset(index, poses, 0.0, state.kin[index, kinematics.STEER], False)
+    if state.curvature_gain is not None:
+        state.curvature_gain.restart(index)
+
+
+def reset_banked_scenes(
+    state: BatchState,
+    task: TaskParams,
+    index: NDArray[np.int64],
+    bank: PlanBank,
+    episodes: NDArray[np.int64],
+) -> None:
+    """:func:`reset_scenes` of the bank's episodes ``episodes`` (rows of its tables) in the
+    scenes ``index`` (not all of the batch's, after its first reset), read from the bank's
+    tables by one kernel call (:func:`step_kernel.start_rows`): the same state, without an
+    :class:`EpisodeSpec` per scene (each is built when first asked for,
+    :class:`EpisodeSlots`) or Python work per scene beyond the actuator's lookup."""
+    if state.reference is None or len(index) == state.n:
+        raise ValueError("a reset from a bank's tables restarts some scenes of a started batch")
+    _check_rows("index", index, state.n)
+    t = bank.reset_tables
+    _check_rows("episodes", episodes, len(t.values))
+    vehicle = vehicle_preset(bank.spec.vehicle)  # the vehicle of the bank's scenes
+    state.episodes.set_banked(index.tolist(), bank, episodes.tolist())
+    _set_banked_actuators(state, task, vehicle, index, t.values[episodes[:, None], _LAG_COLUMNS])
+    where = t.where[episodes]
+    ref = state.reference.with_room_for(
+        int(where[:, _SAMPLES_COLUMN].max()), int(where[:, _PIECES_COLUMN].max())
+    )
+    state.reference = ref
+    old = state.errors  # kept by whoever holds them: the new errors are new arrays
+    errors = TrackingErrors(old.lateral.copy(), old.heading.copy(), old.along.copy())
+    state.errors = errors
+    tracker, expert = state.tracker, state.expert_tracker
+    step_kernel.start_rows(
+        index,
+        episodes,
+        t.values,
+        _START_VALUE_COLUMNS,
+        t.where,
+        _START_WHERE_COLUMNS,
+        t.words,
+        t.piece_bounds,
+        np.array([vehicle.length, vehicle.width, vehicle.rear_overhang]),
+        task.vehicle.length,
+        tuple(getattr(ref, name) for name in PATH_FIELDS),
+        ref.piece_start,
+        ref.piece_end,
+        ref.piece_count,
+        ref.speed,
+        state.kin,
+        state.steer_command,
+        state.steps,
+        state.boxes,
+        state.kerb_y,
+        state.far_y,
+        state.scene_features,
+        state.collided,
+        state.progress,
+        state.goal_measure,
+        (tracker.index, tracker.piece, tracker.done, expert.index, expert.piece, expert.done),
+        (errors.lateral, errors.heading, errors.along),
+        state.metrics.state_arrays(),
+    )
+    if state.curvature_gain is not None:
+        state.curvature_gain.restart(index)
+
+
+_START_VALUE_COLUMNS = np.array([VALUE_COLUMNS[name] for name in step_kernel.START_VALUES])
+_START_WHERE_COLUMNS = np.array([WHERE_COLUMNS[name] for name in step_kernel.START_WHERE])
+_LAG_COLUMNS = np.array([VALUE_COLUMNS[n] for n in ("steer_lag", "speed_lag", "wheelbase_scale")])
+_SAMPLES_COLUMN, _PIECES_COLUMN = WHERE_COLUMNS["samples"], WHERE_COLUMNS["piece_count"]
+
+
+def _check_rows(name: str, rows: NDArray[np.int64], n: int) -> None:
+    """``IndexError`` unless ``rows`` are int64 row numbers in [0, n) (kernels index with
+    them unchecked)."""
+    if rows.dtype != np.int64 or rows.ndim != 1:
+        raise IndexError(f"{name} must be a 1-d int64 array, got {rows.dtype} {rows.shape}")
+    if len(rows) and (rows.min() < 0 or rows.max() >= n):
+        raise IndexError(f"{name} must lie in [0, {n}), got {rows!r}")
+
+
+def _set_banked_actuators(
+    state: BatchState,
+    task: TaskParams,
+    vehicle: VehicleParams,
+    index: NDArray[np.int64],
+    lags: FloatArray,
+) -> None:
+    """The actuators of banked episodes in the scenes ``index``, as :func:`reset_scenes` finds
+    them from each episode's plant (``vehicle``, the scenes' preset, with its disturbed
+    wheelbase) and lags (``lags``: steer lag, speed lag and wheelbase scale of each): the
+    undisturbed ones share one object, found once."""
+    rows = index.tolist()
+    steer_lag, speed_lag, wheelbase_scale = lags.T
+    nominal = (wheelbase_scale == 1.0) & (steer_lag == 0.0) & (speed_lag == 0.0)
+    shared = None
+    for j, i in enumerate(rows):
+        if nominal[j]:
+            if shared is None:
+                shared = _actuator(vehicle, task.max_speed, 0.0, 0.0)
+            state.actuators[i] = shared
+        else:
+            scale, lag, slag = float(wheelbase_scale[j]), float(steer_lag[j]), float(speed_lag[j])
+            plant = vehicle  # EpisodeSpec.plant_vehicle
+            if scale != 1.0:
+                plant = vehicle.with_changes(wheelbase=vehicle.wheelbase * scale)
+            state.actuators[i] = _actuator(plant, task.max_speed, lag, slag)
+    state.actuator = _updated_actuator(state, rows)
 
 
 @lru_cache(maxsize=1024)
@@ -492,28 +648,28 @@ def observe_into(
 ) -> NDArray[np.float32]:
     """:func:`observe` written into the first columns of ``out`` ``(N, D + extra)``; with
     ``rows``, of those scenes only, into the first ``len(rows)`` rows of ``out``."""
-
-    def pick(a: NDArray[Any]) -> NDArray[Any]:
-        return a if rows is None else a[rows]
-
+    scenes = state.all_rows if rows is None else rows  # read in place by the kernels
+    if rows is not None:
+        _check_rows("rows", rows, state.n)
+    if out.shape[0] < len(scenes):
+        raise ValueError(f"out has {out.shape[0]} rows for the observations of {len(scenes)}")
     sensors = task.sensors
     step_kernel.observe_rows(
-        pick(state.kin),
+        state.kin,
         task.observation_scale,
-        pick(state.scene_features),
+        state.scene_features,
         sensors.mount_array(),
         sensors.direction_array(),
-        pick(state.boxes),
-        pick(state.kerb_y),
-        pick(state.far_y),
+        state.boxes,
+        state.kerb_y,
+        state.far_y,
         sensors.max_range,
+        scenes,
         out,
     )
     if with_reference:
         ref, err = state.reference, state.errors
         assert ref is not None
-        if rows is not None:
-            ref = ref.rows(rows)
         step_kernel.reference_rows(
             ref.s,
             ref.curvature,
@@ -522,15 +678,16 @@ def observe_into(
             ref.piece_end,
             ref.piece_count,
             ref.speed,
-            pick(state.tracker.index),
-            pick(state.tracker.piece),
-            pick(err.lateral),
-            pick(err.heading),
-            pick(err.along),
+            state.tracker.index,
+            state.tracker.piece,
+            err.lateral,
+            err.heading,
+            err.along,
             task.reference_scale,
             task.preview_spacing,
             task.preview_points,
             task.base_size,
+            scenes,
             out,
         )
     return out
@@ -614,6 +771,14 @@ class ParkingBatch:
         reset_scenes(self.state, self.task, index, episodes)
         if self.variant.expert_drives:  # the other scenes' expert actions stand
             self._update_expert_action(None if len(index) == self.n else index)
+
+    def reset_banked(
+        self, index: NDArray[np.int64], bank: PlanBank, rows: NDArray[np.int64]
+    ) -> None:
+        """:meth:`reset` with the bank's episodes ``rows`` (:func:`reset_banked_scenes`)."""
+        reset_banked_scenes(self.state, self.task, index, bank, rows)
+        if self.variant.expert_drives:
+            self._update_expert_action(index)
 
     def _update_expert_action(self, rows: NDArray[np.int64] | None = None) -> None:
         speed, rate = expert_commands(self.state, self.task, rows)

@@ -21,8 +21,8 @@ from park_env.core.geometry import BoolArray, FloatArray, pose_collides, wrapped
 from park_env.core.jit import kernel
 from park_env.sim.kinematics import step_row
 from park_env.sim.sensors import range_row
-from park_env.task.metrics import in_goal, update_row
-from park_env.task.tracking_kernels import error_row, follow_row, remaining_row
+from park_env.task.metrics import in_goal, start_at_rest_row, update_row
+from park_env.task.tracking_kernels import error_row, fill_stored_row, follow_row, remaining_row
 
 IntArray = NDArray[np.int64]
 
@@ -51,6 +51,125 @@ def goal_measure_of(x: float, y: float, heading: float, length: float) -> float:
 def goal_measure_rows(poses: FloatArray, length: float, out: FloatArray) -> None:
     for j in range(poses.shape[0]):
         out[j] = goal_measure_of(poses[j, 0], poses[j, 1], poses[j, 2], length)
+
+
+# What start_rows reads of a plan bank's tables, in the order of its column arguments:
+# the "values" table's (park_env.plan_bank.VALUE_COLUMNS) and the "where" table's.
+START_VALUES = (
+    "start_pose_x",
+    "start_pose_y",
+    "start_pose_heading",
+    "slot_length",
+    "goal_rear_gap",
+    "kerb_gap",
+    "parked_width",
+    "parked_length",
+    "street_width",
+    "lateral_offset",
+    "plan_speed",
+)
+START_WHERE = ("path_byte", "samples", "piece_first", "piece_count")
+
+
+@kernel
+def start_rows(
+    index: IntArray,
+    episodes: IntArray,
+    values: FloatArray,
+    value_columns: IntArray,
+    where: IntArray,
+    where_columns: IntArray,
+    words: FloatArray,
+    bounds: IntArray,
+    scene_vehicle: FloatArray,
+    goal_length: float,
+    ref: tuple[Any, ...],
+    ref_piece_start: IntArray,
+    ref_piece_end: IntArray,
+    ref_piece_count: IntArray,
+    ref_speed: FloatArray,
+    kin: FloatArray,
+    steer_command: FloatArray,
+    steps: IntArray,
+    boxes: FloatArray,
+    kerb_y: FloatArray,
+    far_y: FloatArray,
+    features: FloatArray,
+    collided: BoolArray,
+    progress: FloatArray,
+    goal_measure: FloatArray,
+    trackers: tuple[Any, ...],
+    errors: tuple[Any, ...],
+    acc: tuple[Any, ...],
+) -> None:
+    """Start the plan bank's episodes ``episodes`` in the scenes ``index``, in place (see
+    :func:`park_env.envs.batch.reset_banked_scenes`): at rest, steering 0, at the start of
+    their paths. Reads the bank's tables (``values`` and ``where``, their columns
+    :data:`START_VALUES` and :data:`START_WHERE` at ``value_columns`` and ``where_columns``;
+    paths in ``words``, pieces in ``bounds``) and writes the scene's obstacles and features
+    (``scene_vehicle``: the scene's ``[length, width, rear_overhang]``), its reference row
+    (``ref``: the path fields; :func:`park_env.task.tracking_kernels.fill_stored_row`), both
+    trackers (``trackers``: index, piece and done of each) and the errors at the path's start,
+    the goal measure (vehicle length ``goal_length``) and the metrics (``acc``)."""
+    length, width, rear_overhang = scene_vehicle[0], scene_vehicle[1], scene_vehicle[2]
+    rs = ref[4]
+    lateral, heading_error, along = errors
+    vc, wc = value_columns, where_columns
+    for j in range(index.shape[0]):
+        i, e = index[j], episodes[j]
+        x, y, heading = values[e, vc[0]], values[e, vc[1]], values[e, vc[2]]
+        slot, rear_gap, kerb_gap = values[e, vc[3]], values[e, vc[4]], values[e, vc[5]]
+        parked_width, parked_length = values[e, vc[6]], values[e, vc[7]]
+        street_width, lateral_offset = values[e, vc[8]], values[e, vc[9]]
+        kin[i, 0], kin[i, 1], kin[i, 2], kin[i, 3], kin[i, 4] = x, y, heading, 0.0, 0.0
+        steer_command[i] = 0.0
+        steps[i] = 0
+        collided[i] = False
+        # Scene.boxes, kerb_y, far_y and the scene features, as the Scene computes them
+        y0 = -width / 2
+        y1 = y0 + parked_width
+        x_behind = -rear_overhang - rear_gap
+        x_ahead = x_behind + slot
+        boxes[i, 0, 0], boxes[i, 0, 1] = x_behind - parked_length, x_behind
+        boxes[i, 1, 0], boxes[i, 1, 1] = x_ahead, x_ahead + parked_length
+        for b in range(2):
+            boxes[i, b, 2], boxes[i, b, 3] = y0, y1
+        kerb_y[i] = -(width / 2 + kerb_gap)
+        far_y[i] = street_width
+        features[i, 0] = slot / length
+        features[i, 1] = (slot - length - rear_gap) / length
+        features[i, 2] = rear_gap / length
+        features[i, 3] = lateral_offset / length
+        features[i, 4] = street_width / length
+        features[i, 5] = kerb_gap / width
+        count = where[e, wc[3]]
+        fill_stored_row(
+            ref,
+            ref_piece_start,
+            ref_piece_end,
+            i,
+            words,
+            where[e, wc[0]] // 8,
+            where[e, wc[1]],
+            bounds,
+            where[e, wc[2]],
+            count,
+        )
+        ref_piece_count[i] = count
+        ref_speed[i] = values[e, vc[10]]
+        # Progress 0: the path's first sample and piece, unless the path starts before s = 0.
+        start, piece = 0, 0
+        if rs[i, 0] < 0:
+            start = int(np.searchsorted(rs[i], 0.0))
+            piece = int(np.searchsorted(ref_piece_end[i], start))
+        trackers[0][i], trackers[1][i], trackers[2][i] = start, piece, False
+        trackers[3][i], trackers[4][i], trackers[5][i] = start, piece, False
+        lateral[i], heading_error[i], along[i] = error_row(
+            ref[0][i], ref[1][i], ref[2][i], start, x, y, heading
+        )
+        goal_measure[i] = goal_measure_of(x, y, heading, goal_length)
+        progress[i] = 0.0
+        start_at_rest_row(i, acc, x, y, heading)
 
 
 @kernel
@@ -227,27 +346,30 @@ def observe_rows(
     kerb_y: FloatArray,
     far_y: FloatArray,
     max_range: float,
+    rows: IntArray,
     out: NDArray[np.float32],
 ) -> None:
-    """The base observation (see :mod:`park_env.envs.batch`) into ``out[:, :12 + S]``.
+    """The base observation (see :mod:`park_env.envs.batch`) of scene ``rows[j]`` into
+    ``out[j, :12 + S]``.
 
     ``scale``: ``[length, max_speed, max_steer]``.
     """
     length, max_speed, max_steer = scale[0], scale[1], scale[2]
     nf = scene_features.shape[1]
     readings = np.empty(mounts.shape[0])
-    for j in range(kin.shape[0]):
-        x, y, heading = kin[j, 0], kin[j, 1], kin[j, 2]
+    for j in range(rows.shape[0]):
+        r = rows[j]
+        x, y, heading = kin[r, 0], kin[r, 1], kin[r, 2]
         out[j, 0] = x / length
         out[j, 1] = y / length
         out[j, 2] = np.cos(heading)
         out[j, 3] = np.sin(heading)
-        out[j, 4] = kin[j, 3] / max_speed
-        out[j, 5] = kin[j, 4] / max_steer
+        out[j, 4] = kin[r, 3] / max_speed
+        out[j, 5] = kin[r, 4] / max_steer
         for f in range(nf):
-            out[j, 6 + f] = scene_features[j, f]
+            out[j, 6 + f] = scene_features[r, f]
         range_row(
-            x, y, heading, mounts, directions, boxes[j], kerb_y[j], far_y[j], max_range, readings
+            x, y, heading, mounts, directions, boxes[r], kerb_y[r], far_y[r], max_range, readings
         )
         for i in range(readings.shape[0]):
             out[j, 6 + nf + i] = readings[i] / max_range
@@ -271,10 +393,11 @@ def reference_rows(
     preview_spacing: float,
     preview_points: int,
     column: int,
+    rows: IntArray,
     out: NDArray[np.float32],
 ) -> None:
-    """The reference observation (see :mod:`park_env.envs.batch`) into
-    ``out[:, column : column + 8 + 2K]``.
+    """The reference observation (see :mod:`park_env.envs.batch`) of scene ``rows[j]`` into
+    ``out[j, column : column + 8 + 2K]``.
 
     ``scale``: ``[width, max_speed, length, min_radius]``. Preview point k is the first
     reference sample at or after the progress whose arc length reaches ``s + k · spacing``
@@ -283,29 +406,30 @@ def reference_rows(
     """
     width, max_speed, length, min_radius = scale[0], scale[1], scale[2], scale[3]
     m = s.shape[1]
-    for j in range(index.shape[0]):
-        i, p = index[j], piece[j]
-        d = direction[j, i]
-        end = piece_end[j, p]
-        last = p >= piece_count[j] - 1
-        next_start = piece_start[j, min(p + 1, piece_count[j] - 1)]
-        out[j, column + 0] = lateral[j] / width
-        out[j, column + 1] = np.sin(heading_error[j])
-        out[j, column + 2] = np.cos(heading_error[j])
-        out[j, column + 3] = d * speed[j] / max_speed
-        out[j, column + 4] = (s[j, i] - s[j, piece_start[j, p]] + d * along[j]) / length
-        out[j, column + 5] = remaining_row(s[j], end, i, d, along[j]) / length
+    for j in range(rows.shape[0]):
+        r = rows[j]
+        i, p = index[r], piece[r]
+        d = direction[r, i]
+        end = piece_end[r, p]
+        last = p >= piece_count[r] - 1
+        next_start = piece_start[r, min(p + 1, piece_count[r] - 1)]
+        out[j, column + 0] = lateral[r] / width
+        out[j, column + 1] = np.sin(heading_error[r])
+        out[j, column + 2] = np.cos(heading_error[r])
+        out[j, column + 3] = d * speed[r] / max_speed
+        out[j, column + 4] = (s[r, i] - s[r, piece_start[r, p]] + d * along[r]) / length
+        out[j, column + 5] = remaining_row(s[r], end, i, d, along[r]) / length
         if last:
-            out[j, column + 6] = curvature[j, end] * min_radius
+            out[j, column + 6] = curvature[r, end] * min_radius
             out[j, column + 7] = 0.0
         else:
-            out[j, column + 6] = curvature[j, next_start] * min_radius
-            out[j, column + 7] = direction[j, next_start]
+            out[j, column + 6] = curvature[r, next_start] * min_radius
+            out[j, column + 7] = direction[r, next_start]
         c = i
         for k in range(preview_points):
-            target = s[j, i] + preview_spacing * k
-            while c < m and s[j, c] < target:
+            target = s[r, i] + preview_spacing * k
+            while c < m and s[r, c] < target:
                 c += 1
             col = min(c, m - 1)
-            out[j, column + 8 + k] = curvature[j, col] * min_radius
-            out[j, column + 8 + preview_points + k] = direction[j, col]
+            out[j, column + 8 + k] = curvature[r, col] * min_radius
+            out[j, column + 8 + preview_points + k] = direction[r, col]

@@ -23,8 +23,9 @@ last one is in the info (SB3: ``infos[i]["terminal_observation"]``; gymnasium:
 from __future__ import annotations
 
 import time
+from collections.abc import Iterable, Sequence
 from dataclasses import replace
-from typing import Any
+from typing import Any, overload
 
 import gymnasium as gym
 import numpy as np
@@ -33,7 +34,15 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
-from park_env.envs.batch import FREE, RESIDUAL, TRACK, BatchStep, ParkingBatch, Variant
+from park_env.envs.batch import (
+    FREE,
+    RESIDUAL,
+    TRACK,
+    BatchStep,
+    EpisodeSlots,
+    ParkingBatch,
+    Variant,
+)
 from park_env.envs.parallel_parking import check_action, draw_episode, with_episode_limit
 from park_env.envs.parallel_parking_goal import (
     GOAL_SIZE,
@@ -53,7 +62,6 @@ from park_env.registration import (
     TRACK_ID,
 )
 from park_env.sim.kinematics import HEADING, STEER, X, Y
-from park_env.task.suites import EpisodeSpec
 from park_env.viz.render import ParkingRenderer
 
 VARIANTS = {FREE_ID: FREE, TRACK_ID: TRACK, RESIDUAL_ID: RESIDUAL}
@@ -108,7 +116,6 @@ class BatchedScenes:
         self.config = self.variant.config(config)
         self.batch = ParkingBatch(num_envs, self.variant, self.config)
         self.rngs: list[np.random.Generator | None] = [None] * num_envs
-        self.episodes: list[EpisodeSpec | None] = [None] * num_envs
         self._started = False  # every scene has an episode (after the first reset)
         self.plan_bank: PlanBank | None = None
         self.use_plan_bank(plan_bank)
@@ -155,20 +162,54 @@ class BatchedScenes:
         self._started = True
         return self.batch.observe()
 
+    @property
+    def episodes(self) -> EpisodeSlots:
+        """Each scene's current episode (``None`` before the first reset)."""
+        return self.batch.state.episodes
+
     def _start(self, index: np.ndarray, options: list[dict[str, Any]] | None = None) -> None:
         start = time.perf_counter()
-        episodes = []
+        rngs = []
         for i in index.tolist():
             rng = self.rngs[i]
             if rng is None:
                 raise RuntimeError("reset the vector env before stepping it")
-            option = options[i] if options else None
-            episodes.append(draw_episode(rng, self.config, option, self.plan_bank))
-        for i, ep in zip(index.tolist(), episodes, strict=True):
-            self.episodes[i] = ep
-        self.batch.reset(index, episodes)
+            rngs.append(rng)
+        if not options and self._reads_bank_tables(index):
+            self._start_from_bank(index, rngs)
+        else:
+            episodes = [
+                draw_episode(rng, self.config, options[i] if options else None, self.plan_bank)
+                for i, rng in zip(index.tolist(), rngs, strict=True)
+            ]
+            self.batch.reset(index, episodes)
         self.reset_seconds += time.perf_counter() - start
         self.resets += len(index)
+
+    def _reads_bank_tables(self, index: np.ndarray) -> bool:
+        """Whether the episodes of scenes ``index`` start from the bank's tables: some scenes
+        of a started batch, the suite's episodes as drawn (no curriculum start)."""
+        c = self.config
+        return (
+            self.plan_bank is not None
+            and self.batch.state.reference is not None
+            and len(index) < self.n
+            and c.start_share[1] == 0
+            and c.start_from == "start_pose"
+        )
+
+    def _start_from_bank(self, index: np.ndarray, rngs: list[np.random.Generator]) -> None:
+        """Start the next episodes of scenes ``index`` from the bank's tables where it holds
+        their generators' states, and plan the others (the same episodes either way)."""
+        assert self.plan_bank is not None
+        rows = self.plan_bank.draw_rows(rngs)
+        hit = rows >= 0
+        if hit.any():
+            self.batch.reset_banked(index[hit], self.plan_bank, rows[hit])
+        if not hit.all():
+            missed = np.flatnonzero(~hit).tolist()
+            episodes = [draw_episode(rngs[j], self.config, None) for j in missed]
+            self.batch.reset(index[missed], episodes)
 
     def step(
         self, actions: Any, autoreset: bool = True
@@ -232,6 +273,46 @@ class BatchedScenes:
             self._renderer = None
 
 
+class ResetInfos(Sequence[dict[str, Any]]):
+    """SB3's ``VecEnv.reset_infos`` of batched scenes: entry i is what a single env's ``reset``
+    returned in its info for scene i's current episode (``{}`` before its first reset), built
+    when first read after each reset, so an autoreset builds no info nobody reads."""
+
+    def __init__(self, scenes: BatchedScenes) -> None:
+        self._scenes = scenes
+        self._infos: list[dict[str, Any] | None] = [{} for _ in range(scenes.n)]
+
+    def restarted(self, scenes: Iterable[int]) -> None:
+        """Scenes ``scenes`` started new episodes: their infos are those of the new ones."""
+        for i in scenes:
+            self._infos[i] = None
+
+    def __len__(self) -> int:
+        return len(self._infos)
+
+    @overload
+    def __getitem__(self, i: int) -> dict[str, Any]: ...
+    @overload
+    def __getitem__(self, i: slice) -> list[dict[str, Any]]: ...
+    def __getitem__(self, i: int | slice) -> dict[str, Any] | list[dict[str, Any]]:
+        if isinstance(i, slice):
+            return [self[j] for j in range(len(self))[i]]
+        info = self._infos[i]
+        if info is None:
+            info = self._infos[i] = self._scenes.reset_info(range(len(self))[i])
+        return info
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Sequence) or isinstance(other, str):
+            return NotImplemented
+        return list(self) == list(other)
+
+    __hash__ = None  # type: ignore[assignment]  # mutable, as the list it stands for
+
+    def __repr__(self) -> str:
+        return repr(list(self))
+
+
 class ParkingVecEnv(VecEnv):
     """SB3 ``VecEnv`` over N batched scenes (see the module docstring).
 
@@ -251,6 +332,8 @@ class ParkingVecEnv(VecEnv):
         self.render_mode = render_mode
         self._actions: np.ndarray | None = None
         super().__init__(num_envs, self.scenes.observation_space, self.scenes.action_space)
+        # SB3's list of each scene's last reset info, as a sequence that builds them when read
+        self.reset_infos: ResetInfos = ResetInfos(self.scenes)  # type: ignore[assignment]
         self.metadata: dict[str, Any] = {
             "render_modes": ["rgb_array"],
             "autoreset_mode": AutoresetMode.SAME_STEP,
@@ -259,7 +342,7 @@ class ParkingVecEnv(VecEnv):
     def reset(self) -> np.ndarray:
         options = self._options if any(self._options) else None
         obs = self.scenes.reset(list(self._seeds), options)
-        self.reset_infos = [self.scenes.reset_info(i) for i in range(self.num_envs)]
+        self.reset_infos.restarted(range(self.num_envs))
         self._reset_seeds()
         self._reset_options()
         return obs
@@ -272,10 +355,13 @@ class ParkingVecEnv(VecEnv):
             raise RuntimeError("step_async must be called before step_wait")
         obs, out, infos, final = self.scenes.step(self._actions)
         dones = out.terminated | out.truncated
-        for i in np.flatnonzero(dones).tolist():
-            infos[i]["terminal_observation"] = final[i]
-            infos[i]["TimeLimit.truncated"] = bool(out.truncated[i] and not out.terminated[i])
-            self.reset_infos[i] = self.scenes.reset_info(i)  # as DummyVecEnv after an autoreset
+        ended = np.flatnonzero(dones).tolist()
+        if ended:
+            time_limit = (out.truncated & ~out.terminated).tolist()
+            for i in ended:
+                infos[i]["terminal_observation"] = final[i]
+                infos[i]["TimeLimit.truncated"] = time_limit[i]
+            self.reset_infos.restarted(ended)  # as DummyVecEnv after an autoreset
         return obs, out.reward.astype(np.float32), dones, infos
 
     @property

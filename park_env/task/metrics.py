@@ -476,6 +476,51 @@ def update_row(
 
 
 @kernel
+def start_at_rest_row(j: int, acc: tuple[Any, ...], x: float, y: float, heading: float) -> None:
+    """:meth:`MetricsAccumulator.reset` of episode ``j`` starting at rest, steering 0 and not
+    collided at the pose (x, y, heading); ``acc`` as in :func:`update_row`."""
+    (
+        _wheelbase,
+        _max_steer_rate,
+        tolerance,
+        pose,
+        speed,
+        steer,
+        curvature,
+        t,
+        path_length,
+        stops,
+        dry_steer,
+        max_curv_rate,
+        moving_time,
+        saturated_time,
+        track_max,
+        track_sq,
+        track_time,
+        collided,
+        has_moved,
+        goal_since,
+    ) = acc
+    pose[j, 0], pose[j, 1], pose[j, 2] = x, y, heading
+    speed[j] = 0.0
+    steer[j] = 0.0
+    curvature[j] = 0.0  # tan(0) / wheelbase
+    t[j] = 0.0
+    path_length[j] = 0.0
+    stops[j] = 0
+    dry_steer[j] = 0.0
+    max_curv_rate[j] = np.nan
+    moving_time[j] = 0.0
+    saturated_time[j] = 0.0
+    track_max[j] = np.nan
+    track_sq[j] = 0.0
+    track_time[j] = 0.0
+    collided[j] = False
+    has_moved[j] = 0.0 >= tolerance[3]
+    goal_since[j] = 0.0 if in_goal(x, y, heading, 0.0, tolerance) else np.nan
+
+
+@kernel
 def update_rows(
     acc: tuple[Any, ...],
     pose: FloatArray,

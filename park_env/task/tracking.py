@@ -157,6 +157,14 @@ class ReferenceBatch:
         self.speed[index] = speeds
         return self
 
+    def with_room_for(self, samples: int, pieces: int) -> ReferenceBatch:
+        """This batch, or one grown as :meth:`with_rows` grows it, with room for paths of
+        ``samples`` samples and ``pieces`` pieces (rows then written in place)."""
+        m, p = self.x.shape[1], self.piece_start.shape[1]
+        if samples <= m and pieces <= p:
+            return self
+        return _grown(self, *_with_room(max(m, samples), max(p, pieces)))
+
     def with_room(self) -> ReferenceBatch:
         """This batch padded with room for longer paths than its own (a quarter more samples,
         two more pieces), so that replacing rows seldom copies the whole batch; the padding

@@ -288,3 +288,29 @@ def fill_row(row: FloatArray, values: FloatArray) -> None:
     k = values.shape[0]
     row[:k] = values
     row[k:] = values[k - 1]
+
+
+@kernel
+def fill_stored_row(
+    columns: tuple[FloatArray, ...],
+    piece_start: IntArray,
+    piece_end: IntArray,
+    i: int,
+    words: FloatArray,
+    at: int,
+    samples: int,
+    bounds: IntArray,
+    first: int,
+    count: int,
+) -> None:
+    """Row ``i`` of a reference batch (``columns``: its path fields, then its piece bounds)
+    from a path stored column after column in ``words`` (``samples`` values per field from
+    ``at``) with its pieces in rows ``first`` … ``first + count − 1`` of ``bounds``, padded as
+    :func:`fill_row` pads (repeating the last sample and the last piece)."""
+    for f in range(len(columns)):
+        fill_row(columns[f][i], words[at + f * samples : at + (f + 1) * samples])
+    last = first + count - 1
+    for p in range(piece_start.shape[1]):
+        b = min(first + p, last)
+        piece_start[i, p] = bounds[b, 0]
+        piece_end[i, p] = bounds[b, 1]
