@@ -390,3 +390,44 @@ def test_expert_plan_replayed_as_a_log(suite):
             dt,
         )
     assert_same(acc.episode_metrics(0), m)
+
+
+def test_episode_metrics_kernel_gives_the_array_metrics_value_for_value():
+    # A batch in every state the definitions tell apart: in the goal or not, collided or not,
+    # moving steps or none, tracked or not, headings past ±π.
+    rng = np.random.default_rng(5)
+    n = 64
+    acc = MetricsAccumulator(n, VEHICLE.wheelbase, VEHICLE.max_steer_rate)
+    near_goal = rng.uniform(-0.03, 0.03, (n, 3)) * (rng.uniform(size=(n, 1)) < 0.4)
+    acc.reset(
+        np.arange(n),
+        near_goal + rng.uniform(-0.05, 0.05, (n, 3)) * (np.arange(n) % 3 == 0)[:, None],
+    )
+    for _ in range(6):
+        moving = rng.uniform(size=n) < 0.5
+        acc.update(
+            acc.pose
+            + rng.uniform(-0.02, 0.02, (n, 3))
+            + [0.0, 0.0, 4.0] * (rng.uniform(size=(n, 1)) < 0.1),
+            np.where(moving, rng.uniform(-0.5, 0.5, n), 0.0),
+            rng.uniform(-0.5, 0.5, n),
+            rng.uniform(-1.0, 1.0, n),
+            None,
+            rng.uniform(size=n) < 0.1,
+            DT,
+            np.where(rng.uniform(size=n) < 0.5, rng.uniform(0, 0.3, n), np.nan),
+        )
+    rows = rng.permutation(n)[:40]
+    arrays = acc.metrics(rows)
+    expected = [
+        {name: values.tolist()[k] for name, values in arrays.items()} for k in range(len(rows))
+    ]
+    got = acc.episodes_metrics(rows.tolist())
+    assert repr(got) == repr(expected)  # same values, digit for digit, and same Python types
+    kinds = {name: {type(m[name]) for m in got} for name in METRIC_NAMES}
+    assert kinds["success"] == {bool} and kinds["stops"] == {int} and kinds["time"] == {float}
+    assert {m["success"] for m in got} == {True, False}
+    assert any(math.isnan(m["steer_rate_sat"]) for m in got)
+    assert any(not math.isnan(m["track_err_rms"]) for m in got)
+    with pytest.raises(IndexError, match="64"):
+        acc.episodes_metrics([n])

@@ -11,12 +11,13 @@ from typing import Any
 
 import numpy as np
 import pytest
+from gymnasium.vector import AutoresetMode
 
 import park_env  # noqa: F401  (registers the env ids)
 from park_env import plan_bank
 from park_env.core.planner import Plan
 from park_env.envs.turnover import FixedActionDriver
-from park_env.envs.vector import ParkingVecEnv, ParkingVectorEnv
+from park_env.envs.vector import ParkingVecEnv, ParkingVectorEnv, make_vector_env
 from park_env.plan_bank import (
     BankedPlan,
     BankSpec,
@@ -258,3 +259,89 @@ def test_a_bank_of_another_format_has_another_key_and_is_refused(tmp_path, monke
     assert bank_key("romeo-4r", "standard") != key  # an old cache is never read: rebuilt
     with pytest.raises(ValueError, match="format 2"):
         PlanBank.open(bank.path)
+
+
+def scene_rollout(venv: Any, steps: int = 90) -> list[Any]:
+    """Everything a seeded gymnasium vector env returns, under actions held per episode."""
+    seeds = list(range(FIRST_SEED, FIRST_SEED + SCENES))
+    driver = FixedActionDriver(SCENES, np.random.default_rng(3))
+    obs, info = venv.reset(seed=seeds)
+    record: list[Any] = [repr(obs), *infos_record(info)]
+    actions = driver.start()
+    for _ in range(steps):
+        obs, reward, terminated, truncated, info = venv.step(actions)
+        record += [repr(obs), reward, terminated, truncated, *infos_record(info)]
+        actions = driver.next(terminated | truncated)
+    return record
+
+
+def infos_record(info: dict[str, Any]) -> list[Any]:
+    """A vector env's infos with the reset infos' plans as their paths and speeds (a banked
+    plan is the planner's field for field, not by repr)."""
+    info = dict(info)
+    plans = info.pop("plan", [])
+    info.pop("_plan", None)
+    record: list[Any] = [repr(info)]
+    for plan in plans:
+        if plan is not None:
+            record += [getattr(plan.path, f) for f in PATH_FIELDS] + [plan.speed]
+    return record
+
+
+# Episodes that end out of step (a tracking error limit ends some early), so autoresets
+# restart some scenes only: those read the bank's tables.
+OUT_OF_STEP = {"max_episode_steps": 25, "track_error_limit": 0.1}
+DISTURBED = {"suite": "disturbed", "max_episode_steps": 25, "track_error_limit": 0.02}
+TABLE_CASES = [
+    ("park_env/ParallelParking-v0", AutoresetMode.SAME_STEP, OUT_OF_STEP),
+    ("park_env/ParallelParkingTrack-v0", AutoresetMode.NEXT_STEP, OUT_OF_STEP),
+    ("park_env/ParallelParkingResidual-v0", AutoresetMode.SAME_STEP, DISTURBED),
+    (
+        "park_env/ParallelParkingResidual-v0",
+        AutoresetMode.NEXT_STEP,
+        {**DISTURBED, "observe_curvature_gain": True},
+    ),
+    ("park_env/ParallelParkingGoal-v0", AutoresetMode.SAME_STEP, OUT_OF_STEP),
+    ("park_env/ParallelParkingGoal-v0", AutoresetMode.NEXT_STEP, OUT_OF_STEP),
+]
+
+
+@pytest.mark.parametrize(("env_id", "mode", "config"), TABLE_CASES)
+def test_resets_from_the_banks_tables_start_the_planners_episodes(tmp_path, env_id, mode, config):
+    # The autoresets that restart some scenes read the bank's tables in one call; everything
+    # the env returns (observations, rewards, flags, infos with the metrics, the reset infos
+    # with their episode specs and plans) is that of planning every reset.
+    bank = small_bank(tmp_path, config.get("suite", "standard"))
+    planned = make_vector_env(env_id, SCENES, mode, config=config)
+    banked = make_vector_env(env_id, SCENES, mode, config=config, plan_bank=bank)
+    assert_identical(scene_rollout(planned), scene_rollout(banked))
+    assert banked.scenes.table_resets > 0
+    assert planned.scenes.table_resets == 0
+
+
+def test_sb3_resets_from_the_tables_read_the_episodes_only_when_asked(tmp_path):
+    bank = small_bank(tmp_path)
+    planned = ParkingVecEnv("park_env/ParallelParkingTrack-v0", SCENES, OUT_OF_STEP)
+    banked = ParkingVecEnv("park_env/ParallelParkingTrack-v0", SCENES, OUT_OF_STEP, plan_bank=bank)
+    assert_identical(rollout(planned, 60), rollout(banked, 60))
+    assert banked.scenes.table_resets > 0
+    # The reset infos read after the run are those of each scene's last episode, in either.
+    specs = [info["episode_spec"] for info in banked.reset_infos]
+    assert specs == [info["episode_spec"] for info in planned.reset_infos[:]]
+    assert len(set(map(repr, specs))) == SCENES
+    assert banked.reset_infos[-1] is banked.reset_infos[SCENES - 1]  # built once
+    assert banked.reset_infos == list(banked.reset_infos)
+
+
+def test_a_reset_from_the_tables_refuses_bad_rows(tmp_path):
+    bank = small_bank(tmp_path)
+    venv = ParkingVecEnv("park_env/ParallelParking-v0", SCENES, {}, plan_bank=bank)
+    venv.seed(FIRST_SEED)
+    venv.reset()
+    batch = venv.scenes.batch
+    with pytest.raises(IndexError, match="episodes must lie in"):
+        batch.reset_banked(np.array([0]), bank, np.array([len(bank) + 5]))
+    with pytest.raises(IndexError, match="index must lie in"):
+        batch.reset_banked(np.array([SCENES]), bank, np.array([0]))
+    with pytest.raises(ValueError, match="restarts some scenes"):
+        batch.reset_banked(np.arange(SCENES), bank, np.arange(SCENES))

@@ -122,6 +122,7 @@ class BatchedScenes:
         self.reset_seconds = 0.0  # wall time spent starting episodes (drawing and resetting)
         self.dynamics_seconds = 0.0  # wall time of the batch's steps (dynamics and rewards)
         self.resets = 0  # episodes started
+        self.table_resets = 0  # of those, started from a plan bank's tables in one call
         self.observation_space = gym.spaces.Box(*self.batch.observation_bounds(), dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
 
@@ -206,6 +207,7 @@ class BatchedScenes:
         hit = rows >= 0
         if hit.any():
             self.batch.reset_banked(index[hit], self.plan_bank, rows[hit])
+            self.table_resets += int(hit.sum())
         if not hit.all():
             missed = np.flatnonzero(~hit).tolist()
             episodes = [draw_episode(rngs[j], self.config, None) for j in missed]

@@ -364,12 +364,73 @@ class MetricsAccumulator:
 
     def episodes_metrics(self, indices: list[int]) -> list[dict[str, float]]:
         """:meth:`episode_metrics` of each episode in ``indices`` (computed for those
-        episodes only, together)."""
+        episodes only, together, by one kernel call: :func:`metric_rows`)."""
         if not indices:
             return []
-        values = self.metrics(np.asarray(indices, dtype=np.int64))
-        names, columns = list(values), [v.tolist() for v in values.values()]
-        return [dict(zip(names, row, strict=True)) for row in zip(*columns, strict=True)]
+        rows = np.asarray(indices, dtype=np.int64)
+        if rows.min() < 0 or rows.max() >= self.num_envs:
+            raise IndexError(f"episode indices must lie in [0, {self.num_envs}), got {indices}")
+        values = np.empty((len(rows), len(METRIC_NAMES)))
+        metric_rows(self.state_arrays(), rows, values)
+        return [_typed_metrics(row) for row in values.tolist()]
+
+
+def _typed_metrics(row: list[float]) -> dict[str, float]:
+    """A row of :func:`metric_rows` keyed by :data:`METRIC_NAMES`, with the types of
+    :meth:`MetricsAccumulator.metrics`' values (bool success and collision, int stops)."""
+    metrics: dict[str, Any] = dict(zip(METRIC_NAMES, row, strict=True))
+    metrics["success"] = row[_SUCCESS] != 0.0
+    metrics["collision"] = row[_COLLISION] != 0.0
+    metrics["stops"] = int(row[_STOPS])
+    return metrics
+
+
+_SUCCESS, _COLLISION, _STOPS = (METRIC_NAMES.index(n) for n in ("success", "collision", "stops"))
+
+
+@kernel
+def metric_rows(acc: tuple[Any, ...], rows: NDArray[np.int64], out: FloatArray) -> None:
+    """:meth:`MetricsAccumulator.metrics` of the episodes ``rows`` into ``out`` ``(k, 13)``,
+    columns in :data:`METRIC_NAMES` order (success and collision 1 or 0); ``acc`` as in
+    :func:`update_row`."""
+    (
+        _wheelbase,
+        _max_steer_rate,
+        _tolerance,
+        pose,
+        _speed,
+        _steer,
+        _curvature,
+        t,
+        path_length,
+        stops,
+        dry_steer,
+        max_curv_rate,
+        moving_time,
+        saturated_time,
+        track_max,
+        track_sq,
+        track_time,
+        collided,
+        _has_moved,
+        goal_since,
+    ) = acc
+    for k in range(rows.shape[0]):
+        j = rows[k]
+        success = not np.isnan(goal_since[j]) and not collided[j]
+        out[k, 0] = 1.0 if success else 0.0
+        out[k, 1] = 1.0 if collided[j] else 0.0
+        out[k, 2] = goal_since[j] if success else t[j]
+        out[k, 3] = path_length[j]
+        out[k, 4] = stops[j]
+        out[k, 5] = dry_steer[j]
+        out[k, 6] = max_curv_rate[j]
+        out[k, 7] = saturated_time[j] / moving_time[j] if moving_time[j] > 0 else np.nan
+        out[k, 8] = track_max[j]
+        out[k, 9] = np.sqrt(track_sq[j] / track_time[j]) if track_time[j] > 0 else np.nan
+        out[k, 10] = abs(pose[j, 0])
+        out[k, 11] = abs(pose[j, 1])
+        out[k, 12] = abs(wrapped(pose[j, 2]))
 
 
 _NO_VALUES = np.zeros(0)
