@@ -289,7 +289,8 @@ def infos_record(info: dict[str, Any]) -> list[Any]:
 
 
 # Episodes that end out of step (a tracking error limit ends some early), so autoresets
-# restart some scenes only: those read the bank's tables.
+# restart some scenes only; and together (the limit ends all): every autoreset reads the
+# bank's tables.
 OUT_OF_STEP = {"max_episode_steps": 25, "track_error_limit": 0.1}
 DISTURBED = {"suite": "disturbed", "max_episode_steps": 25, "track_error_limit": 0.02}
 TABLE_CASES = [
@@ -303,6 +304,7 @@ TABLE_CASES = [
     ),
     ("park_env/ParallelParkingGoal-v0", AutoresetMode.SAME_STEP, OUT_OF_STEP),
     ("park_env/ParallelParkingGoal-v0", AutoresetMode.NEXT_STEP, OUT_OF_STEP),
+    ("park_env/ParallelParkingTrack-v0", AutoresetMode.SAME_STEP, {"max_episode_steps": 25}),
 ]
 
 
@@ -336,12 +338,14 @@ def test_sb3_resets_from_the_tables_read_the_episodes_only_when_asked(tmp_path):
 def test_a_reset_from_the_tables_refuses_bad_rows(tmp_path):
     bank = small_bank(tmp_path)
     venv = ParkingVecEnv("park_env/ParallelParking-v0", SCENES, {}, plan_bank=bank)
+    batch = venv.scenes.batch
+    with pytest.raises(ValueError, match="of a started batch"):
+        batch.reset_banked(np.arange(SCENES), bank, np.arange(SCENES))
     venv.seed(FIRST_SEED)
     venv.reset()
-    batch = venv.scenes.batch
     with pytest.raises(IndexError, match="episodes must lie in"):
         batch.reset_banked(np.array([0]), bank, np.array([len(bank) + 5]))
     with pytest.raises(IndexError, match="index must lie in"):
         batch.reset_banked(np.array([SCENES]), bank, np.array([0]))
-    with pytest.raises(ValueError, match="restarts some scenes"):
-        batch.reset_banked(np.arange(SCENES), bank, np.arange(SCENES))
+    with pytest.raises(IndexError, match="int64"):
+        batch.reset_banked(np.array([0], dtype=np.int32), bank, np.array([0]))

@@ -348,12 +348,12 @@ def reset_banked_scenes(
     episodes: NDArray[np.int64],
 ) -> None:
     """:func:`reset_scenes` of the bank's episodes ``episodes`` (rows of its tables) in the
-    scenes ``index`` (not all of the batch's, after its first reset), read from the bank's
-    tables by one kernel call (:func:`step_kernel.start_rows`): the same state, without an
+    scenes ``index`` (after the batch's first reset), read from the bank's tables by one
+    kernel call (:func:`step_kernel.start_rows`): the same state, without an
     :class:`EpisodeSpec` per scene (each is built when first asked for,
     :class:`EpisodeSlots`) or Python work per scene beyond the actuator's lookup."""
-    if state.reference is None or len(index) == state.n:
-        raise ValueError("a reset from a bank's tables restarts some scenes of a started batch")
+    if state.reference is None:
+        raise ValueError("a reset from a bank's tables restarts scenes of a started batch")
     _check_rows("index", index, state.n)
     t = bank.reset_tables
     _check_rows("episodes", episodes, len(t.values))
@@ -778,7 +778,7 @@ class ParkingBatch:
         """:meth:`reset` with the bank's episodes ``rows`` (:func:`reset_banked_scenes`)."""
         reset_banked_scenes(self.state, self.task, index, bank, rows)
         if self.variant.expert_drives:
-            self._update_expert_action(index)
+            self._update_expert_action(None if len(index) == self.n else index)
 
     def _update_expert_action(self, rows: NDArray[np.int64] | None = None) -> None:
         speed, rate = expert_commands(self.state, self.task, rows)

@@ -188,13 +188,12 @@ class BatchedScenes:
         self.resets += len(index)
 
     def _reads_bank_tables(self, index: np.ndarray) -> bool:
-        """Whether the episodes of scenes ``index`` start from the bank's tables: some scenes
-        of a started batch, the suite's episodes as drawn (no curriculum start)."""
+        """Whether the episodes of scenes ``index`` start from the bank's tables: scenes of a
+        started batch, the suite's episodes as drawn (no curriculum start)."""
         c = self.config
         return (
             self.plan_bank is not None
             and self.batch.state.reference is not None
-            and len(index) < self.n
             and c.start_share[1] == 0
             and c.start_from == "start_pose"
         )
