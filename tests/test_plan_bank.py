@@ -333,6 +333,10 @@ def test_sb3_resets_from_the_tables_read_the_episodes_only_when_asked(tmp_path):
     assert len(set(map(repr, specs))) == SCENES
     assert banked.reset_infos[-1] is banked.reset_infos[SCENES - 1]  # built once
     assert banked.reset_infos == list(banked.reset_infos)
+    episodes = banked.scenes.episodes
+    assert episodes[-1] == episodes[SCENES - 1] == planned.scenes.episodes[SCENES - 1]
+    with pytest.raises(IndexError):
+        episodes[SCENES]
 
 
 def test_a_reset_from_the_tables_refuses_bad_rows(tmp_path):

@@ -176,6 +176,7 @@ class EpisodeSlots:
         return len(self._specs)
 
     def __getitem__(self, i: int) -> EpisodeSpec | None:
+        i = range(len(self._specs))[i]  # IndexError out of range; -1 is the last scene
         banked = self._banked.pop(i, None)
         if banked is not None:
             bank, row = banked
@@ -183,6 +184,7 @@ class EpisodeSlots:
         return self._specs[i]
 
     def __setitem__(self, i: int, episode: EpisodeSpec) -> None:
+        i = range(len(self._specs))[i]
         self._banked.pop(i, None)
         self._specs[i] = episode
 
