@@ -1,12 +1,12 @@
-# Tracking RL from scratch, third stage: the second stage's policy
-# (tracking_ppo_curriculum_continued.yaml, seed {seed}'s shipped file) trained on with a stronger
-# excess-curvature-rate term, so that it steers no more sharply per metre than the expert's
-# plans: the second stage's policies park 97-99 % of the held-out scenes but with a
-# `max_curv_rate` of 1.15-1.21 m^-2 against the expert's 0.81. The term there (weight 1 beyond
-# 0.8 m^-2) costs about 0.01 a step at 1.2 m^-2, a third of a step's progress at cruise speed, so
-# it barely counts; here weight 10 beyond 0.7 m^-2. Starts along the whole path (as stage 2),
-# the policy's own exploration noise, a small learning rate falling to 0.
-#   park-bench train --config configs/baselines/tracking_ppo_smooth.yaml --seed 0
+# Tracking RL from scratch, second stage of tracking_ppo_uniform.yaml: each seed's selected
+# policy trained on with a strong excess-curvature-rate term, so that it steers no more sharply
+# per metre than the expert's plans (the two-stage recipe's policies parked 97-99 % of the
+# held-out scenes with a `max_curv_rate` of 1.15-1.21 m^-2 against the expert's 0.81; its term,
+# weight 1 beyond 0.8 m^-2, costs about 0.01 a step at 1.2 m^-2, a third of a step's progress at
+# cruise speed, so it barely counted). Here weight 10 beyond 0.7 m^-2; starts along the whole
+# path as in the first stage, the policy's own exploration noise, a small learning rate falling
+# to 0. After the first stage's sweep:
+#   park-bench sweep --config configs/baselines/tracking_ppo_smooth.yaml --seeds 0-2
 name: tracking_ppo_smooth
 algo: ppo
 env_id: park_env/ParallelParkingTrack-v0
@@ -14,7 +14,10 @@ env_config:
   suite: standard
 train_env_config:
   track_error_limit: 0.25
+  start_share: [0.0, 0.97]
   reward:
+    collision_penalty: 3.0
+    piece_bonus: 5.0
     excess_curvature_rate: 10.0
     curvature_rate_limit: 0.7
 n_envs: 128
@@ -25,7 +28,7 @@ torch_threads: 1
 policy:
   net_arch: [128, 128]
   activation: tanh
-  log_std_init: -1.5
+  log_std_init: -0.5
 hyperparams:
   learning_rate: 1.0e-4
   learning_rate_schedule: linear
@@ -42,9 +45,4 @@ eval_freq: 500000
 eval_episodes: 64
 eval_envs: 64
 select_by: success
-init_policy: results/policies/tracking_ppo_curriculum_continued_seed{seed}.zip
-curriculum:
-  start_share: [0.0, 0.97]
-  step: 0.05
-  advance_at: 0.85
-  min_episodes: 512
+init_policy: runs/sweep_tracking_ppo_uniform/tracking_ppo_uniform_seed{seed}.zip
