@@ -96,3 +96,13 @@
   level: start
   policies: [results/baselines/sweeps/tracking_ppo_curriculum_continued_bound/tracking_ppo_curriculum_continued_seed0.zip, results/baselines/sweeps/tracking_ppo_curriculum_continued_bound/tracking_ppo_curriculum_continued_seed1.zip, results/baselines/sweeps/tracking_ppo_curriculum_continued_bound/tracking_ppo_curriculum_continued_seed2.zip]
   records: [results/baselines/sweeps/tracking_ppo_curriculum_continued_bound/tracking_ppo_curriculum_continued_seed0.run.json, results/baselines/sweeps/tracking_ppo_curriculum_continued_bound/tracking_ppo_curriculum_continued_seed1.run.json, results/baselines/sweeps/tracking_ppo_curriculum_continued_bound/tracking_ppo_curriculum_continued_seed2.run.json]
+- algorithm: PPO from scratch, one stage, starts uniform along the whole path, piece bonus (3 seeds)
+  task: tracking
+  level: start
+  policies: [results/baselines/sweeps/tracking_ppo_uniform/tracking_ppo_uniform_seed0.zip, results/baselines/sweeps/tracking_ppo_uniform/tracking_ppo_uniform_seed1.zip, results/baselines/sweeps/tracking_ppo_uniform/tracking_ppo_uniform_seed2.zip]
+  records: [results/baselines/sweeps/tracking_ppo_uniform/tracking_ppo_uniform_seed0.run.json, results/baselines/sweeps/tracking_ppo_uniform/tracking_ppo_uniform_seed1.run.json, results/baselines/sweeps/tracking_ppo_uniform/tracking_ppo_uniform_seed2.run.json]
+- algorithm: the same, then 3 M steps with the excess curvature-rate term at weight 10 (3 seeds; seeds 1 and 2 kept their first-stage policy by validation)
+  task: tracking
+  level: start
+  policies: [results/baselines/sweeps/tracking_ppo_smooth/tracking_ppo_smooth_seed0.zip, results/baselines/sweeps/tracking_ppo_smooth/tracking_ppo_smooth_seed1.zip, results/baselines/sweeps/tracking_ppo_smooth/tracking_ppo_smooth_seed2.zip]
+  records: [results/baselines/sweeps/tracking_ppo_smooth/tracking_ppo_smooth_seed0.run.json, results/baselines/sweeps/tracking_ppo_smooth/tracking_ppo_smooth_seed1.run.json, results/baselines/sweeps/tracking_ppo_smooth/tracking_ppo_smooth_seed2.run.json]
