@@ -157,6 +157,25 @@ def test_excess_curvature_rate_term_charges_steering_while_creeping_not_at_rest(
     assert np.all(expected[16:] == 0)  # driving with a gentle steering rate: free
 
 
+def test_curvature_rate_steps_term_charges_each_moving_step_above_the_limit():
+    # pull away while steering (the steps max_curv_rate's maximum comes from), cruise steering
+    # gently, stop, then reverse while steering hard
+    actions = np.array(
+        [[0.4, 1.0]] * 4 + [[1.0, 0.05]] * 10 + [[0.0, 0.0]] * 8 + [[-0.3, -1.0]] * 6
+    )
+    plain, states = _rewards_and_states({}, actions)
+    charged, states_too = _rewards_and_states({"curvature_rate_steps": 0.5}, actions)
+    np.testing.assert_array_equal(states, states_too)
+    wheelbase, rest, limit = 1.64, 0.01, 1.0
+    kappa = np.tan(states[:, 4]) / wheelbase
+    driven = np.hypot(np.diff(states[:, 0]), np.diff(states[:, 1]))
+    v0, v1 = states[:-1, 3], states[1:, 3]
+    moving = (np.abs(v0) >= rest) & (np.abs(v1) >= rest) & (np.sign(v0) == np.sign(v1))
+    above = moving & (driven > 0) & (np.abs(np.diff(kappa)) > limit * driven)
+    np.testing.assert_allclose(plain - charged, np.where(above, 0.5, 0.0), atol=1e-9)
+    assert above[:4].any() and above[22:].any() and not above[5:14].any()
+
+
 def test_wrong_way_term_charges_the_metres_driven_against_the_reference_piece():
     # From the start pose the first piece is the forward straight: reverse along it, then drive
     # forward along it.

@@ -67,6 +67,12 @@ class RewardWeights:
       its progress point never moves back, so without this term reversing along a forward
       piece, or driving on past the reversing point, costs nothing until the episode ends. 0
       (the default): no term.
+    * ``curvature_rate_steps``: reward subtracted per moving step (both its samples moving,
+      in one direction, as ``max_curv_rate`` counts them) whose curvature rate |Δκ| / Δs
+      exceeds ``curvature_rate_limit``. ``max_curv_rate`` is a maximum: one step of steering
+      while pulling away from a stop (9 mm driven) sets it, and ``excess_curvature_rate``
+      charges that step almost nothing (its excess |Δκ| is a hundredth of a radian per metre);
+      this term charges each such step the same. 0 (the default): no term.
     * ``piece_bonus``: reward, once per piece, when the progress point moves on to the next
       piece of the reference (tracking and residual envs; the others ignore it): the gear
       change at the reversing point and each stop-and-steer point passed. The progress term
@@ -86,6 +92,7 @@ class RewardWeights:
     curvature_rate_limit: float = 1.0
     wrong_way: float = 0.0
     piece_bonus: float = 0.0
+    curvature_rate_steps: float = 0.0
 
     def __post_init__(self) -> None:
         check_fields(self)

@@ -38,6 +38,7 @@ WEIGHT_NAMES = (
     "curvature_rate_limit",
     "wrong_way",
     "piece_bonus",
+    "curvature_rate_steps",
 )
 
 
@@ -226,7 +227,7 @@ def advance_rows(
     time_penalty, w_progress, curvature_change = weights[0], weights[1], weights[2]
     shaping, goal_bonus, collision_penalty = weights[3], weights[4], weights[5]
     excess_rate, rate_limit, wrong_way = weights[6], weights[7], weights[8]
-    piece_bonus = weights[9]
+    piece_bonus, rate_steps = weights[9], weights[10]
     for j in range(kin.shape[0]):
         phi_start = kin[j, 4]
         x_start, y_start, speed_start = kin[j, 0], kin[j, 1], kin[j, 3]
@@ -316,6 +317,11 @@ def advance_rows(
             excess = abs(kappa_after - kappa_before) - rate_limit * driven
             if excess > 0:
                 r -= excess_rate * excess
+        if rate_steps > 0 and abs(speed_start) >= rest_speed and abs(speed) >= rest_speed:
+            driven = np.hypot(x - x_start, y - y_start)
+            same_way = np.sign(speed_start) == np.sign(speed)
+            if same_way and driven > 0 and abs(kappa_after - kappa_before) > rate_limit * driven:
+                r -= rate_steps  # a moving step above the limit, as max_curv_rate sees it
         if reference_shaping:
             r -= shaping * track_error * dt
         if success:
