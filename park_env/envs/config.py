@@ -154,11 +154,12 @@ class EnvConfig:
       wrong way along it is not cut short; what a policy learning from scratch needs while it
       does not yet know which way to drive).
     * ``progress_along_reference``: the free env's step reward (the tracking and residual
-      envs always pay it so; the goal envs' ``compute_reward`` ignores it): the progress term pays for metres gained along the expert's reference path, as in
-      the tracking env, instead of the decrease of the goal distance, and ``wrong_way`` and
-      ``piece_bonus`` apply. A training aid: the goal distance grows along the forward
-      straight that every manoeuvre starts with, so the default progress term charges the
-      first half of the expert's own manoeuvre; the reference is never observed.
+      envs always pay it so; the goal envs' ``compute_reward`` ignores it): the progress term
+      pays for metres gained along the expert's reference path, as in the tracking env,
+      instead of the decrease of the goal distance, and ``wrong_way`` and ``piece_bonus``
+      apply. A training aid: the goal distance grows along the forward straight that every
+      manoeuvre starts with, so the default progress term charges the first half of the
+      expert's own manoeuvre; the reference is never observed.
     * ``observe_curvature_gain``: append the odometry's curvature-gain estimate ĝ
       (:mod:`park_env.sim.odometry`) to the observation as ``10 (ĝ − 1)``, one entry (before
       the residual env's expert action).
