@@ -7,6 +7,8 @@
 # reference is known when training, so the reward can say it. Starts along the whole path
 # (backplay), held near the policy it starts from; validation and the table from the scene's
 # start pose with the default reward, as always.
+# Result: validation 0.86-0.92 over its 3 M steps against 0.92 at its start, so select_by
+# kept the starting policy: no gain (results/baselines/README.md).
 #   park-bench train --config configs/baselines/free_bc_clone_ppo_reference.yaml
 name: free_bc_clone_ppo_reference
 algo: ppo

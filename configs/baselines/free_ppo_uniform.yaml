@@ -4,6 +4,8 @@
 # along the expert's path, the piece bonus at the gear change, the reference shaping): the
 # plan is known when training, never observed. Starts uniform along the expert's whole path;
 # validation from the start pose with the free env's default reward.
+# A probe so far: seed 0 stopped at 4 M steps with validation 0 throughout and a flat return
+# (the tracking env's run of the same recipe had begun to park by then); results/baselines.
 #   park-bench sweep --config configs/baselines/free_ppo_uniform.yaml --seeds 0-2
 name: free_ppo_uniform
 algo: ppo
