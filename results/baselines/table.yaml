@@ -106,3 +106,8 @@
   level: start
   policies: [results/baselines/sweeps/tracking_ppo_smooth/tracking_ppo_smooth_seed0.zip, results/baselines/sweeps/tracking_ppo_smooth/tracking_ppo_smooth_seed1.zip, results/baselines/sweeps/tracking_ppo_smooth/tracking_ppo_smooth_seed2.zip]
   records: [results/baselines/sweeps/tracking_ppo_smooth/tracking_ppo_smooth_seed0.run.json, results/baselines/sweeps/tracking_ppo_smooth/tracking_ppo_smooth_seed1.run.json, results/baselines/sweeps/tracking_ppo_smooth/tracking_ppo_smooth_seed2.run.json]
+- algorithm: the one-stage policy of seed 2, then 3 M steps with the curvature-rate steps term (its final checkpoint, not the one validation selected)
+  task: tracking
+  level: start
+  policies: [results/baselines/runs/tracking_ppo_smooth_steps_seed2.final.zip]
+  records: [results/baselines/sweeps/tracking_ppo_smooth_steps/tracking_ppo_smooth_steps_seed2.run.json]
