@@ -3,7 +3,9 @@
 # 0.7 m^-2 (as max_curv_rate counts them). As a second stage at weight 1 the term brought one
 # seed's max_curv_rate below the expert's but cost success in every seed
 # (tracking_ppo_smooth_steps.yaml); here it is part of the task from the start, at a fifth of
-# that weight. results/baselines/README.md.
+# that weight. Result, seeds 0 and 2 (15 M steps, 35-36 min each): validation 0 throughout, the
+# policies learnt to stand still (every move of an untrained policy pays the charge), so a
+# negative result: the term needs a policy that already parks. results/baselines/README.md.
 #   park-bench sweep --config configs/baselines/tracking_ppo_uniform_steps.yaml --seeds 0-2
 name: tracking_ppo_uniform_steps
 algo: ppo
