@@ -64,6 +64,7 @@ from park_env.core.planner import Plan, PlannerConfig, plan_parking
 from park_env.core.scene import Scene, SceneParams, build_scene
 from park_env.envs.config import EnvConfig
 from park_env.task.tracking import ReferenceBatch, TrackerParams, TrackerState, track
+from park_env.task.tracking_kernels import remaining_row
 
 # (× W, rad): a pose this near the driving line plans one shot from the line, as the expert
 # starts from a noisy start pose (the disturbed suite's noise std is 0.02 W, 1°).
@@ -427,7 +428,7 @@ class ReplanAgent(TrackingAgent):
         if command == 0 or lag <= 0 or abs(speed) <= 2 * creep:  # creeping: a short coast
             return command
         i, end = int(tracker.index[0]), int(ref.piece_end[0, tracker.piece[0]])
-        remaining = ref.s[0, end] - ref.s[0, i] - ref.direction[0, i] * along
+        remaining = remaining_row(ref.s[0], end, i, float(ref.direction[0, i]), along)
         coast = coast_distance(abs(speed), lag, actuator_of(config).max_accel)
         return 0.0 if remaining - abs(speed) * config.dt <= coast else command
 

@@ -21,7 +21,7 @@ from park_env.core.geometry import BoolArray, FloatArray, pose_collides, wrapped
 from park_env.core.jit import kernel
 from park_env.sim.kinematics import step_row
 from park_env.sim.sensors import range_row
-from park_env.task.metrics import in_goal, start_at_rest_row, update_row
+from park_env.task.metrics import in_goal, is_moving_step, start_at_rest_row, update_row
 from park_env.task.tracking_kernels import error_row, fill_stored_row, follow_row, remaining_row
 
 IntArray = NDArray[np.int64]
@@ -267,6 +267,7 @@ def advance_rows(
                 hit = True
         x, y, heading, speed, phi = kin[j, 0], kin[j, 1], kin[j, 2], kin[j, 3], kin[j, 4]
         rate = (phi - phi_start) / dt
+        driven = np.hypot(x - x_start, y - y_start)  # m, the chord of the step
         steps[j] += 1
         # Progress along the reference, the same for every driver (so a log replays it).
         i, p = follow_row(
@@ -304,7 +305,7 @@ def advance_rows(
                 d = rdir[j, i]
                 past_stop = remaining_row(rs[j], piece_end[j, p], i, d, along) < 0
                 if np.sign(speed) != d or past_stop:
-                    r -= wrong_way * np.hypot(x - x_start, y - y_start)
+                    r -= wrong_way * driven
             r += piece_bonus * (p - piece[j])  # the progress point's pieces only move on
         else:
             measure = goal_measure_of(x, y, heading, length)
@@ -313,14 +314,11 @@ def advance_rows(
         kappa_after = np.tan(phi) / wheelbase
         r -= curvature_change * abs(kappa_after - kappa_before)
         if excess_rate > 0 and not (abs(speed_start) < rest_speed and abs(speed) < rest_speed):
-            driven = np.hypot(x - x_start, y - y_start)
             excess = abs(kappa_after - kappa_before) - rate_limit * driven
             if excess > 0:
                 r -= excess_rate * excess
-        if rate_steps > 0 and abs(speed_start) >= rest_speed and abs(speed) >= rest_speed:
-            driven = np.hypot(x - x_start, y - y_start)
-            same_way = np.sign(speed_start) == np.sign(speed)
-            if same_way and driven > 0 and abs(kappa_after - kappa_before) > rate_limit * driven:
+        if rate_steps > 0 and is_moving_step(speed_start, speed, rest_speed) and driven > 0:
+            if abs(kappa_after - kappa_before) > rate_limit * driven:
                 r -= rate_steps  # a moving step above the limit, as max_curv_rate sees it
         if reference_shaping:
             r -= shaping * track_error * dt

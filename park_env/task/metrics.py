@@ -96,6 +96,13 @@ def tolerance_array(tolerance: SuccessTolerance) -> FloatArray:
 
 
 @kernel
+def is_moving_step(v0: float, v1: float, rest_speed: float) -> bool:
+    """Whether a step from speed ``v0`` to ``v1`` is a *moving step* of the definitions above:
+    neither sample at rest and the speed keeping its sign."""
+    return abs(v0) >= rest_speed and abs(v1) >= rest_speed and np.sign(v0) == np.sign(v1)
+
+
+@kernel
 def in_goal(x: float, y: float, heading: float, speed: float, tolerance: FloatArray) -> bool:
     """:func:`goal_reached` of one pose; ``tolerance`` from :func:`tolerance_array`."""
     return (
@@ -498,7 +505,7 @@ def update_row(
     rest0, rest1 = abs(v0) < rest_speed, abs(v1) < rest_speed
     rest_step = rest0 and rest1
     reversal = not rest0 and not rest1 and np.sign(v0) != np.sign(v1)
-    moving_step = not rest0 and not rest1 and not reversal
+    moving_step = is_moving_step(v0, v1, rest_speed)
     if (rest0 and not rest1 and has_moved[j]) or reversal:
         stops[j] += 1
     if not rest1:
