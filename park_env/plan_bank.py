@@ -286,8 +286,6 @@ TABLES = {
     # piece_bounds and number of pieces
     "where": np.int64,
 }
-_SCENE_END = len(SCENE_FIELDS)
-_START_POSE = _SCENE_END + 6  # the start pose's three columns in "values", then the speed
 POSE_NOISE_FIELDS = ("pose_noise_x", "pose_noise_y", "pose_noise_heading")
 START_POSE_FIELDS = ("start_pose_x", "start_pose_y", "start_pose_heading")
 # Column of each value in the "values" table, and of each entry in the "where" table.
@@ -297,6 +295,8 @@ VALUE_COLUMNS = {
         (*SCENE_FIELDS, *DISTURBANCE_FIELDS, *POSE_NOISE_FIELDS, *START_POSE_FIELDS, "plan_speed")
     )
 }
+_SCENE_END = len(SCENE_FIELDS)
+_START_POSE = VALUE_COLUMNS["start_pose_x"]  # the start pose's three columns, then the speed
 WHERE_COLUMNS = {
     name: k
     for k, name in enumerate(
@@ -529,7 +529,7 @@ class PlanBank:
         ][e].tolist()
         scene_values = dict(zip(SCENE_FIELDS, values[:_SCENE_END], strict=True))
         scene = Scene(**scene_values, vehicle=vehicle_preset(self.spec.vehicle))
-        d = values[_SCENE_END : _SCENE_END + 6]
+        d = values[_SCENE_END:_START_POSE]
         disturbance = Disturbance(d[0], d[1], d[2], (d[3], d[4], d[5]))
         # The path's columns are read in place (read-only): a reset copies them once, into
         # the batch's reference.
