@@ -192,14 +192,14 @@ def check_step(
     # The metrics undefined without a moving step (a vehicle that only crept below the rest
     # speed has a path length but none) are NaN together or not at all: one moving step
     # defines both.
-    defined_by_parent: dict[str, list[bool]] = {}
+    defined: set[str] = set()  # the info dicts in which one of them has a value
     for path, number in found:
         parent, _, name = path.rpartition(".")
-        if name in UNDEFINED_WITHOUT_MOVING:
-            defined_by_parent.setdefault(parent, []).append(not math.isnan(number))
+        if name in UNDEFINED_WITHOUT_MOVING and not math.isnan(number):
+            defined.add(parent)
     for path, number in found:
         parent, _, name = path.rpartition(".")
-        undefined_ok = name in UNDEFINED_WITHOUT_MOVING and not any(defined_by_parent[parent])
+        undefined_ok = name in UNDEFINED_WITHOUT_MOVING and parent not in defined
         if not math.isfinite(number) and not (undefined_ok and math.isnan(number)):
             counts.violation("non-finite info", f"{where}: {path} = {number}")
 
