@@ -18,7 +18,9 @@ One run, top to bottom (:func:`train`):
 4. Optional behaviour-cloning warm start from the expert (:mod:`agents.bc`).
    Optional reverse curriculum (``curriculum``): training episodes start on the expert's
    path near the goal, further back as the policy succeeds
-   (:class:`agents.train_config.CurriculumConfig`).
+   (:class:`agents.train_config.CurriculumConfig`). Optional reward curriculum
+   (``reward_curriculum``): reward terms ramped in once a validation's success rate reaches a
+   gate (:class:`agents.train_config.RewardCurriculumConfig`).
 5. ``model.learn`` with a progress bar, TensorBoard logs (when ``tensorboard`` is installed)
    and, every ``eval_freq`` env steps and once before training, a deterministic evaluation
    on the validation scenes (SB3's ``EvalCallback``; best model by mean return).
@@ -75,6 +77,7 @@ from agents.policy_file import read_weights
 from agents.provenance import git_sha, versions
 from agents.train_config import (
     CurriculumConfig,
+    RewardCurriculumConfig,
     TrainConfig,
     add_overrides_argument,
     load_config,
@@ -285,11 +288,13 @@ class ValidationCallback(EvalCallback):
         eval_env: VecEnv,
         scene_seed: int,
         select_by_success: Path | None = None,
+        max_curv_rate: float | None = None,
         **kwargs: Any,
     ) -> None:
         super().__init__(eval_env, **kwargs)
         self.scene_seed = scene_seed
         self.select_by_success = select_by_success  # save the best success − collision here
+        self.max_curv_rate = max_curv_rate  # checkpoints within it come first (selection_score)
         self.best_score = -np.inf
         self.history: list[dict[str, Any]] = []
         self._ended: list[dict[str, Any]] = []
@@ -360,12 +365,15 @@ class ValidationCallback(EvalCallback):
             "success_rate": _share(ended, "success"),
             "collision_rate": _share(ended, "collision"),
             "mean_time": _mean(ended, "time"),
+            "mean_max_curv_rate": _mean(ended, "max_curv_rate"),
             "wall_time_s": None,
         }
         self.history.append(record)
         self.logger.record("eval/collision_rate", record["collision_rate"])
+        if record["mean_max_curv_rate"] is not None:
+            self.logger.record("eval/mean_max_curv_rate", record["mean_max_curv_rate"])
         if self.select_by_success is not None:
-            score = (record["success_rate"] or 0.0) - (record["collision_rate"] or 0.0)
+            score = selection_score(record, self.max_curv_rate)
             if score > self.best_score:  # the first of equals: the earliest checkpoint
                 self.best_score = score
                 self.model.save(self.select_by_success)
@@ -378,8 +386,19 @@ def _share(rows: list[dict[str, Any]], key: str) -> float | None:
 
 
 def _mean(rows: list[dict[str, Any]], key: str) -> float | None:
-    values = [float(r[key]) for r in rows if r.get(key) is not None]
+    values = [float(r[key]) for r in rows if r.get(key) is not None and np.isfinite(r[key])]
     return float(np.mean(values)) if values else None
+
+
+def selection_score(record: dict[str, Any], max_curv_rate: float | None = None) -> float:
+    """A validation's score under ``select_by: success``: success rate minus collision rate,
+    plus 2 (more than the score's range) where the mean ``max_curv_rate`` is within
+    ``max_curv_rate``, so that any checkpoint within the bound beats every one outside it."""
+    score = (record["success_rate"] or 0.0) - (record["collision_rate"] or 0.0)
+    rate = record.get("mean_max_curv_rate")
+    if max_curv_rate is not None and rate is not None and rate <= max_curv_rate:
+        score += 2.0
+    return float(score)
 
 
 class StartCurriculum(BaseCallback):
@@ -435,6 +454,48 @@ class StartCurriculum(BaseCallback):
             self.ended = self.succeeded = 0
 
 
+class RewardCurriculum(BaseCallback):
+    """Brings the reward curriculum's terms in once a validation's success rate reaches its
+    gate (:class:`agents.train_config.RewardCurriculumConfig`), between rollouts. The ramp's
+    start is read from the validation history, so a resumed run continues it."""
+
+    def __init__(
+        self, curriculum: RewardCurriculumConfig, env: ParkingVecEnv, validation: ValidationCallback
+    ) -> None:
+        super().__init__()
+        self.curriculum = curriculum
+        self.env = env
+        self.validation = validation
+        reward = env.reward_weights
+        self.start = {k: float(getattr(reward, k)) for k in curriculum.weights}
+
+    def switched_on_at(self) -> int | None:
+        """Env steps at the first validation that reached the gate (``None``: none yet)."""
+        for record in self.validation.history:
+            if (record["success_rate"] or 0.0) >= self.curriculum.after_success:
+                return int(record["timesteps"])
+        return None
+
+    def _on_rollout_start(self) -> None:
+        weights = self.curriculum.weights_at(
+            self.model.num_timesteps, self.switched_on_at(), self.start
+        )
+        self.env.set_reward_weights(weights)
+        for name, weight in weights.items():
+            self.logger.record(f"reward/{name}", weight)
+
+    def _on_step(self) -> bool:
+        return True
+
+    def summary(self) -> dict[str, Any]:
+        """For the run record: when the ramp began and the weights it moves between."""
+        return {
+            "switched_on_at": self.switched_on_at(),
+            "from": self.start,
+            "to": dict(self.curriculum.weights),
+        }
+
+
 class WallClock(BaseCallback):
     """Stamps each validation record with the wall time since the run started."""
 
@@ -474,13 +535,15 @@ def sidecar(config: TrainConfig) -> dict[str, Any]:
     }
 
 
-def best_evaluation(history: list[dict[str, Any]], select_by: str) -> dict[str, Any] | None:
+def best_evaluation(
+    history: list[dict[str, Any]], select_by: str, max_curv_rate: float | None = None
+) -> dict[str, Any] | None:
     """The validation the shipped checkpoint comes from: the highest mean return, or
-    (``success``) the first with the highest success rate minus collision rate."""
+    (``success``) the first with the highest :func:`selection_score`."""
     if not history:
         return None
     if select_by == "success":
-        return max(history, key=lambda r: (r["success_rate"] or 0) - (r["collision_rate"] or 0))
+        return max(history, key=lambda r: selection_score(r, max_curv_rate))
     return max(history, key=lambda r: r["mean_reward"])
 
 
@@ -625,6 +688,7 @@ def train(
     rl_time = 0.0
     validation: ValidationCallback | None = None
     curriculum: StartCurriculum | None = None
+    reward_curriculum: RewardCurriculum | None = None
     checkpoints: PeriodicCheckpoint | None = None
     env: VecEnv | None = None
 
@@ -668,6 +732,7 @@ def train(
                 log_path=str(run_dir),
                 best_model_save_path=str(run_dir) if config.select_by == "mean_reward" else None,
                 select_by_success=run_dir / "best_model" if config.select_by == "success" else None,
+                max_curv_rate=config.select_max_curv_rate,
                 deterministic=True,
                 warn=False,
             )
@@ -682,6 +747,12 @@ def train(
         if config.curriculum is not None:
             curriculum = StartCurriculum(config.curriculum, batched_env(env))
             callbacks.append(curriculum)
+        if config.reward_curriculum is not None:
+            assert validation is not None  # the config requires validations
+            reward_curriculum = RewardCurriculum(
+                config.reward_curriculum, batched_env(env), validation
+            )
+            callbacks.append(reward_curriculum)
         if previous is not None:
             if validation is not None and previous.get("validation") is not None:
                 validation.restore(previous["validation"], run_dir)
@@ -729,7 +800,7 @@ def train(
         shutil.copyfile(chosen, tmp)
         os.replace(tmp, policy)
     history = validation.history if validation is not None else []
-    best_eval = best_evaluation(history, config.select_by)
+    best_eval = best_evaluation(history, config.select_by, config.select_max_curv_rate)
     run.update(
         {
             "status": "interrupted" if interrupted else "completed",
@@ -751,6 +822,7 @@ def train(
             "checkpoints": [] if checkpoints is None else checkpoints.written,
             "bc": bc_record,
             "curriculum": None if curriculum is None else curriculum.history,
+            "reward_curriculum": None if reward_curriculum is None else reward_curriculum.summary(),
             "plan_bank": {
                 name: {"file": str(b.path), "episodes": len(b), "read": b.hits, "planned": b.misses}
                 for name, b in banks.items()

@@ -34,6 +34,10 @@ A config file holds one mapping::
                                        # CurriculumConfig
     select_by: mean_reward             # shipped checkpoint: best validation mean_reward, or
                                        # success (success rate minus collision rate)
+    select_max_curv_rate: null         # with select_by: success, checkpoints whose validation
+                                       # mean max_curv_rate is at most this come first
+    reward_curriculum: null            # reward terms brought in once the policy parks, see
+                                       # RewardCurriculumConfig
     plan_bank_episodes: 0              # batched: episodes per training scene planned ahead
 
 ``plan_bank_episodes`` (batched only): before training, the first this many episodes of every
@@ -77,7 +81,7 @@ BATCHED_ENV_IDS = BATCHED_IDS
 def _check_fields(obj: Any, section: str) -> None:
     hints = typing.get_type_hints(type(obj))
     for f in fields(obj):
-        if f.name in ("env_config", "train_env_config"):
+        if f.name in ("env_config", "train_env_config", "weights"):
             continue  # EnvConfig checks these
         value = getattr(obj, f.name)
         if hasattr(type(value), "__dataclass_fields__"):
@@ -447,6 +451,61 @@ class CurriculumConfig:
 
 
 @dataclass(frozen=True)
+class RewardCurriculumConfig:
+    """Reward terms switched on once the policy parks, for the batched envs.
+
+    A term that a policy can avoid by standing still (a charge per moving step, say) stops an
+    RL run from scratch from ever learning to park; brought in after it parks, it shapes the
+    policy it has. The weights move from the training env's to ``weights``:
+
+    * ``weights``: reward term → its weight at the end of the ramp (names and values as in the
+      env config's ``reward``).
+    * ``after_success``: the ramp begins at the first validation (``eval_freq``) whose success
+      rate reaches this share, the initial policy's included.
+    * ``ramp_steps``: env steps over which the weights move linearly to ``weights`` (0: at
+      once). They change between rollouts.
+    """
+
+    weights: Mapping[str, float] = field(default_factory=dict)
+    after_success: float = 0.8
+    ramp_steps: int = 1_000_000
+
+    def __post_init__(self) -> None:
+        _check_fields(self, "reward_curriculum")
+        if not isinstance(self.weights, Mapping) or not self.weights:
+            raise ValueError(
+                f"reward_curriculum.weights must be a non-empty mapping of reward terms to "
+                f"weights, got {self.weights!r}"
+            )
+        try:  # the env config's own check of the terms and values
+            EnvConfig.from_overrides(None, {"reward": dict(self.weights)})
+        except ValueError as e:
+            raise ValueError(f"reward_curriculum.weights: {e}") from None
+        object.__setattr__(
+            self, "weights", types.MappingProxyType({k: float(v) for k, v in self.weights.items()})
+        )
+        if not 0 < self.after_success <= 1:
+            raise ValueError(
+                f"reward_curriculum.after_success must be in (0, 1], got {self.after_success!r}"
+            )
+        _positive(self, "reward_curriculum", ("ramp_steps",), strict=False)
+
+    def weights_at(
+        self, steps: int, switched_on_at: int | None, start: Mapping[str, float]
+    ) -> dict[str, float]:
+        """The curriculum's terms' weights after ``steps`` env steps, the ramp having begun at
+        ``switched_on_at`` (``None``: not yet) from the ``start`` weights."""
+        if switched_on_at is None:
+            return {k: start[k] for k in self.weights}
+        done = (
+            1.0
+            if self.ramp_steps == 0
+            else min(1.0, max(0.0, (steps - switched_on_at) / self.ramp_steps))
+        )
+        return {k: start[k] + (w - start[k]) * done for k, w in self.weights.items()}
+
+
+@dataclass(frozen=True)
 class TrainConfig:
     """One training run (see the module docstring)."""
 
@@ -474,6 +533,8 @@ class TrainConfig:
     init_log_std: tuple[float, ...] | None = None
     curriculum: CurriculumConfig | None = None
     select_by: Literal["mean_reward", "success"] = "mean_reward"
+    select_max_curv_rate: float | None = None
+    reward_curriculum: RewardCurriculumConfig | None = None
     plan_bank_episodes: int = 0
 
     def __post_init__(self) -> None:
@@ -542,6 +603,20 @@ class TrainConfig:
                     "env_config.start_share (or the level's) and curriculum both set the "
                     "episode starts; keep one"
                 )
+        if self.select_max_curv_rate is not None:
+            _positive(self, "config", ("select_max_curv_rate",))
+            if self.select_by != "success" or self.eval_freq == 0:
+                raise ValueError(
+                    "select_max_curv_rate needs select_by: success and eval_freq > 0, got "
+                    f"select_by {self.select_by!r}, eval_freq {self.eval_freq!r}"
+                )
+        if self.reward_curriculum is not None:
+            if self.vectorised != "batched":
+                raise ValueError(
+                    f"reward_curriculum needs vectorised: batched, got {self.vectorised!r}"
+                )
+            if self.eval_freq == 0:
+                raise ValueError("reward_curriculum needs validations (eval_freq > 0), got 0")
         start = self.bc is not None or self.init_policy is not None
         if self.clone_regulariser is not None and (not start or self.algo != "ppo"):
             raise ValueError(
@@ -599,6 +674,8 @@ class TrainConfig:
         out: dict[str, Any] = {}
         for f in fields(self):
             value = getattr(self, f.name)
+            if isinstance(value, RewardCurriculumConfig):  # asdict cannot copy its mapping
+                value = {g.name: _plain(getattr(value, g.name)) for g in fields(value)}
             out[f.name] = asdict(value) if hasattr(value, "__dataclass_fields__") else value
         out["env_config"] = _plain(self.env_config)
         out["train_env_config"] = _plain(self.train_env_config)
@@ -641,6 +718,7 @@ def config_from_dict(values: Any, where: str = "config") -> TrainConfig:
         ("clone_regulariser", CloneRegulariserConfig),
         ("action_bound", ActionBoundConfig),
         ("curriculum", CurriculumConfig),
+        ("reward_curriculum", RewardCurriculumConfig),
     )
     for key, cls in sections:
         if values.get(key) is not None:

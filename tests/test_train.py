@@ -19,15 +19,18 @@ from agents.evaluate import evaluate
 from agents.learned import LearnedAgent
 from agents.train import (
     add_train_arguments,
+    best_evaluation,
     build_model,
     make_env,
     run_train,
     scene_seed_base,
+    selection_score,
     train,
 )
 from agents.train_config import (
     BCConfig,
     CurriculumConfig,
+    RewardCurriculumConfig,
     TrainConfig,
     apply_overrides,
     config_from_dict,
@@ -431,6 +434,123 @@ def test_curriculum_holds_the_starts_while_the_policy_fails(tmp_path):
         "{start_share: [0.5, 0.6], advance_at: 1.0, min_episodes: 1}",
     )
     assert history == [{"timesteps": 0, "start_share": [0.5, 0.6]}]
+
+
+# -- reward curriculum and curvature-rate selection ---------------------------------------------
+def _reward_curriculum_run(tmp_path, path, curriculum, extra=()):
+    config = load_config(
+        path,
+        [
+            "env_config.vehicle=car",
+            "env_config.suite=standard",
+            "n_envs=4",
+            "hyperparams.n_steps=64",
+            "hyperparams.batch_size=64",
+            "hyperparams.n_epochs=1",
+            "total_timesteps=512",
+            "eval_freq=256",
+            "eval_episodes=2",
+            "eval_envs=2",
+            f"reward_curriculum={curriculum}",
+            *extra,
+        ],
+    )
+    return train(config, tmp_path, command=["test"], progress=False).run
+
+
+def test_reward_curriculum_switches_on_at_the_first_validation_that_parks(tmp_path):
+    # The residual policy starts as the expert, which parks: the initial validation opens it.
+    run = _reward_curriculum_run(
+        tmp_path,
+        RESIDUAL,
+        "{weights: {curvature_rate_steps: 0.5}, after_success: 0.5, ramp_steps: 0}",
+    )
+    assert run["evaluations"][0]["success_rate"] >= 0.5
+    assert run["reward_curriculum"] == {
+        "switched_on_at": 0,
+        "from": {"curvature_rate_steps": 0.0},
+        "to": {"curvature_rate_steps": 0.5},
+    }
+    assert run["evaluations"][0]["mean_max_curv_rate"] > 0
+
+
+def test_reward_curriculum_waits_while_the_policy_fails(tmp_path):
+    run = _reward_curriculum_run(
+        tmp_path,
+        CONFIG_DIR / "shaping_on_ppo.yaml",
+        "{weights: {curvature_rate_steps: 0.5}, after_success: 1.0}",
+    )
+    assert all(e["success_rate"] < 1.0 for e in run["evaluations"])
+    assert run["reward_curriculum"]["switched_on_at"] is None
+
+
+def test_reward_curriculum_ramps_linearly_from_the_switch():
+    c = RewardCurriculumConfig(weights={"curvature_rate_steps": 1.0}, ramp_steps=100)
+    start = {"curvature_rate_steps": 0.2}
+    assert c.weights_at(500, None, start) == {"curvature_rate_steps": 0.2}
+    assert c.weights_at(40, 50, start) == {"curvature_rate_steps": 0.2}
+    assert c.weights_at(100, 50, start)["curvature_rate_steps"] == pytest.approx(0.6)
+    assert c.weights_at(10**6, 50, start) == {"curvature_rate_steps": 1.0}
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"weights": {"no_such_term": 1.0}}, "no_such_term"),
+        ({"weights": {"curvature_rate_steps": -1.0}}, "-1.0"),
+        ({"weights": {}}, "non-empty"),
+        ({"after_success": 0.0}, r"after_success must be in \(0, 1\], got 0.0"),
+        ({"ramp_steps": -5}, "ramp_steps must be >= 0, got -5"),
+    ],
+)
+def test_reward_curriculum_rejects_bad_values_by_name(changes, message):
+    with pytest.raises(ValueError, match=message):
+        RewardCurriculumConfig(**{"weights": {"curvature_rate_steps": 1.0}, **changes})
+
+
+def test_reward_curriculum_and_curvature_selection_need_their_parts():
+    base = {"name": "x", "algo": "ppo", "env_id": "park_env/ParallelParkingTrack-v0"}
+    with pytest.raises(ValueError, match="select_max_curv_rate needs select_by: success"):
+        config_from_dict({**base, "select_max_curv_rate": 0.8})
+    with pytest.raises(ValueError, match="reward_curriculum needs validations"):
+        config_from_dict(
+            {**base, "eval_freq": 0, "reward_curriculum": {"weights": {"wrong_way": 1.0}}}
+        )
+    with pytest.raises(ValueError, match="reward_curriculum needs vectorised: batched"):
+        config_from_dict(
+            {**base, "vectorised": "dummy", "reward_curriculum": {"weights": {"wrong_way": 1.0}}}
+        )
+
+
+def test_set_reward_weights_changes_the_training_reward_from_the_next_step():
+    def rewards(weights):
+        env = ParkingVecEnv("park_env/ParallelParkingTrack-v0", 2, {"vehicle": "car"})
+        env.seed(3)
+        env.reset()
+        if weights:
+            env.set_reward_weights(weights)
+        _, reward, _, _ = env.step(np.zeros((2, 2)))
+        env.close()
+        return reward
+
+    plain = rewards({})
+    charged = rewards({"time_penalty": 0.05 + 1.0})
+    np.testing.assert_allclose(plain - charged, 0.1)  # 1 per second over a 0.1 s step
+    env = ParkingVecEnv("park_env/ParallelParkingTrack-v0", 1, {"vehicle": "car"})
+    with pytest.raises(ValueError, match=r"unknown reward term\(s\) \['bogus'\]"):
+        env.set_reward_weights({"bogus": 1.0})
+    with pytest.raises(ValueError, match="wrong_way"):
+        env.set_reward_weights({"wrong_way": -1.0})
+
+
+def test_curvature_bound_ranks_checkpoints_within_it_first():
+    smooth = {"success_rate": 0.9, "collision_rate": 0.0, "mean_max_curv_rate": 0.7}
+    rough = {"success_rate": 1.0, "collision_rate": 0.0, "mean_max_curv_rate": 1.5}
+    assert selection_score(rough) > selection_score(smooth)
+    assert selection_score(smooth, 0.8) > selection_score(rough, 0.8)
+    assert best_evaluation([rough, smooth], "success", 0.8) is smooth
+    assert best_evaluation([rough, smooth], "success") is rough
+    assert best_evaluation([rough], "success", 0.8) is rough  # none within: the best outside
 
 
 # -- determinism -------------------------------------------------------------------------------

@@ -23,8 +23,8 @@ last one is in the info (SB3: ``infos[i]["terminal_observation"]``; gymnasium:
 from __future__ import annotations
 
 import time
-from collections.abc import Iterable, Sequence
-from dataclasses import replace
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import fields, replace
 from typing import Any, overload
 
 import gymnasium as gym
@@ -43,6 +43,7 @@ from park_env.envs.batch import (
     ParkingBatch,
     Variant,
 )
+from park_env.envs.config import RewardWeights
 from park_env.envs.parallel_parking import check_action, draw_episode, with_episode_limit
 from park_env.envs.parallel_parking_goal import (
     GOAL_SIZE,
@@ -152,6 +153,18 @@ class BatchedScenes:
         self.config = replace(self.config, max_episode_steps=steps)
         self.batch.config = self.config
         self.batch.task = replace(self.batch.task, max_episode_steps=steps)
+
+    def set_reward_weights(self, weights: Mapping[str, float]) -> None:
+        """The training reward's weights from the next step on (the config's ``reward``
+        entries, validated by :class:`RewardWeights`): a reward curriculum's step."""
+        known = [f.name for f in fields(self.config.reward)]
+        unknown = sorted(set(weights) - set(known))
+        if unknown:
+            raise ValueError(f"unknown reward term(s) {unknown}; known: {known}")
+        reward = replace(self.config.reward, **dict(weights))
+        self.config = replace(self.config, reward=reward)
+        self.batch.config = self.config
+        self.batch.task = replace(self.batch.task, reward=reward)
 
     def reset(
         self, seeds: list[int | None], options: list[dict[str, Any]] | None = None
@@ -379,6 +392,15 @@ class ParkingVecEnv(VecEnv):
     def set_episode_limit(self, steps: int) -> None:
         """See :meth:`BatchedScenes.set_episode_limit`."""
         self.scenes.set_episode_limit(steps)
+
+    def set_reward_weights(self, weights: Mapping[str, float]) -> None:
+        """See :meth:`BatchedScenes.set_reward_weights`."""
+        self.scenes.set_reward_weights(weights)
+
+    @property
+    def reward_weights(self) -> RewardWeights:
+        """The training reward's weights now."""
+        return self.scenes.config.reward
 
     def use_plan_bank(self, bank: PlanBank | None) -> None:
         """See :meth:`BatchedScenes.use_plan_bank`."""
