@@ -71,7 +71,9 @@ GRID_LP = 20
 BISECTION_TOLERANCE = 1e-3  # m
 # Side study: the closed forms model neither the kerb nor the car behind; vary both gaps.
 GAP_STUDY_KERB = (0.01, 0.03, 0.05, 0.1)  # × W (0.1: the default)
-GAP_STUDY_REAR = (0.0, 0.02, 0.05, 0.1)  # × L (0.1: the default for slots ≥ 1.2 L)
+# × L (0.1: the default for slots ≥ 1.2 L); not 0: the goal pose would touch the car behind,
+# and touching counts as a collision (build_scene refuses it).
+GAP_STUDY_REAR = (0.01, 0.02, 0.05, 0.1)
 GAP_STUDY_SLOTS = tuple(round(1.5 + 0.1 * k, 2) for k in range(11))  # × L
 
 
