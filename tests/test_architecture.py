@@ -24,6 +24,7 @@ LAYERS: dict[str, int] = {
     "park_env.sim": 1,
     "park_env.task": 2,
     "park_env.plan_bank": 2,
+    "park_env.analysis": 2,  # analyses of the planner over scenes: core only
     "park_env.viz": 3,
     "park_env.envs": 4,
     "agents": 5,
@@ -182,7 +183,10 @@ def test_importing_the_planner_loads_no_gymnasium() -> None:
 
 
 def test_importing_the_task_layer_loads_no_gymnasium() -> None:
-    loaded = imports_after("import park_env.task.suites, park_env.task.metrics, park_env.plan_bank")
+    loaded = imports_after(
+        "import park_env.task.suites, park_env.task.metrics, park_env.plan_bank, "
+        "park_env.analysis.planner_sweep_report"
+    )
     assert loaded == set()
 
 

@@ -1,0 +1,1 @@
+"""Analyses of the planner over families of scenes (core only: no gymnasium)."""
