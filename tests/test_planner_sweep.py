@@ -4,6 +4,7 @@ preset (the full sweep is ``scripts/planner_sweep.py``)."""
 from __future__ import annotations
 
 import math
+import re
 from typing import Any
 
 import pytest
@@ -31,12 +32,12 @@ def test_slot_factors_span_the_range() -> None:
 
 @pytest.mark.parametrize("step", [0.0, -0.1, math.nan, math.inf])
 def test_a_bad_slot_step_is_an_error_naming_it(step: float) -> None:
-    with pytest.raises(ValueError, match=f"got {step!r}"):
+    with pytest.raises(ValueError, match=re.escape(f"got {step!r}")):
         ps.slot_factors(step)
 
 
 def test_a_bad_street_gap_is_an_error_naming_it() -> None:
-    with pytest.raises(ValueError, match="got -0.5"):
+    with pytest.raises(ValueError, match=re.escape("got -0.5")):
         ps.sweep_street(vehicle_preset("car"), -0.5, SLOTS)
 
 
@@ -129,9 +130,6 @@ def test_the_csv_rows_leave_out_the_speed_ratio(car_sweep) -> None:
 
 
 def test_outcome_runs_along_the_slot_axis() -> None:
-    rows = [
-        {"slot_L": s, "outcome": o}
-        for s, o in [(1.2, "infeasible"), (1.3, "discontinuous"), (1.4, "continuous")]
-        + [(1.5, "continuous"), (1.6, "reduced_speed")]
-    ]
+    outcomes = ["infeasible", "discontinuous", "continuous", "continuous", "reduced_speed"]
+    rows = [{"slot_L": 1.2 + 0.1 * k, "outcome": o} for k, o in enumerate(outcomes)]
     assert outcome_runs(rows) == "none 1.20, disc 1.30, cont 1.40–1.50, reduced 1.60"
