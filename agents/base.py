@@ -32,7 +32,7 @@ import numpy as np
 from park_env import ENV_IDS
 from park_env.core.path import PathSamples
 from park_env.core.vehicle import vehicle_preset
-from park_env.envs.config import EnvConfig
+from park_env.envs.config import EnvConfig, ResolvedEnvConfig
 from park_env.registration import FREE_ID
 from park_env.sim.kinematics import ActuatorParams, make_state
 
@@ -81,7 +81,7 @@ class Agent(ABC):
         """Env config overrides beyond the evaluation's ``vehicle`` and ``suite``."""
         return {}
 
-    def config(self, suite: str = "standard") -> EnvConfig:
+    def config(self, suite: str = "standard") -> ResolvedEnvConfig:
         """The resolved config of the env this agent acts in, for ``suite``."""
         overrides = {"vehicle": self.vehicle, "suite": suite, **self.env_config}
         return EnvConfig.from_overrides(None, overrides).resolved()
@@ -119,7 +119,7 @@ class DrivenPlan:
     wheelbase: float
 
 
-def state_from_observation(observation: Any, config: EnvConfig) -> np.ndarray:
+def state_from_observation(observation: Any, config: ResolvedEnvConfig) -> np.ndarray:
     """The kinematic state ``(5,)`` (x, y, heading, speed, steer) from an observation.
 
     Uses only the observation's first six entries, ``x/L, y/L, cos θ, sin θ, v/v_max, φ/φmax``
@@ -132,7 +132,6 @@ def state_from_observation(observation: Any, config: EnvConfig) -> np.ndarray:
     if obs.ndim != 1 or obs.shape[0] < 6:
         raise ValueError(f"observation must be a vector of at least 6 entries, got {obs.shape}")
     v = config.vehicle_params
-    assert config.max_speed is not None  # resolved
     length = v.length
     return make_state(
         obs[0] * length,
@@ -143,7 +142,6 @@ def state_from_observation(observation: Any, config: EnvConfig) -> np.ndarray:
     )
 
 
-def actuator_of(config: EnvConfig) -> ActuatorParams:
+def actuator_of(config: ResolvedEnvConfig) -> ActuatorParams:
     """The nominal actuator of the config's vehicle (the controller's model of the plant)."""
-    assert config.max_speed is not None  # resolved
     return ActuatorParams.from_vehicle(config.vehicle_params, max_speed=config.max_speed)

@@ -20,7 +20,7 @@ import numpy as np
 from agents.base import DEFAULT_VEHICLE, Agent, actuator_of, state_from_observation
 from park_env.core.path import PathSamples
 from park_env.core.planner import Plan
-from park_env.envs.config import EnvConfig
+from park_env.envs.config import EnvConfig, ResolvedEnvConfig
 from park_env.task.tracking import ReferenceBatch, TrackerParams, TrackerState, track
 
 SPEED_ROUNDING = 1e-9  # relative: a command this far beyond v_max is rounding, not a request
@@ -42,7 +42,7 @@ class TrackingAgent(Agent):
             raise ValueError(f"speed must be a finite number > 0 m/s, got {speed!r}")
         self.tracker_params = tracker or TrackerParams()
         self.speed_override = speed
-        self._config: EnvConfig | None = None
+        self._config: ResolvedEnvConfig | None = None
         self._reference: ReferenceBatch | None = None
         self._tracker = TrackerState.start(1)
 
@@ -65,7 +65,6 @@ class TrackingAgent(Agent):
         path, speed = self.reference(plan)
         if self.speed_override is not None:
             speed = self.speed_override
-        assert config.max_speed is not None
         if speed > config.max_speed * (1 + SPEED_ROUNDING):
             raise ValueError(
                 f"{self.name}: reference speed {speed!r} m/s exceeds the env's max_speed "
@@ -91,7 +90,6 @@ class TrackingAgent(Agent):
             actuator_of(config).max_accel,
             self.tracker_params,
         )
-        assert config.max_speed is not None
         action = np.array([speed[0] / config.max_speed, rate[0] / v.max_steer_rate])
         # The tracker keeps within both limits; only rounding can step past ±1.
         return np.clip(action, -1.0, 1.0)

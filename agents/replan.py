@@ -62,7 +62,7 @@ from park_env.core.multi_move import SEARCH_STAGES, plan_multi_move
 from park_env.core.path import PathSamples
 from park_env.core.planner import Plan, PlannerConfig, plan_parking
 from park_env.core.scene import Scene, SceneParams, build_scene
-from park_env.envs.config import EnvConfig
+from park_env.envs.config import EnvConfig, ResolvedEnvConfig
 from park_env.task.tracking import ReferenceBatch, TrackerParams, TrackerState, track
 from park_env.task.tracking_kernels import remaining_row
 
@@ -270,7 +270,6 @@ class ReplanAgent(TrackingAgent):
         state = state_from_observation(observation, config)
         self._measure_lags(state)
         speed, rate = self._decide(state, self.wheelbase(observation, config))
-        assert config.max_speed is not None
         angle = float(
             np.clip(self._angle_command(state) + rate * config.dt, -v.max_steer, v.max_steer)
         )
@@ -474,9 +473,8 @@ class ReplanAgent(TrackingAgent):
         planned = scene.clearance(np.stack([x[near], y[near], h[near]], axis=1))
         return bool(np.any(left[near] < rules.clearance_share * planned))
 
-    def _parked(self, state: np.ndarray, config: EnvConfig) -> bool:
+    def _parked(self, state: np.ndarray, config: ResolvedEnvConfig) -> bool:
         tol = config.success  # the suite's tolerance (every suite keeps the contract's)
-        assert tol is not None  # resolved
         heading = abs(float(wrap_angle(state[2])))
         return bool(
             abs(state[0]) <= tol.longitudinal

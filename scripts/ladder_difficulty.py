@@ -78,7 +78,6 @@ def main() -> None:
         )
     c = EnvConfig().resolved()
     v = c.vehicle_params
-    assert c.success is not None and c.max_speed is not None
     step_travel = c.max_speed * c.dt
     sweep_steps = math.ceil(2 * v.max_steer / v.max_steer_rate / c.dt)
     still = c.success.stopped_speed / c.max_speed  # |speed action| that counts as stopped

@@ -10,6 +10,7 @@ import pytest
 
 from park_env.envs.config import (
     EnvConfig,
+    ResolvedEnvConfig,
     RewardWeights,
     SuccessTolerance,
     highway_env_config,
@@ -51,7 +52,7 @@ def test_to_dict_round_trips():
     c = EnvConfig.from_overrides(None, {"suite": "tight", "success": {"heading": 0.01}})
     assert EnvConfig.from_overrides(None, c.to_dict()) == c
     r = c.resolved()
-    assert EnvConfig.from_overrides(None, r.to_dict()) == r
+    assert EnvConfig.from_overrides(None, r.to_dict()).resolved() == r
 
 
 @pytest.mark.parametrize(
@@ -106,6 +107,17 @@ def test_resolved_fills_vehicle_and_suite_defaults():
     explicit = EnvConfig(max_episode_steps=50, max_speed=0.5).resolved()
     assert explicit.max_episode_steps == 50 and explicit.max_speed == 0.5
     assert c.dt == pytest.approx(0.1) and c.sim_dt == pytest.approx(0.1 / c.substeps)
+
+
+def test_a_resolved_config_has_every_derived_field():
+    r = EnvConfig(vehicle="car").resolved()
+    assert isinstance(r, ResolvedEnvConfig) and r.resolved() is r
+    assert r.to_dict() == EnvConfig.from_overrides(None, r.to_dict()).to_dict()
+    no_speed = r"ResolvedEnvConfig\.max_speed must be a number, got None"
+    with pytest.raises(ValueError, match=no_speed):
+        dataclasses.replace(r, max_speed=None)
+    with pytest.raises(TypeError, match="max_episode_steps"):
+        ResolvedEnvConfig(max_speed=1.0, sensor_range=1.0, preview_spacing=0.1)  # type: ignore[call-arg]
 
 
 def test_action_mapping():

@@ -106,9 +106,6 @@ class TaskParams:
     def from_config(config: EnvConfig) -> TaskParams:
         c = config.resolved()
         v = c.vehicle_params
-        assert c.max_speed is not None and c.max_episode_steps is not None
-        assert c.sensor_range is not None and c.preview_spacing is not None
-        assert c.success is not None
         # Enough substeps that no substep travels more than the contract's 2 cm at top speed,
         # so the collision check at substep ends is the contract's check of the executed path.
         travel = c.max_speed * c.dt

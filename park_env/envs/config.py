@@ -16,7 +16,8 @@ Action mapping (longitudinal mode ``"speed"``): the action is ``a = (a_speed, a_
 implements the mapping.
 
 Fields left ``None`` take a vehicle- or suite-dependent default; :meth:`EnvConfig.resolved`
-fills them in (use ``config.resolved().to_dict()`` for run records).
+fills them in and returns a :class:`ResolvedEnvConfig`, whose types say so (use
+``config.resolved().to_dict()`` for run records).
 """
 
 from __future__ import annotations
@@ -320,22 +321,27 @@ class EnvConfig:
         """s, duration of one integration substep."""
         return self.dt / self.substeps
 
-    def resolved(self) -> EnvConfig:
+    def resolved(self) -> ResolvedEnvConfig:
         """A copy with every ``None`` replaced by the value it stands for."""
+        if isinstance(self, ResolvedEnvConfig):
+            return self
         suite = get_suite(self.suite)
         v = self.vehicle_params
         steps = self.max_episode_steps
         if steps is None:
             steps = math.ceil(suite.time_limit(v) * self.policy_frequency)
-        return replace(
-            self,
-            max_episode_steps=steps,
-            max_speed=v.cruise_speed if self.max_speed is None else self.max_speed,
-            sensor_range=2.0 * v.length if self.sensor_range is None else self.sensor_range,
-            preview_spacing=(
-                0.1 * v.length if self.preview_spacing is None else self.preview_spacing
-            ),
-            success=suite.success if self.success is None else self.success,
+        given = {f.name: getattr(self, f.name) for f in fields(EnvConfig)}
+        return ResolvedEnvConfig(
+            **{
+                **given,
+                "max_episode_steps": steps,
+                "max_speed": v.cruise_speed if self.max_speed is None else self.max_speed,
+                "sensor_range": 2.0 * v.length if self.sensor_range is None else self.sensor_range,
+                "preview_spacing": (
+                    0.1 * v.length if self.preview_spacing is None else self.preview_spacing
+                ),
+                "success": suite.success if self.success is None else self.success,
+            }
         )
 
     def command_from_action(self, action: ArrayLike) -> tuple[FloatArray, FloatArray]:
@@ -350,6 +356,21 @@ class EnvConfig:
         return a[..., 0] * max_speed, a[..., 1] * v.max_steer_rate
 
 
+# The fields whose None means "derive it from the vehicle or the suite", narrowed to their
+# values. Keyword-only and without defaults (``field()``: a bare annotation would inherit the
+# base's None), so that a resolved config cannot be built without them.
+@dataclass(frozen=True, kw_only=True)
+class ResolvedEnvConfig(EnvConfig):
+    """An :class:`EnvConfig` with every derived field filled in (:meth:`EnvConfig.resolved`);
+    ``None`` in any of them is a ``ValueError`` naming it."""
+
+    max_episode_steps: int = field()
+    max_speed: float = field()
+    sensor_range: float = field()
+    preview_spacing: float = field()
+    success: SuccessTolerance = field()
+
+
 def highway_env_config(config: EnvConfig) -> dict[str, Any]:
     """The one place that speaks highway-env's config dialect (for its viewer and classes).
 
@@ -357,7 +378,6 @@ def highway_env_config(config: EnvConfig) -> dict[str, Any]:
     ``duration`` is the episode limit in seconds; ``scaling`` is px per metre for its viewer.
     """
     c = config.resolved()
-    assert c.max_episode_steps is not None  # resolved() fills it
     v = c.vehicle_params
     span = 4.0 * v.length  # show about four vehicle lengths across the frame
     return {
