@@ -4,7 +4,7 @@ For each policy (an SB3 zip with its sidecar) and each start share f, drives one
 each of N validation scenes (``validation_seed(i)``) starting stopped on the expert's path with
 the share f of it driven (the env's ``start_share = (f, f)``; f = 0 is the scene's start pose,
 the benchmark's task), deterministically, and writes a Markdown table and a CSV of the success
-and collision rates.
+and collision rates (:mod:`agents.success_by_start`).
 
     python scripts/success_by_start.py results/learned/shaping/*curriculum*_seed?/final_model.zip \\
         [--shares 0.9 0.7 0.5 0.3 0.0] [--episodes 32] [--out results/learned/shaping_by_start]
@@ -18,61 +18,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from stable_baselines3 import PPO
-
-from agents.bc import validate
-from agents.learned import read_sidecar, sidecar_path
-from park_env.envs.vector import ParkingVecEnv
-from park_env.task.suites import validation_seed
-
-COLUMNS = ("policy", "start_share", "episodes", "success_rate", "collision_rate")
-
-
-def success_by_start(
-    policy: Path, shares: Sequence[float], episodes: int
-) -> list[dict[str, object]]:
-    """One row per start share: the policy's success and collision rates there. The sidecar is
-    ``<policy>.json``, or for a model inside a run directory (``<run>/final_model.zip``) the
-    run's ``<run>.json``."""
-    in_run_dir = not sidecar_path(policy).is_file()
-    sidecar = read_sidecar(policy.parent if in_run_dir else policy)
-    if not sidecar:
-        raise ValueError(
-            f"no sidecar for {str(policy)!r}: neither {str(sidecar_path(policy))!r} "
-            f"nor {str(sidecar_path(policy.parent))!r}"
-        )
-    if sidecar["algo"] != "ppo":
-        raise ValueError(f"{policy}: only PPO policies are supported, got {sidecar['algo']!r}")
-    model = PPO.load(policy, device="cpu")
-    rows: list[dict[str, object]] = []
-    for share in shares:
-        config = {**sidecar["env_config"], "start_share": (share, share)}
-        env = ParkingVecEnv(sidecar["env_id"], episodes, config)
-        checked = validate(env, model.policy, validation_seed(0))
-        env.close()
-        rows.append(
-            {
-                "policy": f"{policy.parent.name}/{policy.stem}" if in_run_dir else policy.stem,
-                "start_share": share,
-                "episodes": episodes,
-                "success_rate": checked.success_rate,
-                "collision_rate": checked.collision_rate,
-            }
-        )
-    return rows
-
-
-def markdown(rows: list[dict[str, object]], shares: Sequence[float]) -> str:
-    policies = list(dict.fromkeys(str(r["policy"]) for r in rows))
-    head = "| policy | " + " | ".join(f"from {s:g}" for s in shares) + " |"
-    lines = [head, "|---|" + "---:|" * len(shares)]
-    for p in policies:
-        cells = []
-        for s in shares:
-            (row,) = [r for r in rows if r["policy"] == p and r["start_share"] == s]
-            cells.append(f"{row['success_rate']:.2f} ({row['collision_rate']:.2f})")
-        lines.append(f"| `{p}` | " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
+from agents.success_by_start import COLUMNS, markdown, report, success_by_start
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -94,12 +40,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         writer = csv.DictWriter(f, fieldnames=list(COLUMNS), lineterminator="\n")
         writer.writeheader()
         writer.writerows(rows)
-    table = markdown(rows, args.shares)
-    args.out.with_suffix(".md").write_text(
-        "Success rate (collision rate) from starts on the expert's path with the given share of "
-        f"it driven; {args.episodes} validation scenes each, deterministic policy.\n\n" + table
-    )
-    print(table, end="")
+    args.out.with_suffix(".md").write_text(report(rows, args.shares, args.episodes))
+    print(markdown(rows, args.shares), end="")
     return 0
 
 

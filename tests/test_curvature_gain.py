@@ -125,14 +125,18 @@ def test_the_estimated_teacher_needs_the_gain_entry():
     env.close()
 
 
-def test_teacher_script_writes_its_table(tmp_path, load_script):
-    script = load_script("residual_teacher")
-    out = tmp_path / "teacher.md"
-    argv = ["--episodes", "3", "--suites", "standard", "disturbed", "--out", str(out)]
-    assert script.main(argv) == 0
-    lines = out.read_text().splitlines()
+def test_the_teacher_table():
+    from agents import residual_teacher as rt
+
+    lines = rt.table_head(3)
+    for suite in ("standard", "disturbed"):
+        for plan in rt.PLANS:
+            for tracker in rt.TRACKERS:
+                lines.append(
+                    rt.table_row(suite, plan, tracker, rt.drive(suite, plan, tracker, 3), 3)
+                )
     standard = [line.split(" | ") for line in lines if line.startswith("| `standard`")]
-    combinations = [(plan, tracker) for plan in script.PLANS for tracker in script.TRACKERS]
+    combinations = [(plan, tracker) for plan in rt.PLANS for tracker in rt.TRACKERS]
     assert [(row[1], row[2]) for row in standard] == combinations
     # Without a mismatch the teacher's residual is 0 and every plan is the scene's own: every
     # combination drives the expert's episodes.
@@ -140,22 +144,40 @@ def test_teacher_script_writes_its_table(tmp_path, load_script):
     disturbed = [line.split(" | ") for line in lines if line.startswith("| `disturbed`")]
     for row in disturbed:  # the quarters hold every episode
         assert sum(int(q.split("/")[1]) for q in row[6].split(", ")) == 3
-    assert script.main(["--episodes", "0", "--out", str(out)]) == 2
+    with pytest.raises(ValueError, match="episodes must be at least 1, got 0"):
+        rt.drive("standard", rt.OWN, rt.EXPERT, 0)
+    with pytest.raises(ValueError, match="'nowhere'"):
+        rt.drive("standard", "nowhere", rt.EXPERT, 1)
 
 
-def test_outcomes_by_wheelbase_script(tmp_path, load_script):
-    from agents.evaluate import evaluate
+def test_outcomes_by_wheelbase(tmp_path):
+    import json
 
-    for suite in ("disturbed", "standard"):
-        evaluate(["expert"], suite, 4, 0, tmp_path / suite, "romeo-4r", 1, False)
-    script = load_script("outcomes_by_wheelbase")
-    out = tmp_path / "by_wheelbase"
-    assert script.main([str(tmp_path / "disturbed"), "--bins", "2", "--out", str(out)]) == 0
-    table = out.with_suffix(".md").read_text()
-    expert_row = next(line for line in table.splitlines() if line.startswith("| expert |"))
+    from agents.evaluate import evaluate, read_csv
+    from agents.wheelbase_outcomes import (
+        bin_of,
+        episode_plants,
+        markdown,
+        outcomes_by_bin,
+        save_figure,
+        wheelbase_edges,
+    )
+
+    evaluate(["expert"], "disturbed", 4, 0, tmp_path / "disturbed", "romeo-4r", 1, False)
+    run = json.loads((tmp_path / "disturbed" / "run.json").read_text())
+    rows = read_csv(tmp_path / "disturbed" / "metrics.csv")
+    edges = wheelbase_edges(run["suite"], 2)
+    scales, beyond = episode_plants(run)
+    bins = bin_of(scales, edges)
+    table = outcomes_by_bin(rows, bins, 2)
+    text = markdown(table, edges, tmp_path / "disturbed", rows, bins, beyond)
+    expert_row = next(line for line in text.splitlines() if line.startswith("| expert |"))
     counted = [cell.split("(")[-1].split(")")[0] for cell in expert_row.split("|")[2:-1]]
     assert sum(int(c.split("/")[1]) for c in counted) == 4  # every episode in one bin
-    assert out.with_suffix(".png").stat().st_size > 0
-    assert script.main([str(tmp_path / "standard"), "--out", str(out)]) == 2  # no mismatch
-    assert script.main([str(tmp_path / "missing"), "--out", str(out)]) == 2
-    assert script.main([str(tmp_path / "disturbed"), "--bins", "0", "--out", str(out)]) == 2
+    save_figure(table, edges, tmp_path / "by_wheelbase.png")
+    assert (tmp_path / "by_wheelbase.png").stat().st_size > 0
+    with pytest.raises(ValueError, match="no wheelbase mismatch"):
+        wheelbase_edges("standard", 4)
+    with pytest.raises(ValueError, match="bins must be at least 1, got 0"):
+        wheelbase_edges("disturbed", 0)
+    np.testing.assert_array_equal(bin_of([0.9, 1.0, 1.2], np.array([0.9, 1.0, 1.2])), [0, 1, 1])

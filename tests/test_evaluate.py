@@ -268,19 +268,25 @@ def test_a_policy_for_another_env_exits_2(policy_file, tmp_path, capsys):
     assert "observation space mismatch" in err and str(policy_file) in err
 
 
-def test_leaderboard_script(tmp_path, load_script):
-    script = load_script("leaderboard")
-    argv = ["--episodes", "2", "--agents", "expert,discontinuous", "--workers", "1"]
-    assert script.main([*argv, "--suites", "standard", "tight", "--out", str(tmp_path)]) == 0
-    table = (tmp_path / "leaderboard.md").read_text().splitlines()
-    rows = {line.split(" | ")[0][2:]: line for line in table if line.startswith("| ")}
+def test_the_leaderboard(tmp_path):
+    from agents.leaderboard import leaderboard, leaderboard_agents, reused_rows
+
+    specs = leaderboard_agents("expert,discontinuous")
+    assert specs == ["expert", "discontinuous"]
+    results = {
+        suite: evaluate(specs, suite, 2, 0, tmp_path / suite, "romeo-4r", 1, False).rows
+        for suite in ("standard", "tight")
+    }
+    text = leaderboard(results, specs, 2, "romeo-4r")
+    rows = {line.split(" | ")[0][2:]: line for line in text.splitlines() if line.startswith("| ")}
     assert set(rows) >= {"expert", "discontinuous"}
     assert rows["expert"].count("(2/2)") == 2  # the expert parks both scenes of both suites
     assert (tmp_path / "tight" / "summary.md").is_file()
-    # --reuse: the same table from the evaluations on disk, none run again
-    first = (tmp_path / "leaderboard.md").read_text()
-    reuse = ["--episodes", "2", "--suites", "standard", "tight", "--reuse", "--out", str(tmp_path)]
-    assert script.main(reuse) == 0
-    assert (tmp_path / "leaderboard.md").read_text() == first
-    assert script.main([*reuse[:1], "3", *reuse[2:]]) == 2  # recorded with 2 episodes
-    assert script.main([*argv, "--suites", "rainy", "--out", str(tmp_path)]) == 2
+    # The same table from the evaluations on disk, none run again.
+    reused = {suite: reused_rows(tmp_path / suite, suite, 2, "romeo-4r") for suite in results}
+    assert leaderboard(reused, specs, 2, "romeo-4r") == text
+    with pytest.raises(ValueError, match="not \\('standard', 'romeo-4r', 3, 0\\)"):
+        reused_rows(tmp_path / "standard", "standard", 3, "romeo-4r")  # recorded with 2
+    with pytest.raises(ValueError, match="no evaluation to reuse"):
+        reused_rows(tmp_path / "rainy", "rainy", 2, "romeo-4r")
+    assert leaderboard_agents(None)[2:4] == ["adaptive", "replan"]

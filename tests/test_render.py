@@ -134,19 +134,27 @@ def test_bad_input_raises():
         save_png(np.zeros((4, 4, 3)), "never.png")
 
 
-def test_episode_gif_script(tmp_path, load_script):
+def test_episode_gifs(tmp_path):
     from PIL import Image
 
-    script = load_script("episode_gif")
+    from agents.episode_gif import episode_frames, frame_ms, save_gif, side_by_side
+
+    frames, dt, info = episode_frames("expert", "car", "standard", 0, 50)
+    assert info["success"] and len(frames) > 2
     out = tmp_path / "episode.gif"
-    assert script.main(["--vehicle", "car", "--every", "50", "--out", str(out)]) == 0
+    save_gif(frames, out, frame_ms(dt, 50, 5.0))
     with Image.open(out) as gif:
-        assert gif.size == (600, 300) and gif.n_frames > 2
-    both = tmp_path / "both.gif"
-    argv = ["--vehicle", "car", "--every", "50", "--agent", "expert,replan", "--out", str(both)]
-    assert script.main(argv) == 0
-    with Image.open(both) as gif:
-        assert gif.size == (1200, 300)  # the two agents side by side
-    assert script.main(["--agent", "nobody", "--out", str(out)]) == 2
-    assert script.main(["--agent", "expert,", "--out", str(out)]) == 2
-    assert script.main(["--every", "0", "--out", str(out)]) == 2
+        assert gif.size == (600, 300) and gif.n_frames == len(frames)
+    replan, _, _ = episode_frames("replan", "car", "standard", 0, 50)
+    both = side_by_side([frames, replan], ["expert", "replan"])
+    assert len(both) == max(len(frames), len(replan))
+    assert both[0].shape == (300, 1200, 3)  # the two agents side by side
+    with pytest.raises(ValueError, match="nobody"):
+        episode_frames("nobody", "car", "standard", 0, 50)
+
+
+def test_gif_frame_times():
+    from agents.episode_gif import frame_ms
+
+    assert frame_ms(0.1, 4, 5.0) == 80
+    assert frame_ms(0.1, 1, 100.0) == 20  # no faster than GIF viewers show

@@ -1,0 +1,42 @@
+"""The scripts are drivers over library modules (tested with those): here only that each one
+starts, parses its arguments and turns bad input into exit status 2 with a message naming it."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def run_script(name: str, *args: str) -> subprocess.CompletedProcess[str]:
+    command = [sys.executable, str(ROOT / "scripts" / f"{name}.py"), *args]
+    return subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=300)
+
+
+@pytest.mark.parametrize("name", ["paper_check", "planner_sweep", "bench_vector"])
+def test_a_script_starts(name: str) -> None:
+    done = run_script(name, "--help")
+    assert done.returncode == 0 and "usage:" in done.stdout
+
+
+@pytest.mark.parametrize(
+    ("name", "args", "named"),
+    [
+        ("planner_sweep", ["--step", "0"], "--step"),
+        ("bench_vector", ["--seconds", "0"], "--seconds"),
+        ("episode_gif", ["--every", "0"], "--every"),
+        ("episode_gif", ["--agent", "expert,"], "--agent"),
+        ("residual_teacher", ["--episodes", "0"], "--episodes"),
+        ("outcomes_by_wheelbase", ["missing"], "missing"),
+        ("learning_curves", ["--runs", "missing"], "missing"),
+        ("success_by_start", ["policy.zip", "--episodes", "0"], "--episodes"),
+        ("leaderboard", ["--reuse", "--suites", "standard", "--out", "missing"], "missing"),
+    ],
+)
+def test_bad_input_is_exit_status_2_naming_it(name: str, args: list[str], named: str) -> None:
+    done = run_script(name, *args)
+    assert done.returncode == 2 and named in done.stderr
