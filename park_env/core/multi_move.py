@@ -39,6 +39,8 @@ and a reason.
 from __future__ import annotations
 
 import functools
+import heapq
+import itertools
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -93,13 +95,30 @@ class SearchStage:
     steer_at_stops: bool
     beam_width: int = BEAM_WIDTH
     max_moves: int = MAX_LEAVE_MOVES
+    # > 0: instead of the beam, a best-first search over arcs steered at their stops that may
+    # also lower the heading to gain room (:func:`climb`), expanding at most this many poses.
+    climb_expansions: int = 0
 
+
+# The climbing search (last stage): poses within CLIMB_GRID (m, rad) count as one; arcs are
+# checked CLIMB_STEP apart to find their longest free length; each move costs CLIMB_MOVE_COST in
+# the score, so that of two ways to the same progress the one with fewer moves comes first.
+CLIMB_GRID = 0.01
+CLIMB_STEP = 0.004
+CLIMB_MOVE_COST = 0.0005
+CLIMB_PEAKS = (1.0, -1.0, 0.0)  # × κmax, sign 1 raises the heading in the search's sense
+CLIMB_LENGTHS = (1.0, 0.5)  # × the longest free length of an arc: the lengths tried
+CLIMB_REACH = 0.5  # × vehicle length: the longest arc of the climbing search
+CLIMB_EXIT_SLACK = 0.02  # exits are tried at poses within this of the best score so far
 
 SEARCH_STAGES = (
     SearchStage(0.01, False),
     SearchStage(0.01, True),
     # Slots near 1.15 L: millimetres and more, shorter shuffles decide (docs/planner.md).
     SearchStage(0.007, True, beam_width=8, max_moves=24),
+    # Where the shuffles stall (wedged between the kerb or the car behind and the car ahead):
+    # climb out with moves that also lower the heading to gain lateral room.
+    SearchStage(0.007, True, climb_expansions=4000),
 )
 
 
@@ -436,6 +455,8 @@ def leave(
     :func:`shuffle_builders` family, signed so that it raises ``sense`` · heading), keeping the
     nodes with the best (heading, y), until an S-curve of ``line`` = (directions, mid headings)
     is free."""
+    if search.stage.climb_expansions > 0:
+        return climb(pose, sense, line, target_y, search)
     exit_directions, headings = line
     limits, checker = search.limits, search.checker
     cap = SHUFFLE_LENGTHS * checker.scene.vehicle.length
@@ -459,6 +480,161 @@ def leave(
         if not children:
             return None
         beam = select_beam(children, sense, checker.scene.vehicle.width, search.stage.beam_width)
+    return None
+
+
+# -- the climbing search (last stage) -------------------------------------------------------------
+def arc_poses(pose: Pose, curvature: float, direction: int, length: float) -> np.ndarray:
+    """``(M, 3)`` poses every CLIMB_STEP metres (from 0) along the arc of steering curvature
+    ``curvature`` (0: a straight) driven ``length`` metres in ``direction`` from ``pose``."""
+    s = np.arange(0.0, length + 1e-12, CLIMB_STEP)
+    x0, y0, h0 = pose
+    heading = h0 + direction * curvature * s
+    if curvature == 0:
+        x = x0 + direction * s * math.cos(h0)
+        y = y0 + direction * s * math.sin(h0)
+    else:
+        x = x0 + (np.sin(heading) - math.sin(h0)) / curvature
+        y = y0 - (np.cos(heading) - math.cos(h0)) / curvature
+    return np.stack([x, y, heading], axis=-1)
+
+
+def longest_free_arc(
+    pose: Pose, curvature: float, direction: int, search: _Search, cap: float
+) -> float:
+    """The longest length (≤ ``cap``) of the arc from ``pose`` that stays free of the search's
+    grown footprint also ``search.overrun`` metres further: the arc is checked every CLIMB_STEP
+    and cut one step before its first hit."""
+    poses = arc_poses(pose, curvature, direction, cap + search.overrun)
+    hits = search.checker.scene.collides(poses, search.checker.margin)
+    if not np.any(hits):
+        return cap
+    first = int(np.argmax(hits))
+    return max(0.0, (first - 1) * CLIMB_STEP - search.overrun)
+
+
+def steered_turn(change: float, direction: int, limits: TurnLimits) -> list[CurvaturePiece]:
+    """The turn by ``change`` (rad, signed) that starts steered at a standstill: an arc at κmax
+    (at less where the change is small), then the clothoid back to 0."""
+    magnitude = abs(change)
+    sign = math.copysign(1.0, change) * direction
+    k_max, sigma = limits.max_curvature, limits.sharpness
+    peak = min(k_max, math.sqrt(2 * sigma * magnitude))
+    arc = max(0.0, (magnitude - peak**2 / (2 * sigma)) / peak)
+    return [CurvaturePiece(sign * peak, 0.0, arc), clothoid_to(sign * peak, 0.0, sigma)]
+
+
+def steered_line_move(
+    pose: Pose, direction: int, mid_heading: float, target_y: float, limits: TurnLimits
+) -> tuple[float, list[CurvaturePiece], int] | None:
+    """As :func:`line_move`, but the first turn starts steered at a standstill
+    (:func:`steered_turn`). Returns the length, the pieces and how many pieces the first turn
+    has, or None."""
+    _, y0, h0 = pose
+    if abs(math.sin(mid_heading)) < 1e-6 or mid_heading == h0:
+        return None
+    first = steered_turn(mid_heading - h0, direction, limits)
+    dy1 = float(sampled((0.0, 0.0, h0), first, direction).y[-1])
+    _, dy2, _ = _turn_offset(mid_heading, -mid_heading, direction, limits)
+    run = (target_y - y0 - dy1 - dy2) / (direction * math.sin(mid_heading))
+    if run < 0:
+        return None
+    pieces = list(first)
+    if run > 0:
+        pieces.append(CurvaturePiece(0.0, 0.0, run))
+    pieces += cc_turn(-mid_heading, direction, limits)
+    return sum(p.length for p in pieces), pieces, len(first)
+
+
+def best_exit(
+    pose: Pose,
+    directions: Sequence[int],
+    mid_headings: Sequence[float],
+    target_y: float,
+    search: _Search,
+) -> Move | None:
+    """The shortest collision-free S-curve to the driving line from ``pose``
+    (:func:`best_line_move`), else the shortest one whose first turn starts steered."""
+    limits, checker = search.limits, search.checker
+    move = best_line_move(
+        pose, directions, mid_headings, target_y, limits, checker, search.max_length
+    )
+    if move is not None:
+        return move
+    candidates = []
+    for d in directions:
+        for h in mid_headings:
+            found = steered_line_move(pose, d, h, target_y, limits)
+            if found is not None and found[0] <= search.max_length:
+                candidates.append((found[0], d, found[1], found[2]))
+    candidates.sort(key=lambda c: c[0])
+    for _, d, pieces, turn in candidates:
+        if not checker.free(sampled(pose, pieces[:turn], d)):
+            continue
+        move = make_move(pose, pieces, d)
+        if checker.free(move.path):
+            return move
+    return None
+
+
+def climb(
+    pose: Pose,
+    sense: int,
+    line: tuple[Sequence[int], Sequence[float]],
+    target_y: float,
+    search: _Search,
+) -> list[Move] | None:
+    """Moves from ``pose`` to the driving line at heading 0 by a best-first search over arcs
+    steered at their stops (at ±κmax or straight, forward or reverse, the longest free length
+    and half of it), ordered by sense · heading + EXIT_Y_WEIGHT · y / W less CLIMB_MOVE_COST per
+    move. Unlike the beam it also takes moves that lower the heading: where the shuffles stall,
+    wedged between the kerb or the car behind and the car ahead, loops that drive forward at a
+    higher heading than they reverse gain the lateral room that lets the heading grow. An exit
+    (:func:`best_exit`) is tried at every pose within CLIMB_EXIT_SLACK of the best score so far.
+    None when ``search.stage.climb_expansions`` poses were expanded without an exit."""
+    exit_directions, headings = line
+    scene = search.checker.scene
+    v = scene.vehicle
+    cap = CLIMB_REACH * v.length
+
+    def score(p: Pose) -> float:
+        return sense * p[2] + EXIT_Y_WEIGHT * p[1] / v.width
+
+    order = itertools.count()
+    heap: list[tuple[float, int, Pose, tuple[Move, ...], float]] = [
+        (-score(pose), next(order), pose, (), math.nan)
+    ]
+    seen: set[tuple[int, int, int]] = set()
+    best_tried = -math.inf
+    expanded = 0
+    while heap and expanded < search.stage.climb_expansions:
+        priority, _, node, moves, curvature = heapq.heappop(heap)
+        key = tuple(round(c / CLIMB_GRID) for c in node)
+        if key in seen:
+            continue
+        seen.add(key)  # type: ignore[arg-type]
+        expanded += 1
+        if -priority >= best_tried - CLIMB_EXIT_SLACK:
+            best_tried = max(best_tried, -priority)
+            exit_move = best_exit(node, exit_directions, headings, target_y, search)
+            if exit_move is not None:
+                return [*moves, exit_move]
+        last = moves[-1].direction if moves else 0
+        for d in (1, -1):
+            for share in CLIMB_PEAKS:
+                k = share * sense * d * v.max_curvature
+                if d == last and k == curvature:
+                    continue  # the same arc driven on
+                free = longest_free_arc(node, k, d, search, cap)
+                for part in CLIMB_LENGTHS:
+                    length = part * free
+                    if length <= SAMPLE_SPACING:
+                        continue
+                    move = make_move(node, arc_by_length(length, k), d)
+                    if abs(move.end[2]) > HEADING_CAP or not search.checker.free(move.path):
+                        continue
+                    rank = score(move.end) - CLIMB_MOVE_COST * (len(moves) + 1)
+                    heapq.heappush(heap, (-rank, next(order), move.end, (*moves, move), k))
     return None
 
 
