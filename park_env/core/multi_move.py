@@ -100,12 +100,15 @@ class SearchStage:
     climb_expansions: int = 0
 
 
-# The climbing search (last stage): poses within CLIMB_GRID (m, rad) count as one; arcs are
+# The climbing search (last stage): poses within CLIMB_GRID × L and CLIMB_HEADING_GRID rad count
+# as one; arcs are
 # checked CLIMB_STEP apart to find their longest free length; each move costs CLIMB_MOVE_COST in
 # the score, so that of two ways to the same progress the one with fewer moves comes first.
-CLIMB_GRID = 0.01
+CLIMB_GRID = 0.0045
+CLIMB_HEADING_GRID = 0.02
 CLIMB_STEP = 0.004
-CLIMB_MOVE_COST = 0.0005
+CLIMB_MOVE_COST = 0.005
+CLIMB_MAX_MOVES = 40  # moves of one climbing sequence before its exit
 CLIMB_PEAKS = (1.0, -1.0, 0.0)  # × κmax, sign 1 raises the heading in the search's sense
 CLIMB_LENGTHS = (1.0, 0.5)  # × the longest free length of an arc: the lengths tried
 CLIMB_REACH = 0.5  # × vehicle length: the longest arc of the climbing search
@@ -596,6 +599,7 @@ def climb(
     scene = search.checker.scene
     v = scene.vehicle
     cap = CLIMB_REACH * v.length
+    grid = CLIMB_GRID * v.length
 
     def score(p: Pose) -> float:
         return sense * p[2] + EXIT_Y_WEIGHT * p[1] / v.width
@@ -609,16 +613,22 @@ def climb(
     expanded = 0
     while heap and expanded < search.stage.climb_expansions:
         priority, _, node, moves, curvature = heapq.heappop(heap)
-        key = tuple(round(c / CLIMB_GRID) for c in node)
+        key = (
+            round(node[0] / grid),
+            round(node[1] / grid),
+            round(node[2] / CLIMB_HEADING_GRID),
+        )
         if key in seen:
             continue
-        seen.add(key)  # type: ignore[arg-type]
+        seen.add(key)
         expanded += 1
         if -priority >= best_tried - CLIMB_EXIT_SLACK:
             best_tried = max(best_tried, -priority)
             exit_move = best_exit(node, exit_directions, headings, target_y, search)
             if exit_move is not None:
                 return [*moves, exit_move]
+        if len(moves) >= CLIMB_MAX_MOVES:
+            continue
         last = moves[-1].direction if moves else 0
         for d in (1, -1):
             for share in CLIMB_PEAKS:
