@@ -6,8 +6,9 @@ runs :func:`park_env.core.multi_move.plan_multi_move` ``--repeats`` times and re
 or not, the moves, the path length, the largest needed steering-rate ratio and the time per plan
 (median of the repeats). It finds the smallest slot with a plan on the narrowest street by
 bisection to 0.005 L, re-plans a slot of 1.4 L from starts off the driving line (displaced
-and rotated as after a poor first move), and draws the smallest slot's plan of each preset and
-one re-plan in the style of the seed's Fig. 13.
+and rotated as after a poor first move), and draws in the style of the seed's Fig. 13 each
+preset's plan of the target slot, 1.15 L (its smallest slot's where 1.15 L has none), and one
+re-plan.
 
 Writes ``multi_move.md``, ``multi_move.csv`` and ``multi_move_<preset>.png``,
 ``multi_move_replan.png`` to ``--out``. Run from the repository root:
@@ -116,6 +117,7 @@ def main() -> None:
     plan_multi_move(scene(vehicle_preset("car"), 1.3, 1.7))  # load the compiled kernels
     rows, limits, cc_limits, replans = [], {}, {}, []
     best_plans: dict[str, MultiMovePlan] = {}
+    figure_slots: dict[str, float] = {}
     for name in PRESETS:
         v = vehicle_preset(name)
         slots = np.arange(TARGET_SLOT, ONE_SHOT_LIMITS[name] + 1e-9, 0.05)
@@ -133,7 +135,13 @@ def main() -> None:
         cc_limits[name] = smallest_slot(v, STREETS[0], 1.15, 1.4, SEARCH_STAGES[:1])
         best = plan_multi_move(scene(v, limits[name], STREETS[0]))
         best_plans[name] = best
-        save_multi_move_figure(best, args.out / f"multi_move_{name.replace('-', '')}.png")
+        # The figure: the target slot's plan where there is one, else the smallest slot's.
+        target = plan_multi_move(scene(v, TARGET_SLOT, STREETS[0]))
+        figure_slots[name] = TARGET_SLOT if target.feasible else limits[name]
+        save_multi_move_figure(
+            target if target.feasible else best,
+            args.out / f"multi_move_{name.replace('-', '')}.png",
+        )
         for start in OFF_LINE_STARTS:
             try:
                 s = scene(v, REPLAN_SLOT, STREETS[0], start)
@@ -150,7 +158,15 @@ def main() -> None:
         w.writeheader()
         w.writerows(rows + [r for r in replans if "error" not in r])
     limit_rows = {name: (limits[name], cc_limits[name], best_plans[name]) for name in limits}
-    write_table(args.out / "multi_move.md", rows, replans, limit_rows, (load0, load1), args.repeats)
+    write_table(
+        args.out / "multi_move.md",
+        rows,
+        replans,
+        limit_rows,
+        (load0, load1),
+        args.repeats,
+        figure_slots,
+    )
 
 
 def write_table(
@@ -160,9 +176,11 @@ def write_table(
     limits: dict[str, tuple[float, float, MultiMovePlan]],
     loads: tuple[tuple[float, ...], tuple[float, ...]],
     repeats: int,
+    figure_slots: dict[str, float],
 ) -> None:
     """``limits``: per preset the smallest slot, the smallest with CC moves alone (search
-    stage 1) and the plan at the smallest slot."""
+    stage 1) and the plan at the smallest slot; ``figure_slots``: the slot of each preset's
+    figure."""
     lines = [
         "# Multi-move plans below the one-shot limit",
         "",
@@ -176,7 +194,8 @@ def write_table(
         "",
         "Below the reach of CC moves the shuffles steer at a standstill at their stops "
         "(docs/planner.md, search stages); *stops steered*: stops with a curvature jump in the "
-        "smallest slot's plan.",
+        "smallest slot's plan. Machine load: see above; timings are wall clock on a shared "
+        "machine.",
         "",
         "| preset | smallest slot (× L) | moves / stops steered there | CC moves alone (× L) "
         "| target | two-arc one-shot limit (× L) |",
@@ -187,6 +206,16 @@ def write_table(
             f"| {name} | {lim:.3f} | {plan.moves} / {plan.stop_steers} | {cc:.3f} | "
             f"{TARGET_SLOT} | {ONE_SHOT_LIMITS[name]} |"
         )
+    lines += [
+        "",
+        "Figures `multi_move_<preset>.png` (seed Fig. 13 style): "
+        + ", ".join(
+            f"{name} at {slot:.3f} L"
+            + (" (the target slot)" if slot == TARGET_SLOT else " (its smallest slot)")
+            for name, slot in figure_slots.items()
+        )
+        + ".",
+    ]
     lines += ["", "## Time per plan (ms, over the sweep's scenes)", ""]
     lines += [
         "| preset | scenes | feasible | median | p90 | median (feasible) |",

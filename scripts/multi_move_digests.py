@@ -32,7 +32,7 @@ from park_env.core.vehicle import vehicle_preset
 from park_env.task.suites import MAX_SCENE_DRAWS, eval_seed, get_suite
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import bench_multi_move as bench  # noqa: E402
+import bench_multi_move as bench
 
 
 def digest(path: PathSamples | None, moves: int, speed: float | None) -> str:
@@ -99,9 +99,11 @@ def main() -> None:
     before = json.loads(args.compare.read_text())
     changed = [k for k, d in before["bench"].items() if d != "-" and now["bench"].get(k) != d]
     gained = [k for k, d in before["bench"].items() if d == "-" and now["bench"].get(k) != "-"]
-    print(f"bench scenes: {len(before['bench'])}, with a plan before: "
-          f"{sum(d != '-' for d in before['bench'].values())}; plans changed: {len(changed)} "
-          f"{changed}; new plans: {len(gained)} {gained}")
+    print(
+        f"bench scenes: {len(before['bench'])}, with a plan before: "
+        f"{sum(d != '-' for d in before['bench'].values())}; plans changed: {len(changed)} "
+        f"{changed}; new plans: {len(gained)} {gained}"
+    )
     for name in bench.PRESETS:
         keys = [k for k in before["narrow"] if k.startswith(name + " ")]
         same_plan = changed_plan = changed_scene = 0
@@ -113,8 +115,10 @@ def main() -> None:
                 changed_plan += 1
             else:
                 changed_scene += 1
-        print(f"narrow {name}: {len(keys)} episodes; unchanged {same_plan}, same scene with a "
-              f"different plan {changed_plan}, a different scene accepted {changed_scene}")
+        print(
+            f"narrow {name}: {len(keys)} episodes; unchanged {same_plan}, same scene with a "
+            f"different plan {changed_plan}, a different scene accepted {changed_scene}"
+        )
 
 
 if __name__ == "__main__":

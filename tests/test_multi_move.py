@@ -9,6 +9,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from park_env.core import multi_move
 from park_env.core.multi_move import (
     MAX_PATH_SAMPLES,
     SEARCH_STAGES,
@@ -167,3 +168,43 @@ def test_a_bad_speed_is_named() -> None:
     for bad in (0.0, math.nan, 0.1):
         with pytest.raises(ValueError, match="speed"):
             plan_multi_move(scene, bad)
+
+
+@pytest.mark.slow
+def test_the_car_parks_a_slot_of_1_15_lengths_by_climbing_out():
+    # Street Δy + 1.7 W: the shuffles of stages 1–3 stall wedged between the kerb and the car
+    # ahead; the climbing stage also lowers the heading to gain lateral room.
+    scene = scene_for(PRESETS["car"], 1.15)
+    assert not plan_multi_move(scene, stages=SEARCH_STAGES[:3]).feasible
+    plan = plan_multi_move(scene)
+    assert plan.feasible, plan.reason
+    assert plan.moves > 2 and plan.stop_steers > 0
+    assert_meets_contract(plan)
+    assert multi_move.path_problem(scene, plan.path, plan.speed) is None
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["romeo-3r", "romeo-4r"])
+def test_a_slot_of_1_15_lengths_gets_a_verified_plan_or_a_reason(name: str) -> None:
+    # ROMEO-3R and ROMEO-4R are not parked at 1.15 L yet (docs/planner.md, multi-move limits):
+    # the answer is a plan that meets the contract or feasible = False with a reason.
+    plan = plan_multi_move(scene_for(PRESETS[name], 1.15))
+    if plan.feasible:
+        assert_meets_contract(plan)
+    else:
+        assert "leaves the slot" in plan.reason
+
+
+def test_stages_before_the_climb_decide_where_they_find_a_plan(monkeypatch) -> None:
+    # The climbing stage is only tried where stages 1–3 have no plan: a scene they park is
+    # planned without it, byte for byte.
+    def fail(*args: object, **kwargs: object) -> None:
+        raise AssertionError("climb tried")
+
+    monkeypatch.setattr(multi_move, "climb", fail)
+    scene = scene_for(PRESETS["romeo-4r"], 1.3)
+    without_climb = plan_multi_move(scene, stages=SEARCH_STAGES[:3])
+    plan = plan_multi_move(scene)
+    assert plan.feasible and without_climb.path is not None and plan.path is not None
+    for f in ("x", "y", "heading", "curvature", "s", "direction"):
+        assert np.array_equal(getattr(plan.path, f), getattr(without_climb.path, f))
