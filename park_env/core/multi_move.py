@@ -102,11 +102,11 @@ class SearchStage:
 
 # The climbing search (last stage): poses within CLIMB_GRID × L and CLIMB_HEADING_GRID rad count
 # as one; arcs are
-# checked CLIMB_STEP apart to find their longest free length; each move costs CLIMB_MOVE_COST in
+# checked CLIMB_STEP × L apart to find their longest free length; each move costs CLIMB_MOVE_COST in
 # the score, so that of two ways to the same progress the one with fewer moves comes first.
 CLIMB_GRID = 0.0045
 CLIMB_HEADING_GRID = 0.02
-CLIMB_STEP = 0.004
+CLIMB_STEP = 0.001  # × vehicle length
 CLIMB_MOVE_COST = 0.005
 CLIMB_MAX_MOVES = 40  # moves of one climbing sequence before its exit
 CLIMB_PEAKS = (1.0, -1.0, 0.0)  # × κmax, sign 1 raises the heading in the search's sense
@@ -487,10 +487,12 @@ def leave(
 
 
 # -- the climbing search (last stage) -------------------------------------------------------------
-def arc_poses(pose: Pose, curvature: float, direction: int, length: float) -> np.ndarray:
-    """``(M, 3)`` poses every CLIMB_STEP metres (from 0) along the arc of steering curvature
+def arc_poses(
+    pose: Pose, curvature: float, direction: int, length: float, step: float
+) -> np.ndarray:
+    """``(M, 3)`` poses every ``step`` metres (from 0) along the arc of steering curvature
     ``curvature`` (0: a straight) driven ``length`` metres in ``direction`` from ``pose``."""
-    s = np.arange(0.0, length + 1e-12, CLIMB_STEP)
+    s = np.arange(0.0, length + 1e-12, step)
     x0, y0, h0 = pose
     heading = h0 + direction * curvature * s
     if curvature == 0:
@@ -506,14 +508,16 @@ def longest_free_arc(
     pose: Pose, curvature: float, direction: int, search: _Search, cap: float
 ) -> float:
     """The longest length (≤ ``cap``) of the arc from ``pose`` that stays free of the search's
-    grown footprint also ``search.overrun`` metres further: the arc is checked every CLIMB_STEP
-    and cut one step before its first hit."""
-    poses = arc_poses(pose, curvature, direction, cap + search.overrun)
-    hits = search.checker.scene.collides(poses, search.checker.margin)
+    grown footprint also ``search.overrun`` metres further: the arc is checked every
+    CLIMB_STEP × L and cut one step before its first hit."""
+    scene = search.checker.scene
+    step = CLIMB_STEP * scene.vehicle.length
+    poses = arc_poses(pose, curvature, direction, cap + search.overrun, step)
+    hits = scene.collides(poses, search.checker.margin)
     if not np.any(hits):
         return cap
     first = int(np.argmax(hits))
-    return max(0.0, (first - 1) * CLIMB_STEP - search.overrun)
+    return max(0.0, (first - 1) * step - search.overrun)
 
 
 def steered_turn(change: float, direction: int, limits: TurnLimits) -> list[CurvaturePiece]:
