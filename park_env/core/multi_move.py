@@ -21,12 +21,15 @@ The design, in three parts (see docs/planner.md, "Multi-move plans and any start
    (then the shortest) is verified by the exact check: ``Scene.collides`` on every sample
    (≤ 2 cm apart), |κ| ≤ 1/Rmin, the rate bound, exact start and goal poses.
 
-The search runs in up to three stages (:data:`SEARCH_STAGES`), each only where the one before
+The search runs in up to four stages (:data:`SEARCH_STAGES`), each only where the one before
 found no plan: CC moves alone with a clearance margin of 1 % of the width; then shuffles that may
 also **steer at their stops** (an arc at ±κmax from stop to stop: the vehicle stops, steers at a
 standstill, drives the arc, stops and steers back through zero before it changes gear), which turn
 the heading two to six times as far as a CC turn of the same short length; then those shuffles
-with a margin of 0.7 % of the width, a wider beam and longer sequences. The margin keeps the
+with a margin of 0.7 % of the width, a wider beam and longer sequences; last, where the beam's
+shuffles stall wedged in the slot, a best-first *climbing* search (:func:`climb`) over arcs
+steered at their stops that may also lower the heading, so that loops driven forward at a higher
+heading than in reverse gain the lateral room the heading needs to grow. The margin keeps the
 search's footprints that far (less where the start or goal pose is closer than that to an
 obstacle) from the obstacles, and a shuffle steered at its stops stays free for one control
 step's roll past its end (:data:`STOP_OVERRUN_TIME`); the returned path is judged by the exact
@@ -121,7 +124,7 @@ SEARCH_STAGES = (
     SearchStage(0.007, True, beam_width=8, max_moves=24),
     # Where the shuffles stall (wedged between the kerb or the car behind and the car ahead):
     # climb out with moves that also lower the heading to gain lateral room.
-    SearchStage(0.007, True, climb_expansions=4000),
+    SearchStage(0.007, True, climb_expansions=2000),
 )
 
 
