@@ -25,7 +25,7 @@ differs much between presets (the shortest slot the expert parks in one manoeuvr
                        1°)
 ``tight_disturbed``    ``tight`` scenes with ``disturbed``'s disturbances
 ``narrow``             slot 1.15 L (:data:`NARROW_SLOT_LOW`; the multi-move planner reaches
-                       1.165–1.185 L at the defaults, so the shortest slots are those of scenes
+                       1.15–1.181 L at the defaults, so the shortest slots are those of scenes
                        it parks) up to 0.01 L below the one-shot limit,
                        only scenes the planner parks in several moves (``plan_outcome``), lane
                        gap 0.3–0.7 W, street gap 1.2–2.0 W (street ≥ Δy + 1.7 W), other ranges
