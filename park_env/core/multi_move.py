@@ -761,8 +761,8 @@ def plan_multi_move(
     sharpness σ = 0.9 φ̇max / (l v); ``None`` plans at ``min_speed`` (v_thr), where the clothoids
     are shortest and the moves in a short slot turn the most. ``stages`` are tried in order, each
     where the ones before found no plan (:data:`SEARCH_STAGES`: CC moves, then shuffles steered
-    at their stops, then the climbing search). Raises ``ValueError`` only for a bad ``speed``; a valid scene with no plan
-    gives ``feasible = False`` and a reason.
+    at their stops, then the climbing search). Raises ``ValueError`` only for a bad ``speed``;
+    a valid scene with no plan gives ``feasible = False`` and a reason.
 
     The returned path runs from the start pose to the goal pose exactly (``PathSamples``, s
     increasing, direction ±1 per sample, two samples at one place at each stop), sampled at
