@@ -104,10 +104,10 @@ class SearchStage:
 
 
 # The climbing search (last stage): poses within CLIMB_GRID × L and CLIMB_HEADING_GRID rad count
-# as one; arcs are
-# checked CLIMB_STEP × L apart to find their longest free length; each move costs CLIMB_MOVE_COST in
-# the score, so that of two ways to the same progress the one with fewer moves comes first.
-CLIMB_GRID = 0.0045
+# as one; arcs are checked CLIMB_STEP × L apart to find their longest free length; each move
+# costs CLIMB_MOVE_COST in the score, so that of two ways to the same progress the one with fewer
+# moves comes first.
+CLIMB_GRID = 0.0045  # × vehicle length
 CLIMB_HEADING_GRID = 0.02
 CLIMB_STEP = 0.001  # × vehicle length
 CLIMB_MOVE_COST = 0.005
