@@ -111,3 +111,8 @@
   level: start
   policies: [results/baselines/runs/tracking_ppo_smooth_steps_seed2.final.zip]
   records: [results/baselines/sweeps/tracking_ppo_smooth_steps/tracking_ppo_smooth_steps_seed2.run.json]
+- algorithm: PPO from scratch, one stage, uniform starts, piece bonus, curvature-rate terms ramped in once it parks, checkpoint within 0.8 m⁻² (3 seeds; seed 2 shipped)
+  task: tracking
+  level: start
+  policies: [results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed0.zip, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed1.zip, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed2.zip]
+  records: [results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed0.run.json, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed1.run.json, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed2.run.json]
