@@ -1,16 +1,8 @@
 """The residual env's teacher driving alone, against the expert, on the evaluation scenes.
 
-Drives one episode in each of the first N evaluation scenes (``eval_seed(i)``, the scenes of
-``park-bench evaluate``) of each suite, in the residual env, for every combination of
-
-* a plan: the scene's own (the expert's, planned for the model's wheelbase); one planned for
-  the plant's vehicle (privileged); one planned for the plant only where its wheelbase is the
-  longer, so that the plan stays within both vehicles' turning radii (privileged); or one
-  planned for the longest wheelbase of the suite's range in every scene (a margin: no
-  knowledge of the scene's plant);
-* a steering correction: none (the expert), :class:`agents.bc.PlantWheelbaseTeacher` (the
-  privileged teacher the shipped residual policy learns from: the tracker told the plant's
-  wheelbase), or the same tracker with the odometry's wheelbase estimate (not privileged).
+Drives one episode in each of the first N evaluation scenes of each suite in the residual env
+for every combination of plan and steering correction that :mod:`agents.residual_teacher`
+describes.
 
 Writes a Markdown table of the success and collision counts, the mean episode time and the
 parked episodes per quarter of the suite's wheelbase-scale range (:mod:`agents.residual_teacher`).

@@ -359,21 +359,20 @@ def test_speed_scaled_collection_drives_slower_with_the_experts_labels():
         collect(env, 1, 0.99, speed_scale_min=0.5)
 
 
+# A short run on the car's standard scenes: four scenes, one PPO epoch per update.
+SHORT_RUN = (
+    "env_config.vehicle=car",
+    "env_config.suite=standard",
+    "n_envs=4",
+    "hyperparams.n_steps=64",
+    "hyperparams.batch_size=64",
+    "hyperparams.n_epochs=1",
+)
+
+
 def _curriculum_run(tmp_path, path, curriculum):
-    config = load_config(
-        path,
-        [
-            "env_config.vehicle=car",
-            "env_config.suite=standard",
-            "n_envs=4",
-            "hyperparams.n_steps=64",
-            "hyperparams.batch_size=64",
-            "hyperparams.n_epochs=1",
-            "total_timesteps=1024",
-            "eval_freq=0",
-            f"curriculum={curriculum}",
-        ],
-    )
+    overrides = [*SHORT_RUN, "total_timesteps=1024", "eval_freq=0", f"curriculum={curriculum}"]
+    config = load_config(path, overrides)
     record = train(config, tmp_path, command=["test"], progress=False).record
     return json.loads(record.read_text())["curriculum"]
 
@@ -437,25 +436,16 @@ def test_curriculum_holds_the_starts_while_the_policy_fails(tmp_path):
 
 
 # -- reward curriculum and curvature-rate selection ---------------------------------------------
-def _reward_curriculum_run(tmp_path, path, curriculum, extra=()):
-    config = load_config(
-        path,
-        [
-            "env_config.vehicle=car",
-            "env_config.suite=standard",
-            "n_envs=4",
-            "hyperparams.n_steps=64",
-            "hyperparams.batch_size=64",
-            "hyperparams.n_epochs=1",
-            "total_timesteps=512",
-            "eval_freq=256",
-            "eval_episodes=2",
-            "eval_envs=2",
-            f"reward_curriculum={curriculum}",
-            *extra,
-        ],
-    )
-    return train(config, tmp_path, command=["test"], progress=False).run
+def _reward_curriculum_run(tmp_path, path, curriculum):
+    overrides = [
+        *SHORT_RUN,
+        "total_timesteps=512",
+        "eval_freq=256",
+        "eval_episodes=2",
+        "eval_envs=2",
+        f"reward_curriculum={curriculum}",
+    ]
+    return train(load_config(path, overrides), tmp_path, command=["test"], progress=False).run
 
 
 def test_reward_curriculum_switches_on_at_the_first_validation_that_parks(tmp_path):

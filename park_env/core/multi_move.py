@@ -331,8 +331,15 @@ def best_line_move(
             if found is not None and found[0] <= max_length:
                 turn = len(cc_turn(h - pose[2], d, limits))
                 candidates.append((found[0], d, found[1], turn))
-    candidates.sort(key=lambda c: c[0])
-    for _, d, pieces, turn in candidates:
+    return shortest_free_move(pose, candidates, checker)
+
+
+def shortest_free_move(
+    pose: Pose, candidates: list[tuple[float, int, list[CurvaturePiece], int]], checker: _Checker
+) -> Move | None:
+    """The shortest collision-free move of ``candidates`` (length, direction, pieces, number
+    of pieces of the first turn) from ``pose``, or None."""
+    for _, d, pieces, turn in sorted(candidates, key=lambda c: c[0]):
         # Most candidates hit the car ahead in their first turn: check that part alone first.
         if not checker.free(sampled(pose, pieces[:turn], d)):
             continue
@@ -577,14 +584,7 @@ def best_exit(
             found = steered_line_move(pose, d, h, target_y, limits)
             if found is not None and found[0] <= search.max_length:
                 candidates.append((found[0], d, found[1], found[2]))
-    candidates.sort(key=lambda c: c[0])
-    for _, d, pieces, turn in candidates:
-        if not checker.free(sampled(pose, pieces[:turn], d)):
-            continue
-        move = make_move(pose, pieces, d)
-        if checker.free(move.path):
-            return move
-    return None
+    return shortest_free_move(pose, candidates, checker)
 
 
 def climb(
