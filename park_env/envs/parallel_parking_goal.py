@@ -82,6 +82,7 @@ from park_env.core.jit import kernel
 from park_env.envs.batch import TaskParams
 from park_env.envs.parallel_parking import ParallelParkingEnv
 from park_env.envs.parallel_parking_track import ParallelParkingTrackEnv
+from park_env.task.metrics import within_pose_tolerance
 
 GOAL_SIZE = 4
 SPEED_ENTRY = 4  # v / v_max in the base observation (park_env.envs.batch)
@@ -239,7 +240,7 @@ def _goal_reward_rows(
 ) -> None:
     """:meth:`GoalConditionedMixin.compute_reward` of every row (rows ``j % rows``)."""
     length, progress, collision_penalty, goal_bonus = params[0], params[1], params[2], params[3]
-    tol_long, tol_lat, tol_heading, needs_stop = params[4], params[5], params[6], params[7]
+    tolerance, needs_stop = params[4:7], params[7]  # longitudinal, lateral, heading
     potential = params[PROGRESS_ENTRY] > 0
     na, nd, nc, nr = achieved.shape[0], desired.shape[0], collided.shape[0], at_rest.shape[0]
     npv = previous.shape[0]
@@ -255,7 +256,7 @@ def _goal_reward_rows(
             term = progress * (_pose_distance(previous[j % npv], d, length) - distance)
         else:
             term = -progress * distance
-        reached = abs(along) <= tol_long and abs(across) <= tol_lat and abs(dtheta) <= tol_heading
+        reached = within_pose_tolerance(along, across, dtheta, tolerance)
         if needs_stop > 0 and not at_rest[j % nr]:
             reached = False
         hit = 1.0 if collided[j % nc] else 0.0

@@ -103,14 +103,24 @@ def is_moving_step(v0: float, v1: float, rest_speed: float) -> bool:
 
 
 @kernel
+def within_pose_tolerance(
+    along: float, across: float, heading: float, tolerance: FloatArray
+) -> bool:
+    """Whether a pose error (along and across the goal's heading, m; heading, rad) is within
+    ``tolerance`` (:func:`tolerance_array`; the speed entry is not read): the goal test's
+    geometry, for the goal pose at the origin and for any goal (the goal envs' relabelled
+    goals)."""
+    return (
+        abs(along) <= tolerance[0]
+        and abs(across) <= tolerance[1]
+        and abs(wrapped(heading)) <= tolerance[2]
+    )
+
+
+@kernel
 def in_goal(x: float, y: float, heading: float, speed: float, tolerance: FloatArray) -> bool:
     """:func:`goal_reached` of one pose; ``tolerance`` from :func:`tolerance_array`."""
-    return (
-        abs(x) <= tolerance[0]
-        and abs(y) <= tolerance[1]
-        and abs(wrapped(heading)) <= tolerance[2]
-        and abs(speed) < tolerance[3]
-    )
+    return within_pose_tolerance(x, y, heading, tolerance) and abs(speed) < tolerance[3]
 
 
 @kernel
