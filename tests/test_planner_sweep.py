@@ -10,7 +10,12 @@ from typing import Any
 import pytest
 
 from park_env.analysis import planner_sweep as ps
-from park_env.analysis.planner_sweep_report import csv_rows, markdown_files, outcome_runs
+from park_env.analysis.planner_sweep_report import (
+    attainable_shares,
+    csv_rows,
+    markdown_files,
+    outcome_runs,
+)
 from park_env.core.vehicle import vehicle_preset
 
 SLOTS = [1.9, 2.0, 2.1]  # × L: the car's one-shot limits lie below, so every slot parks
@@ -133,3 +138,30 @@ def test_outcome_runs_along_the_slot_axis() -> None:
     outcomes = ["infeasible", "discontinuous", "continuous", "continuous", "reduced_speed"]
     rows = [{"slot_L": 1.2 + 0.1 * k, "outcome": o} for k, o in enumerate(outcomes)]
     assert outcome_runs(rows) == "none 1.20, disc 1.30, cont 1.40–1.50, reduced 1.60"
+
+
+def test_the_shares_the_cc_limits_allow_count_slots_from_each_limit() -> None:
+    # Four feasible car slots on one street; CC limits 1.5 L at v_thr, 1.7 L at v_ini.
+    rows = [
+        {
+            "vehicle": "car",
+            "planner": "clothoid",
+            "feasible": True,
+            "street_gap_W": 1.0,
+            "slot_L": x,
+        }
+        for x in (1.4, 1.6, 1.7, 2.0)
+    ] + [
+        {
+            "vehicle": "car",
+            "planner": "clothoid",
+            "feasible": False,
+            "street_gap_W": 1.0,
+            "slot_L": 1.2,
+        }
+    ]
+    limits = [
+        {"vehicle": "car", "street_gap_W": 1.0, "cc_path_v_thr_L": 1.5, "cc_path_v_ini_L": 1.7}
+    ]
+    car = next(s for s in attainable_shares(rows, limits, "clothoid") if s["vehicle"] == "car")
+    assert car == {"vehicle": "car", "feasible": 4, "continuous": 0.5, "discontinuous": 0.25}

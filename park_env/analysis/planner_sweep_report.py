@@ -47,6 +47,36 @@ def outcome_shares(rows: list[dict[str, Any]], planner: str) -> list[dict[str, A
     return out
 
 
+def attainable_shares(
+    rows: list[dict[str, Any]], limits: list[dict[str, Any]], planner: str
+) -> list[dict[str, Any]]:
+    """Per preset, over the one-shot-feasible sweep scenes of ``planner``: the continuous share
+    and the stop-and-steer share that a planner as good as the clothoid (CC) path would reach
+    — continuous at v_ini wherever the slot is at least the CC path's limit at v_ini, and a
+    β-spline wherever it is at least the limit at v_thr — against the targets' 80 % and 10 %."""
+    out = []
+    for name in PRESETS:
+        feasible = [r for r in rows if r["vehicle"] == name and r["planner"] == planner]
+        feasible = [r for r in feasible if r["feasible"]]
+        by_gap = {lim["street_gap_W"]: lim for lim in limits if lim["vehicle"] == name}
+        continuous = stop_and_steer = 0
+        for r in feasible:
+            lim = by_gap[r["street_gap_W"]]
+            at_v_ini, at_v_thr = lim["cc_path_v_ini_L"], lim["cc_path_v_thr_L"]
+            continuous += at_v_ini is not None and r["slot_L"] >= at_v_ini
+            stop_and_steer += at_v_thr is None or r["slot_L"] < at_v_thr
+        n = max(1, len(feasible))
+        out.append(
+            {
+                "vehicle": name,
+                "feasible": len(feasible),
+                "continuous": continuous / n,
+                "discontinuous": stop_and_steer / n,
+            }
+        )
+    return out
+
+
 def seed_against_exact(rows: list[dict[str, Any]], planner: str) -> Counter[tuple[str, str]]:
     """(section 3.8's label, the exact bound's label) over the feasible scenes of ``planner``."""
     return Counter(
@@ -181,6 +211,29 @@ def limits_table(limits: list[dict[str, Any]]) -> list[str]:
     return lines
 
 
+def attainable_lines(rows: list[dict[str, Any]], limits: list[dict[str, Any]]) -> list[str]:
+    """The outcome shares of :func:`attainable_shares` beside the planner's own."""
+    planner = SELECTORS[0]
+    own = {s["vehicle"]: s for s in outcome_shares(rows, planner)}
+    lines = [
+        "**What the CC path's limits allow.** A planner whose continuous plans reached the "
+        "clothoid path's limits in every street (continuous at v_ini from the CC limit at v_ini, "
+        "a β-spline from the limit at v_thr) would have these shares of the one-shot-feasible "
+        f"sweep scenes, against the {planner} planner's own:",
+        "",
+        "| preset | continuous at the CC limits | planner | stop-and-steer at the CC limits "
+        "| planner |",
+        "|---|---|---|---|---|",
+    ]
+    for s in attainable_shares(rows, limits, planner):
+        mine = own[s["vehicle"]]
+        lines.append(
+            f"| {s['vehicle']} | {s['continuous']:.0%} | {mine['continuous']:.0%} "
+            f"| {s['discontinuous']:.0%} | {mine['discontinuous']:.0%} |"
+        )
+    return lines
+
+
 def disagreement_lines(counts: dict[str, Any]) -> list[str]:
     g = counts["grid"]
     lines = [
@@ -254,6 +307,8 @@ def markdown_files(
         "bracket. *Holes*: longer slots of the sweep where that outcome is missing again.",
         "",
         *limits_table(limits),
+        "",
+        *attainable_lines(rows, limits),
         "",
     ]
     disagreement = [
