@@ -20,8 +20,40 @@ from typing import Any
 import numpy as np
 
 from park_env.core.geometry import FloatArray, footprint_clearance, footprint_collides
+from park_env.core.jit import kernel
 from park_env.core.path import PathSamples
 from park_env.core.vehicle import VehicleParams, require_finite, require_positive
+
+
+# The obstacles' geometry as kernels, so that the batched env's table resets
+# (park_env.envs.step_kernel.start_rows) write the same numbers without building a Scene.
+@kernel
+def kerb_line_y(width: float, kerb_gap: float) -> float:
+    """y of the kerb line: ``kerb_gap`` beyond the ego's kerb-side edge in the goal pose."""
+    return -(width / 2 + kerb_gap)
+
+
+@kernel
+def fill_obstacle_boxes(
+    width: float,
+    rear_overhang: float,
+    rear_gap: float,
+    slot_length: float,
+    parked_width: float,
+    parked_length: float,
+    out: FloatArray,
+) -> None:
+    """:attr:`Scene.boxes` into ``out`` (2, 4) from the scene's numbers (``width`` and
+    ``rear_overhang`` of the ego)."""
+    y0 = -width / 2
+    y1 = y0 + parked_width
+    x_behind = -rear_overhang - rear_gap  # the rear car's front face
+    x_ahead = x_behind + slot_length
+    out[0, 0], out[0, 1] = x_behind - parked_length, x_behind
+    out[1, 0], out[1, 1] = x_ahead, x_ahead + parked_length
+    for b in range(2):
+        out[b, 2], out[b, 3] = y0, y1
+
 
 # Vehicle-relative defaults, chosen so that the default scene parks in one continuous manoeuvre.
 DEFAULT_SLOT_LENGTHS = 2.0  # × vehicle length
@@ -72,7 +104,7 @@ class Scene:
     # -- derived geometry -------------------------------------------------------------------
     @property
     def kerb_y(self) -> float:
-        return -(self.vehicle.width / 2 + self.kerb_gap)
+        return kerb_line_y(self.vehicle.width, self.kerb_gap)
 
     @property
     def far_y(self) -> float:
@@ -98,16 +130,18 @@ class Scene:
     @property
     def boxes(self) -> FloatArray:
         """The two parked cars as ``(xmin, xmax, ymin, ymax)``, behind then ahead."""
-        y0 = -self.vehicle.width / 2
-        y1 = y0 + self.parked_width
-        x_behind = self.rear_car_front_x
-        x_ahead = x_behind + self.slot_length
-        return np.array(
-            [
-                [x_behind - self.parked_length, x_behind, y0, y1],
-                [x_ahead, x_ahead + self.parked_length, y0, y1],
-            ]
+        v = self.vehicle
+        out = np.empty((2, 4))
+        fill_obstacle_boxes(
+            v.width,
+            v.rear_overhang,
+            self.goal_rear_gap,
+            self.slot_length,
+            self.parked_width,
+            self.parked_length,
+            out,
         )
+        return out
 
     @property
     def start_pose(self) -> tuple[float, float, float]:

@@ -228,16 +228,20 @@ class BatchState:
         return self.kin[:, [X, Y, HEADING]]
 
 
-def _scene_features(scene: Scene) -> tuple[float, ...]:
+def _scene_features(scene: Scene) -> FloatArray:
     v = scene.vehicle
-    return (
-        scene.slot_length / v.length,
-        scene.front_gap / v.length,
-        scene.goal_rear_gap / v.length,
-        scene.lateral_offset / v.length,
-        scene.street_width / v.length,
-        scene.kerb_gap / v.width,
+    out = np.empty(SCENE_FEATURES)
+    step_kernel.fill_scene_features(
+        scene.slot_length,
+        scene.goal_rear_gap,
+        scene.lateral_offset,
+        scene.street_width,
+        scene.kerb_gap,
+        v.length,
+        v.width,
+        out,
     )
+    return out
 
 
 def goal_measure(poses: FloatArray, length: float) -> FloatArray:

@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 
 from park_env.core.geometry import BoolArray, FloatArray, pose_collides, wrapped
 from park_env.core.jit import kernel
+from park_env.core.scene import fill_obstacle_boxes, kerb_line_y
 from park_env.sim.kinematics import step_row
 from park_env.sim.sensors import range_row
 from park_env.task.metrics import in_goal, is_moving_step, start_at_rest_row, update_row
@@ -52,6 +53,28 @@ def goal_measure_of(x: float, y: float, heading: float, length: float) -> float:
 def goal_measure_rows(poses: FloatArray, length: float, out: FloatArray) -> None:
     for j in range(poses.shape[0]):
         out[j] = goal_measure_of(poses[j, 0], poses[j, 1], poses[j, 2], length)
+
+
+@kernel
+def fill_scene_features(
+    slot_length: float,
+    rear_gap: float,
+    lateral_offset: float,
+    street_width: float,
+    kerb_gap: float,
+    length: float,
+    width: float,
+    out: FloatArray,
+) -> None:
+    """The observation's scene features into ``out``: slot, front gap, rear gap, lateral
+    offset and street width in vehicle lengths, the kerb gap in vehicle widths (``length``
+    and ``width`` of the ego)."""
+    out[0] = slot_length / length
+    out[1] = (slot_length - length - rear_gap) / length  # Scene.front_gap
+    out[2] = rear_gap / length
+    out[3] = lateral_offset / length
+    out[4] = street_width / length
+    out[5] = kerb_gap / width
 
 
 # What start_rows reads of a plan bank's tables, in the order of its column arguments:
@@ -126,23 +149,15 @@ def start_rows(
         steer_command[i] = 0.0
         steps[i] = 0
         collided[i] = False
-        # Scene.boxes, kerb_y, far_y and the scene features, as the Scene computes them
-        y0 = -width / 2
-        y1 = y0 + parked_width
-        x_behind = -rear_overhang - rear_gap
-        x_ahead = x_behind + slot
-        boxes[i, 0, 0], boxes[i, 0, 1] = x_behind - parked_length, x_behind
-        boxes[i, 1, 0], boxes[i, 1, 1] = x_ahead, x_ahead + parked_length
-        for b in range(2):
-            boxes[i, b, 2], boxes[i, b, 3] = y0, y1
-        kerb_y[i] = -(width / 2 + kerb_gap)
+        # the Scene's obstacles and the observation's scene features, from the bank's numbers
+        fill_obstacle_boxes(
+            width, rear_overhang, rear_gap, slot, parked_width, parked_length, boxes[i]
+        )
+        kerb_y[i] = kerb_line_y(width, kerb_gap)
         far_y[i] = street_width
-        features[i, 0] = slot / length
-        features[i, 1] = (slot - length - rear_gap) / length
-        features[i, 2] = rear_gap / length
-        features[i, 3] = lateral_offset / length
-        features[i, 4] = street_width / length
-        features[i, 5] = kerb_gap / width
+        fill_scene_features(
+            slot, rear_gap, lateral_offset, street_width, kerb_gap, length, width, features[i]
+        )
         count = where[e, wc[3]]
         fill_stored_row(
             ref,
