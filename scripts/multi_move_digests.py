@@ -1,8 +1,8 @@
 """Digests of the multi-move planner's plans, to show which plans a change of the planner keeps.
 
-Scenes: the ``bench_multi_move.py`` sweep (slot 1.15 L to the one-shot limit, step 0.05 L, three
-streets) and its re-plans from off-line starts, both through
-:func:`park_env.core.multi_move.plan_multi_move`; and every scene drawn for the first
+Scenes: the ``bench_multi_move.py`` sweep of :mod:`park_env.analysis.multi_move_bench` (slot
+1.15 L to the one-shot limit, step 0.05 L, three streets) and its re-plans from off-line starts,
+both through :func:`park_env.core.multi_move.plan_multi_move`; and every scene drawn for the first
 ``--episodes`` held-out episodes of the ``narrow`` suite per preset (episode i:
 ``default_rng(eval_seed(i))``, drawn as :func:`park_env.task.suites.sample_episode` draws them,
 each draw planned by :func:`park_env.core.planner.plan_parking`). A digest is the SHA-256 of the
@@ -18,21 +18,18 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
-import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+import park_env.analysis.multi_move_bench as bench
 from park_env.core.multi_move import plan_multi_move
 from park_env.core.path import PATH_FIELDS, PathSamples
 from park_env.core.planner import plan_parking
 from park_env.core.scene import build_scene
 from park_env.core.vehicle import vehicle_preset
 from park_env.task.suites import MAX_SCENE_DRAWS, eval_seed, get_suite
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import bench_multi_move as bench
 
 
 def digest(path: PathSamples | None, moves: int, speed: float | None) -> str:

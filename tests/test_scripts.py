@@ -17,7 +17,9 @@ def run_script(name: str, *args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=300)
 
 
-@pytest.mark.parametrize("name", ["paper_check", "planner_sweep", "bench_vector"])
+@pytest.mark.parametrize(
+    "name", ["paper_check", "planner_sweep", "bench_vector", "bench_multi_move"]
+)
 def test_a_script_starts(name: str) -> None:
     done = run_script(name, "--help")
     assert done.returncode == 0 and "usage:" in done.stdout
@@ -35,6 +37,7 @@ def test_a_script_starts(name: str) -> None:
         ("learning_curves", ["--runs", "missing"], "missing"),
         ("success_by_start", ["policy.zip", "--episodes", "0"], "--episodes"),
         ("leaderboard", ["--reuse", "--suites", "standard", "--out", "missing"], "missing"),
+        ("bench_multi_move", ["--repeats", "0"], "--repeats"),
     ],
 )
 def test_bad_input_is_exit_status_2_naming_it(name: str, args: list[str], named: str) -> None:
