@@ -38,6 +38,7 @@ def test_a_script_starts(name: str) -> None:
         ("success_by_start", ["policy.zip", "--episodes", "0"], "--episodes"),
         ("leaderboard", ["--reuse", "--suites", "standard", "--out", "missing"], "missing"),
         ("bench_multi_move", ["--repeats", "0"], "--repeats"),
+        ("planner_outcomes", ["--unknown"], "--unknown"),
     ],
 )
 def test_bad_input_is_exit_status_2_naming_it(name: str, args: list[str], named: str) -> None:

@@ -6,8 +6,9 @@ v_ini, a β-spline at a reduced speed above v_thr (both by the exact steering-ra
 discontinuous two-arc manoeuvre with stops. They follow the seed's experiments: Fig. 17(b)
 (ROMEO-3R, speed cut), Fig. 19(a) (ROMEO-4R, speed cut; the seed's scene is continuous at v_ini
 for the clothoid construction, so a shorter slot stands in) and Fig. 19(b) (ROMEO-4R,
-stop-and-steer). ``scripts/planner_outcomes.py`` plots them and ``tests/test_cli.py`` checks
-that each still gives its outcome.
+stop-and-steer). ``park_env.analysis.planner_outcomes`` tabulates them,
+``scripts/planner_outcomes.py`` plots them and ``tests/test_cli.py`` checks that each still
+gives its outcome.
 """
 
 from __future__ import annotations
