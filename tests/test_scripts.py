@@ -39,6 +39,8 @@ def test_a_script_starts(name: str) -> None:
         ("leaderboard", ["--reuse", "--suites", "standard", "--out", "missing"], "missing"),
         ("bench_multi_move", ["--repeats", "0"], "--repeats"),
         ("planner_outcomes", ["--unknown"], "--unknown"),
+        ("baselines_table", ["--episodes", "0"], "--episodes"),
+        ("baselines_table", ["--spec", "missing.yaml"], "missing.yaml"),
     ],
 )
 def test_bad_input_is_exit_status_2_naming_it(name: str, args: list[str], named: str) -> None:
