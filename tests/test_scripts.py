@@ -40,6 +40,8 @@ def test_a_script_starts(name: str) -> None:
         ("bench_multi_move", ["--repeats", "0"], "--repeats"),
         ("planner_outcomes", ["--unknown"], "--unknown"),
         ("baselines_table", ["--episodes", "0"], "--episodes"),
+        ("bench_env", ["--seconds", "0"], "--seconds"),
+        ("bench_env", ["--rounds", "0"], "--rounds"),
         ("baselines_table", ["--spec", "missing.yaml"], "missing.yaml"),
     ],
 )
