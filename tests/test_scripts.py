@@ -42,6 +42,7 @@ def test_a_script_starts(name: str) -> None:
         ("baselines_table", ["--episodes", "0"], "--episodes"),
         ("bench_env", ["--seconds", "0"], "--seconds"),
         ("bench_env", ["--rounds", "0"], "--rounds"),
+        ("reward_stop_steer", ["--bogus"], "--bogus"),
         ("baselines_table", ["--spec", "missing.yaml"], "missing.yaml"),
     ],
 )
