@@ -43,6 +43,7 @@ def test_a_script_starts(name: str) -> None:
         ("bench_env", ["--seconds", "0"], "--seconds"),
         ("bench_env", ["--rounds", "0"], "--rounds"),
         ("reward_stop_steer", ["--bogus"], "--bogus"),
+        ("ladder_difficulty", ["--episodes", "0"], "--episodes"),
         ("baselines_table", ["--spec", "missing.yaml"], "missing.yaml"),
     ],
 )
