@@ -116,3 +116,25 @@
   level: start
   policies: [results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed0.zip, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed1.zip, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed2.zip]
   records: [results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed0.run.json, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed1.run.json, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed2.run.json]
+- algorithm: the same recipe with the reward curriculum (3 seeds), from the reversing point
+  task: tracking
+  level: reversing
+  policies: [results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed0.zip, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed1.zip, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed2.zip]
+  records: [results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed0.run.json, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed1.run.json, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed2.run.json]
+- algorithm: the same recipe with the reward curriculum (3 seeds), near the goal
+  task: tracking
+  level: near_goal
+  policies: [results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed0.zip, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed1.zip, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed2.zip]
+  records: [results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed0.run.json, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed1.run.json, results/baselines/sweeps/tracking_ppo_uniform_smooth/tracking_ppo_uniform_smooth_seed2.run.json]
+- algorithm: the one-stage recipe without the reward curriculum (3 seeds), near the goal
+  task: tracking
+  level: near_goal
+  policies:
+  - results/baselines/sweeps/tracking_ppo_uniform/tracking_ppo_uniform_seed0.zip
+  - results/baselines/sweeps/tracking_ppo_uniform/tracking_ppo_uniform_seed1.zip
+  - results/baselines/sweeps/tracking_ppo_uniform/tracking_ppo_uniform_seed2.zip
+  records:
+  - results/baselines/sweeps/tracking_ppo_uniform/tracking_ppo_uniform_seed0.run.json
+  - results/baselines/sweeps/tracking_ppo_uniform/tracking_ppo_uniform_seed1.run.json
+  - results/baselines/sweeps/tracking_ppo_uniform/tracking_ppo_uniform_seed2.run.json
+
