@@ -8,7 +8,6 @@ seed's.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -26,12 +25,9 @@ from agents.paper_check import (
     fastest_design_vmax,
     vmax_at_delta_col,
 )
+from park_env.analysis.text import fmt
 from park_env.core.planner import Plan, plan_parking
 from park_env.task.named_scenes import NAMED_SCENES
-
-
-def fmt(x: float | None, digits: int = 3) -> str:
-    return "—" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{digits}f}"
 
 
 def plan_row(label: str, plan: Plan, point: tuple[float, float, float] | None) -> str:

@@ -47,3 +47,17 @@ def test_the_table_has_a_line_per_plan_and_lists_the_figures() -> None:
 
 def test_fmt_marks_a_missing_value() -> None:
     assert po.fmt(None) == "—" and po.fmt(1.23456) == "1.235" and po.fmt(2.0, 1) == "2.0"
+
+
+def test_the_table_format_marks_missing_values_and_keeps_other_cells():
+    import numpy as np
+
+    from park_env.analysis.text import fmt
+
+    assert [fmt(None), fmt(""), fmt(float("nan")), fmt(np.float32(0.5), 2)] == [
+        "—",
+        "—",
+        "—",
+        "0.50",
+    ]
+    assert fmt(3) == "3" and fmt("continuous") == "continuous"

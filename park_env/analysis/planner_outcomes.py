@@ -11,6 +11,7 @@ and label, δf, speed, steering-rate ratio, reason). The figures are
 
 from __future__ import annotations
 
+from park_env.analysis.text import fmt
 from park_env.core.planner import Plan, PlannerConfig, plan_parking
 from park_env.task.named_scenes import NAMED_SCENES, NamedScene
 
@@ -38,10 +39,6 @@ HEADER = [
 ]
 
 Outcome = tuple[NamedScene, str, Plan]  # a named scene, the configuration's name, the plan
-
-
-def fmt(x: float | None, digits: int = 3) -> str:
-    return "—" if x is None else f"{x:.{digits}f}"
 
 
 def scene_cell(named: NamedScene, plan: Plan) -> str:

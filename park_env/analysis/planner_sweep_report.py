@@ -21,6 +21,7 @@ from park_env.analysis.planner_sweep import (
     PRESETS,
     SELECTORS,
 )
+from park_env.analysis.text import fmt
 
 
 def outcome_shares(rows: list[dict[str, Any]], planner: str) -> list[dict[str, Any]]:
@@ -118,14 +119,6 @@ def gap_study_lines(rows: list[dict[str, Any]]) -> list[str]:
 
 
 # -- reports ---------------------------------------------------------------------------------
-def fmt(x: Any, digits: int = 3) -> str:
-    if x is None or x == "":
-        return "—"
-    if isinstance(x, float):
-        return f"{x:.{digits}f}"
-    return str(x)
-
-
 def outcome_runs(rows: list[dict[str, Any]]) -> str:
     """``outcome lo–hi`` runs along the slot axis."""
     rows = sorted(rows, key=lambda r: r["slot_L"])
