@@ -527,7 +527,7 @@ def test_set_reward_weights_changes_the_training_reward_from_the_next_step():
     charged = rewards({"time_penalty": 0.05 + 1.0})
     np.testing.assert_allclose(plain - charged, 0.1)  # 1 per second over a 0.1 s step
     env = ParkingVecEnv("park_env/ParallelParkingTrack-v0", 1, {"vehicle": "car"})
-    with pytest.raises(ValueError, match=r"unknown reward term\(s\) \['bogus'\]"):
+    with pytest.raises(ValueError, match=r"unknown key\(s\) \['bogus'\] in set_reward_weights"):
         env.set_reward_weights({"bogus": 1.0})
     with pytest.raises(ValueError, match="wrong_way"):
         env.set_reward_weights({"wrong_way": -1.0})

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import fields, replace
+from dataclasses import replace
 from typing import Any, overload
 
 import gymnasium as gym
@@ -34,6 +34,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
+from park_env.core.fields import from_dict
 from park_env.envs.batch import (
     FREE,
     RESIDUAL,
@@ -157,11 +158,7 @@ class BatchedScenes:
     def set_reward_weights(self, weights: Mapping[str, float]) -> None:
         """The training reward's weights from the next step on (the config's ``reward``
         entries, validated by :class:`RewardWeights`): a reward curriculum's step."""
-        known = [f.name for f in fields(self.config.reward)]
-        unknown = sorted(set(weights) - set(known))
-        if unknown:
-            raise ValueError(f"unknown reward term(s) {unknown}; known: {known}")
-        reward = replace(self.config.reward, **dict(weights))
+        reward = from_dict(RewardWeights, dict(weights), self.config.reward, "set_reward_weights")
         self.config = replace(self.config, reward=reward)
         self.batch.config = self.config
         self.batch.task = replace(self.batch.task, reward=reward)
