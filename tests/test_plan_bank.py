@@ -72,6 +72,7 @@ CASES = [
     ("park_env/ParallelParkingTrack-v0", "standard", {}),
     ("park_env/ParallelParkingResidual-v0", "disturbed", {"observe_curvature_gain": True}),
     ("park_env/ParallelParkingTrack-v0", "disturbed", {"start_share": (0.3, 0.6)}),
+    ("park_env/ParallelParking-v0", "standard", {"observe_parked_size": True}),
 ]
 
 

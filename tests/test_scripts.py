@@ -44,6 +44,7 @@ def test_a_script_starts(name: str) -> None:
         ("bench_env", ["--rounds", "0"], "--rounds"),
         ("reward_stop_steer", ["--bogus"], "--bogus"),
         ("ladder_difficulty", ["--episodes", "0"], "--episodes"),
+        ("reversing_point_fit", ["--scenes", "3"], "--scenes"),
         ("baselines_table", ["--spec", "missing.yaml"], "missing.yaml"),
     ],
 )

@@ -22,6 +22,8 @@ piece driven so far ``q / L`` and its remaining length ``r / L`` (to its stop, a
 reference, negative past it), the next piece's initial curvature ``κ_next · Rmin`` and
 direction (±1; on the last piece: its final curvature and 0); and for K preview points ahead
 along the reference (never behind the progress) the curvature ``κ · Rmin`` and direction (±1).
+``parked size`` (2 entries, with ``observe_parked_size``): the parked cars' ``parked_width / W``
+and ``parked_length / L``.
 ``curvature gain`` (1 entry, with ``observe_curvature_gain``): ``10 (ĝ − 1)``, the odometry's
 estimate of the plant's curvature gain (:mod:`park_env.sim.odometry`). The residual task ends
 with the expert's normalised action (2 entries).
@@ -77,6 +79,7 @@ from park_env.task.tracking import (
 SCENE_FEATURES = 6
 BASE_FEATURES = 6 + SCENE_FEATURES  # + sensors
 REFERENCE_FEATURES = 8  # + 2 per preview point
+PARKED_SIZE_FEATURES = 2  # with observe_parked_size
 CURVATURE_GAIN_SCALE = 10.0  # observation entry 10 (ĝ − 1): order 1 for gains 0.9–1.1
 
 
@@ -98,6 +101,7 @@ class TaskParams:
     track_error_limit: float  # m; inf: no limit
     track_error_along: bool
     observe_curvature_gain: bool
+    observe_parked_size: bool
     goal_needs_stop: bool
     goal_reward: str
     tracker: TrackerParams
@@ -125,6 +129,7 @@ class TaskParams:
             track_error_limit=math.inf if c.track_error_limit is None else c.track_error_limit,
             track_error_along=c.track_error_along,
             observe_curvature_gain=c.observe_curvature_gain,
+            observe_parked_size=c.observe_parked_size,
             goal_needs_stop=c.goal_needs_stop,
             goal_reward=c.goal_reward,
             tracker=TrackerParams(),
@@ -228,7 +233,8 @@ class BatchState:
         return self.kin[:, [X, Y, HEADING]]
 
 
-def _scene_features(scene: Scene) -> FloatArray:
+def scene_features(scene: Scene) -> FloatArray:
+    """The observation's scene entries of ``scene`` (module docstring)."""
     v = scene.vehicle
     out = np.empty(SCENE_FEATURES)
     step_kernel.fill_scene_features(
@@ -269,7 +275,7 @@ def reset_scenes(
         boxes.append(scene.boxes)
         kerb.append(scene.kerb_y)
         far.append(scene.far_y)
-        features.append(_scene_features(scene))
+        features.append(scene_features(scene))
         d = ep.disturbance
         state.actuators[i] = _actuator(ep.plant_vehicle, task.max_speed, d.steer_lag, d.speed_lag)
     state.kin[index] = starts
@@ -739,6 +745,8 @@ class ParkingBatch:
         size = self.task.base_size
         if self.variant.reference_observation:
             size += self.task.reference_size
+        if self.task.observe_parked_size:
+            size += PARKED_SIZE_FEATURES
         if self.task.observe_curvature_gain:
             size += 1
         return size + (2 if self.variant.expert_drives else 0)
@@ -761,6 +769,9 @@ class ParkingBatch:
             bound = [inf, 1, 1, plan_speed, inf, inf, 1, 1] + [1.0] * (2 * k)
             low += [-b for b in bound]
             high += bound
+        if task.observe_parked_size:
+            low += [0.0] * PARKED_SIZE_FEATURES
+            high += [inf] * PARKED_SIZE_FEATURES
         if task.observe_curvature_gain:
             low.append(-inf)
             high.append(inf)
@@ -825,6 +836,15 @@ class ParkingBatch:
         n = self.n if rows is None else len(rows)
         out = np.empty((n, self.observation_size), np.float32)
         observe_into(self.state, self.task, self.variant.reference_observation, out, rows)
+        if self.task.observe_parked_size:
+            column = self.task.base_size
+            if self.variant.reference_observation:
+                column += self.task.reference_size
+            boxes = self.state.boxes if rows is None else self.state.boxes[rows]
+            v = self.task.vehicle
+            # Both parked cars have the scene's size (core.scene.fill_obstacle_boxes).
+            out[:, column] = (boxes[:, 0, 3] - boxes[:, 0, 2]) / v.width
+            out[:, column + 1] = (boxes[:, 0, 1] - boxes[:, 0, 0]) / v.length
         gain = self.state.curvature_gain
         if gain is not None:
             column = out.shape[1] - 1 - (2 if self.variant.expert_drives else 0)

@@ -164,6 +164,10 @@ class EnvConfig:
     * ``observe_curvature_gain``: append the odometry's curvature-gain estimate ĝ
       (:mod:`park_env.sim.odometry`) to the observation as ``10 (ĝ − 1)``, one entry (before
       the residual env's expert action).
+    * ``observe_parked_size``: append the parked cars' size, ``parked_width / W`` and
+      ``parked_length / L`` (two entries, after the reference features and before the
+      curvature gain): scene geometry like the slot length, which the expert's plan depends
+      on (where it reverses) and the range sensors see only in part.
     * ``goal_needs_stop``: goal envs only (others ignore it): the goal bonus of
       ``compute_reward`` is paid only where the vehicle is also stopped (``info["stopped"]``,
       |v| < the tolerance's ``stopped_speed``), that is once, at the success that ends the
@@ -212,6 +216,7 @@ class EnvConfig:
     track_error_along: bool = True
     progress_along_reference: bool = False
     observe_curvature_gain: bool = False
+    observe_parked_size: bool = False
     goal_needs_stop: bool = False
     goal_reward: Literal["distance", "progress"] = "distance"
     start_share: tuple[float, float] = (0.0, 0.0)

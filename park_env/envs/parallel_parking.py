@@ -37,7 +37,9 @@ index      observation                                                 bounds
 10         street width ``/ L``                                        [0, ∞)
 11         kerb gap ``/ W``                                            [0, ∞)
 12 … 11+S  range sensor i: ``range / max_range`` (1: nothing in range)  [0, 1]
-12 + S     with ``config["observe_curvature_gain"]``: ``10 (ĝ − 1)``,  (−∞, ∞)
+next 2     with ``config["observe_parked_size"]``: the parked cars'      [0, ∞)
+           ``parked_width / W`` and ``parked_length / L``
+next       with ``config["observe_curvature_gain"]``: ``10 (ĝ − 1)``,  (−∞, ∞)
            the odometry's estimate of the plant's curvature gain
            (:mod:`park_env.sim.odometry`; 0 until the vehicle turns)
 =========  ==========================================================  ============
@@ -85,6 +87,10 @@ Version history
 ---------------
 * v0: initial version; the opt-in ``observe_curvature_gain`` entry came later (off by
   default: the default observation is unchanged).
+* v0, later: the opt-in ``observe_parked_size`` entries (off by default: the default
+  observation is unchanged). The expert's reversing point depends on the parked cars' size,
+  which the other entries do not give (from them alone a network predicts it to 0.13 L,
+  median; with the size to 0.03 L: results/baselines/reversing_point.md).
 * v0, later: the observation space declares finite bounds where they are known
   (:meth:`park_env.envs.batch.ParkingBatch.observation_bounds`); the observations are unchanged,
   so the id keeps its version (docs/reliability.md#observation-bounds).

@@ -29,6 +29,8 @@ index           observation                                                  bou
 19+S            next piece's direction (±1; 0 on the last piece)             [−1, 1]
 20+S+2k,        preview point k (``preview_spacing`` m apart, ahead of the   [−1, 1]
 21+S+2k         progress): reference curvature ``κ · Rmin`` and direction
+next 2          with ``config["observe_parked_size"]``: ``parked_width / W``,  [0, ∞)
+                ``parked_length / L``
 last            with ``config["observe_curvature_gain"]``: ``10 (ĝ − 1)``    (−∞, ∞)
 ==============  ===========================================================  ============
 
