@@ -361,14 +361,9 @@ def action_weights(
     at rest the clone's speed must stay below the stopped speed (a few per cent of the command
     range), or it creeps while it steers. The steering error of samples moving slower than
     ``config.slow_speed`` weighs ``config.slow_steer_weight`` more: a steering-rate error makes a
-    curvature rate per metre that grows as 1/speed. Samples at rest whose expert action is
-    zero (neither driving nor steering) weigh ``config.idle_weight`` when it is set.
+    curvature rate per metre that grows as 1/speed.
     """
-    stop = actions[:, 0] == 0.0
-    weights = np.repeat(np.where(stop, config.stop_weight, 1.0)[:, None], 2, 1)
-    if config.idle_weight is not None:
-        idle = stop & (actions[:, 1] == 0.0) & (np.abs(speeds) < stopped_speed)
-        weights[idle] = config.idle_weight
+    weights = np.repeat(np.where(actions[:, 0] == 0.0, config.stop_weight, 1.0)[:, None], 2, 1)
     slow = (np.abs(speeds) >= stopped_speed) & (np.abs(speeds) < config.slow_speed)
     weights[slow, 1] *= config.slow_steer_weight
     return weights

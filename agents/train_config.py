@@ -55,7 +55,6 @@ type raises ``ValueError`` naming it; nothing is coerced except an integer for a
 from __future__ import annotations
 
 import argparse
-import math
 import types
 import typing
 from collections.abc import Mapping, Sequence
@@ -294,12 +293,6 @@ class BCConfig:
       between the policy's deterministic action and the expert's).
     * ``stop_weight``: weight, in the action fit, of the samples where the expert commands a
       stop (speed 0) against 1 for the others.
-    * ``idle_weight``: weight of the samples at rest (below the stopped speed) where the
-      expert's action is exactly zero, neither driving nor steering; ``None``: ``stop_weight``,
-      as any other stop. That label is the one tick between arriving at a piece's end and
-      setting off in the next gear, on the same observation as the next tick's "set off":
-      where the observation does not show the expert's piece (the free env), a heavy weight
-      on it teaches the clone to stand at the reversing point for good.
     * ``slow_steer_weight``, ``slow_speed``: the steering error of samples moving (at least the
       stopped speed) slower than ``slow_speed`` m/s weighs ``slow_steer_weight`` times more.
     * ``speed_scale_min``: in (0, 1]; below 1 each collected episode's applied speed command is
@@ -322,7 +315,6 @@ class BCConfig:
     batch_size: int = 256
     learning_rate: float = 1e-3
     stop_weight: float = 1.0
-    idle_weight: float | None = None
     slow_steer_weight: float = 1.0
     slow_speed: float = 0.1
     speed_scale_min: float = 1.0
@@ -349,12 +341,6 @@ class BCConfig:
         _positive(
             self, "bc", ("dagger_rounds", "value_epochs", "validation_episodes"), strict=False
         )
-        if self.idle_weight is not None and not (
-            isinstance(self.idle_weight, (int, float)) and 0 <= self.idle_weight < math.inf
-        ):
-            raise ValueError(
-                f"bc.idle_weight must be a number >= 0 or null, got {self.idle_weight!r}"
-            )
         if not 0 <= self.expert_share_decay <= 1:
             raise ValueError(
                 f"bc.expert_share_decay must be in [0, 1], got {self.expert_share_decay!r}"

@@ -321,19 +321,6 @@ def test_action_weights_favour_stops_and_the_steering_of_slow_motion():
     np.testing.assert_array_equal(weights, [[100, 100], [1, 30], [1, 1], [1, 1]])
 
 
-def test_idle_weight_sets_the_samples_at_rest_with_a_zero_action_only():
-    bc = BCConfig(stop_weight=100.0, idle_weight=1.0)
-    actions = np.array([[0.0, 0.0], [0.0, 0.0], [0.0, 0.5], [-1.0, 0.0]])
-    speeds = np.array([0.0, 0.08, 0.0, 0.0])  # idle, braking, steering at rest, setting off
-    weights = action_weights(actions, speeds, 0.01, bc)
-    np.testing.assert_array_equal(weights, [[1, 1], [100, 100], [100, 100], [1, 1]])
-    default = action_weights(actions, speeds, 0.01, BCConfig(stop_weight=100.0))
-    np.testing.assert_array_equal(default[0], [100, 100])  # None: as every stop
-    for bad in (-1.0, float("inf"), "heavy"):
-        with pytest.raises(ValueError, match="idle_weight"):
-            BCConfig(idle_weight=bad)  # type: ignore[arg-type]
-
-
 def test_round_selection_by_score_then_latest_or_smoothest():
     best = Validation(1.0, 0.0, 1.2)
     assert better_round(best, None, "latest")
