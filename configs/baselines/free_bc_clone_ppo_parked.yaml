@@ -1,11 +1,13 @@
 # Free parking (ParallelParking-v0: no planner, no reference, no privileged information at run
 # time) with the expert's demonstrations inside RL, in one run: behaviour cloning with DAgger
-# rounds from the expert tracker, then PPO held near the clone (clone_regulariser) with its
-# training episodes started from demonstration states (backplay: stopped on the expert's path,
-# a share drawn from [0, 0.97] of it driven; validation from the start pose). The observation
-# adds the parked cars' size (observe_parked_size): the expert's reversing point depends on
-# it, and without it the scene entries predict that point only to 0.13 L (median;
-# results/baselines/reversing_point.md).
+# rounds from the expert tracker, then PPO held near the clone (clone_regulariser) from the
+# start pose. Two changes from free_bc_clone_ppo.yaml make the clone park: the observation adds
+# the parked cars' size (observe_parked_size; the expert's reversing point depends on it, and
+# from the scene entries alone a network predicts that point only to 0.13 L, median:
+# results/baselines/reversing_point.md), and the stop samples weigh 1, not 100 (at the
+# reversing point the expert's "stand" tick and its "set off in reverse" tick share one
+# observation; weighted 100 to 1 the clone learns to stand there for good).
+#   park-bench sweep --config configs/baselines/free_bc_clone_ppo_parked.yaml --seeds 0-2
 name: free_bc_clone_ppo_parked
 algo: ppo
 env_id: park_env/ParallelParking-v0
@@ -16,7 +18,7 @@ env_config:
     excess_curvature_rate: 1.0
 n_envs: 64
 vectorised: batched
-total_timesteps: 4000000
+total_timesteps: 2000000
 seed: 0
 torch_threads: 1
 policy:
@@ -47,12 +49,10 @@ bc:
   epochs: 30
   batch_size: 512
   learning_rate: 1.0e-3
-  stop_weight: 100.0
+  stop_weight: 1.0
   value_epochs: 5
   validation_episodes: 64
   prefer: smoothest
 clone_regulariser:
   weight: 1.0
   epochs: 1
-curriculum:
-  start_share: [0.0, 0.97]
