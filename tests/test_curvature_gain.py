@@ -46,9 +46,10 @@ def test_the_entry_is_appended_only_when_asked(env_id, size, column):
     np.testing.assert_array_equal(np.delete(b, gain_index), a)
 
 
-@pytest.mark.parametrize("env_id", [RESIDUAL, "park_env/ParallelParkingTrackGoal-v0"])
-def test_checkers_pass_with_the_entry(env_id):
-    env = gym.make(env_id, config=GAIN)
+@pytest.mark.parametrize("env_id", [RESIDUAL, "park_env/ParallelParkingTrackGoal-v0", FREE])
+@pytest.mark.parametrize("parked_size", [False, True])  # with the other opt-in entries too
+def test_checkers_pass_with_the_entry(env_id, parked_size):
+    env = gym.make(env_id, config={**GAIN, "observe_parked_size": parked_size})
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         gym_check_env(env.unwrapped, skip_render_check=True)

@@ -2,13 +2,9 @@
 
 from __future__ import annotations
 
-import warnings
-
 import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env as gym_check_env
-from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import park_env  # noqa: F401  (registers the ids)
 from park_env.envs.vector import ParkingVecEnv
@@ -68,14 +64,3 @@ def test_every_scene_of_a_batch_sees_its_own_cars():
     low, high = env.observation_space.low, env.observation_space.high
     assert (low[22:24] == 0).all() and np.isinf(high[22:24]).all()
     env.close()
-
-
-@pytest.mark.parametrize("env_id", [FREE, RESIDUAL])
-def test_checkers_pass_with_the_entries(env_id):
-    env = gym.make(env_id, config={**PARKED, "observe_curvature_gain": True})
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        gym_check_env(env.unwrapped, skip_render_check=True)
-        sb3_check_env(env.unwrapped, warn=True)
-    unexpected = [str(w.message) for w in caught if "infinity" not in str(w.message)]
-    assert unexpected == []
