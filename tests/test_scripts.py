@@ -45,6 +45,8 @@ def test_a_script_starts(name: str) -> None:
         ("reward_stop_steer", ["--bogus"], "--bogus"),
         ("ladder_difficulty", ["--episodes", "0"], "--episodes"),
         ("reversing_point_fit", ["--scenes", "3"], "--scenes"),
+        ("multi_move_digests", ["--write", "x.json", "--episodes", "0"], "--episodes"),
+        ("multi_move_digests", ["--compare", "missing.json"], "missing.json"),
         ("baselines_table", ["--spec", "missing.yaml"], "missing.yaml"),
     ],
 )
