@@ -69,8 +69,8 @@ def narrow_digests(episodes: int) -> dict[str, list[list[Any]]]:
             for _ in range(MAX_SCENE_DRAWS):
                 scene = build_scene(v, suite.scene.sample(rng, v))
                 plan = plan_parking(scene)
-                ok = plan.feasible and plan.outcome is not None
-                ok = ok and plan.outcome.value == suite.plan_outcome
+                outcome = plan.outcome.value if plan.outcome is not None else None
+                ok = plan.feasible and outcome is not None and outcome == suite.plan_outcome
                 d = digest(plan.path, plan.moves, plan.speed) if ok else "-"
                 draws.append([round(scene.slot_length / v.length, 6), d])
                 if ok:
