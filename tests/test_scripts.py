@@ -47,6 +47,8 @@ def test_a_script_starts(name: str) -> None:
         ("reversing_point_fit", ["--scenes", "3"], "--scenes"),
         ("multi_move_digests", ["--write", "x.json", "--episodes", "0"], "--episodes"),
         ("multi_move_digests", ["--compare", "missing.json"], "missing.json"),
+        ("bench_make_vec", ["--calls", "0"], "--calls"),
+        ("bench_make_vec", ["--sizes", "8", "0"], "--sizes"),
         ("baselines_table", ["--spec", "missing.yaml"], "missing.yaml"),
     ],
 )
