@@ -48,6 +48,7 @@ def test_a_script_starts(name: str) -> None:
         ("multi_move_digests", ["--write", "x.json", "--episodes", "0"], "--episodes"),
         ("multi_move_digests", ["--compare", "missing.json"], "missing.json"),
         ("bench_make_vec", ["--calls", "0"], "--calls"),
+        ("bench_planner", ["--repeats", "0"], "--repeats"),
         ("bench_make_vec", ["--sizes", "8", "0"], "--sizes"),
         ("baselines_table", ["--spec", "missing.yaml"], "missing.yaml"),
     ],
