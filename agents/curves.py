@@ -14,24 +14,41 @@ from agents.baselines import curve_points
 TIME_LABEL = "wall time (min, 2-core machine shared with other jobs)"
 
 
+def chain_offsets(records: Sequence[Path], chain_length: int) -> list[tuple[float, float]]:
+    """Per record, the env steps and wall time (s) it is drawn after: 0 for the first of each
+    chain of ``chain_length`` consecutive records (0: no chains), the sum of the earlier
+    records' last validation step and total wall time for the others."""
+    if chain_length < 0 or (chain_length and len(records) % chain_length):
+        raise ValueError(f"chain_length must divide the {len(records)} records, got {chain_length}")
+    offsets = []
+    steps = seconds = 0.0
+    for i, record in enumerate(records):
+        if not chain_length or i % chain_length == 0:
+            steps = seconds = 0.0  # a new chain starts at the origin
+        offsets.append((steps, seconds))
+        points = [p for p in curve_points(record) if p["success_rate"] is not None]
+        steps += points[-1]["env_steps"]
+        seconds += json.loads(record.read_text())["wall_time_s"]["total"]
+    return offsets
+
+
 def save_curves(
-    records: Sequence[Path], out: Path, title: str, chain: bool = False
+    records: Sequence[Path], out: Path, title: str, chain: bool = False, chain_length: int = 0
 ) -> list[dict[str, Any]]:
     """Draw the runs of ``records`` into ``out`` (and their points into ``out`` as ``.csv``);
-    ``chain``: each record continues the previous one, drawn after it. Returns the points."""
+    ``chain``: each record continues the previous one, drawn after it; ``chain_length`` k > 0:
+    so within each run of k consecutive records (e.g. two stages of each of three seeds).
+    Returns the points."""
     import matplotlib.pyplot as plt
 
+    offsets = chain_offsets(records, len(records) if chain else chain_length)
     fig, (by_steps, by_time) = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
     rows = []
-    step_offset = time_offset = 0.0
-    for record in records:
+    for record, (step_offset, time_offset) in zip(records, offsets, strict=True):
         points = [p for p in curve_points(record) if p["success_rate"] is not None]
         label = record.name.removesuffix(".run.json")
         steps = [(step_offset + p["env_steps"]) / 1e6 for p in points]
         minutes = [(time_offset + (p["wall_time_s"] or 0)) / 60 for p in points]
-        if chain:
-            step_offset += points[-1]["env_steps"]
-            time_offset += json.loads(record.read_text())["wall_time_s"]["total"]
         success = [p["success_rate"] for p in points]
         by_steps.plot(steps, success, marker=".", label=label)
         by_time.plot(minutes, success, marker=".", label=label)

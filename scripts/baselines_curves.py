@@ -1,6 +1,7 @@
 """Learning curves of the RL baselines: validation success against env steps and against wall
 time, one figure per task, every run record given (one line per run; with --chain each run
-continues the previous one and is drawn after it).
+continues the previous one and is drawn after it, with --chain-length K so within each K
+consecutive records).
 
     python scripts/baselines_curves.py --task tracking RECORD.run.json ... \
         [--out results/baselines/curves_tracking.png]
@@ -26,10 +27,18 @@ def main() -> None:
         action="store_true",
         help="each record continues the previous one (init_policy): offset its steps and time",
     )
+    parser.add_argument(
+        "--chain-length",
+        type=int,
+        default=0,
+        help="K: each K consecutive records form one chain (e.g. 2 stages of each seed)",
+    )
     args = parser.parse_args()
+    if args.chain_length < 0 or (args.chain_length and len(args.records) % args.chain_length):
+        parser.error(f"--chain-length must divide the {len(args.records)} records")
     out = args.out or Path(f"results/baselines/curves_{args.task}.png")
     title = f"{args.task}: validation success (64 validation scenes, deterministic policy)"
-    save_curves(args.records, out, title, chain=args.chain)
+    save_curves(args.records, out, title, chain=args.chain, chain_length=args.chain_length)
     print(f"wrote {out}")
 
 
