@@ -36,7 +36,7 @@ eval_freq: 250000
 eval_episodes: 64
 eval_envs: 64
 select_by: success
-init_policy: results/policies/free_bc_clone_ppo_continued_seed0.zip
+init_policy: results/baselines/runs/free_bc_clone_ppo_continued_seed0.zip
 clone_regulariser:
   weight: 1.0
   epochs: 1

@@ -48,5 +48,5 @@ eval_freq: 500000
 eval_episodes: 64
 eval_envs: 64
 select_by: success
-init_policy: results/policies/free_bc_clone_ppo_backplay_seed0.zip
+init_policy: results/baselines/runs/free_bc_clone_ppo_backplay_seed0.zip
 init_log_std: [-1.5, -1.5]

@@ -38,18 +38,18 @@
 - algorithm: BC + DAgger, then PPO held near the clone (demonstrations)
   task: free
   level: start
-  policies: [results/policies/free_bc_clone_ppo_seed0.zip]
-  records: [results/policies/free_bc_clone_ppo_seed0.run.json]
+  policies: [results/baselines/runs/free_bc_clone_ppo_seed0.zip]
+  records: [results/baselines/runs/free_bc_clone_ppo_seed0.run.json]
 - algorithm: the same, RL continued to 4 M steps in all (demonstrations)
   task: free
   level: start
-  policies: [results/policies/free_bc_clone_ppo_continued_seed0.zip]
-  records: [results/policies/free_bc_clone_ppo_continued_seed0.run.json]
+  policies: [results/baselines/runs/free_bc_clone_ppo_continued_seed0.zip]
+  records: [results/baselines/runs/free_bc_clone_ppo_continued_seed0.run.json]
 - algorithm: the same, 3 M more steps from demonstration states (backplay), shipped
   task: free
   level: start
-  policies: [results/policies/free_bc_clone_ppo_backplay_seed0.zip]
-  records: [results/policies/free_bc_clone_ppo_backplay_seed0.run.json]
+  policies: [results/baselines/runs/free_bc_clone_ppo_backplay_seed0.zip]
+  records: [results/baselines/runs/free_bc_clone_ppo_backplay_seed0.run.json]
 - algorithm: PPO from scratch, two stages, 3 seeds (stage 1 with collision penalty 10, log-std -1.5, 8 M; stage 2 with decaying LR and the excess curvature-rate term, 15 M)
   task: tracking
   level: start
@@ -138,3 +138,13 @@
   - results/baselines/sweeps/tracking_ppo_uniform/tracking_ppo_uniform_seed1.run.json
   - results/baselines/sweeps/tracking_ppo_uniform/tracking_ppo_uniform_seed2.run.json
 
+- algorithm: BC + DAgger with the parked cars' size observed and stop samples weighted 1, then 2 M steps of PPO held near the clone, in one run (3 seeds; demonstrations)
+  task: free
+  level: start
+  policies: [results/baselines/sweeps/free_bc_clone_ppo_parked/free_bc_clone_ppo_parked_seed0.zip, results/baselines/sweeps/free_bc_clone_ppo_parked/free_bc_clone_ppo_parked_seed1.zip, results/baselines/sweeps/free_bc_clone_ppo_parked/free_bc_clone_ppo_parked_seed2.zip]
+  records: [results/baselines/sweeps/free_bc_clone_ppo_parked/free_bc_clone_ppo_parked_seed0.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked/free_bc_clone_ppo_parked_seed1.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked/free_bc_clone_ppo_parked_seed2.run.json]
+- algorithm: the same, then 2 M steps from demonstration states (backplay) with a training collision penalty of 30 (3 seeds; demonstrations)
+  task: free
+  level: start
+  policies: [results/baselines/sweeps/free_bc_clone_ppo_parked_backplay/free_bc_clone_ppo_parked_backplay_seed0.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_backplay/free_bc_clone_ppo_parked_backplay_seed1.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_backplay/free_bc_clone_ppo_parked_backplay_seed2.zip]
+  records: [results/baselines/sweeps/free_bc_clone_ppo_parked_backplay/free_bc_clone_ppo_parked_backplay_seed0.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_backplay/free_bc_clone_ppo_parked_backplay_seed1.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_backplay/free_bc_clone_ppo_parked_backplay_seed2.run.json]
