@@ -60,7 +60,17 @@ def fit_errors(
     the last ``held_out`` share, which it never saw."""
     if not 0 < held_out < 1:
         raise ValueError(f"held_out must be in (0, 1), got {held_out}")
+    threads = torch.get_num_threads()
     torch.set_num_threads(1)  # batches of 512 on a small net: more threads only contend
+    try:
+        return _fit(samples, columns, held_out, steps, seed)
+    finally:
+        torch.set_num_threads(threads)
+
+
+def _fit(
+    samples: Samples, columns: int, held_out: float, steps: int, seed: int
+) -> tuple[np.ndarray, np.ndarray]:
     torch.manual_seed(seed)
     x = torch.tensor(samples.inputs[:, :columns], dtype=torch.float32)
     y = torch.tensor(samples.target, dtype=torch.float32)
@@ -107,15 +117,20 @@ def markdown(
         f"| inputs | fitted median | {head} |",
         "|---|---|" + "---|" * len(QUANTILES),
     ]
+    fitted_medians, held_medians = [], []
     for name, columns in INPUTS.items():
         fitted, held = fit_errors(samples, columns, steps=steps)
         cells = " | ".join(f"{q:.3f} L" for q in np.quantile(held, QUANTILES))
         lines.append(f"| {name} | {np.median(fitted):.3f} L | {cells} |")
+        fitted_medians.append(float(np.median(fitted)))
+        held_medians.append(float(np.median(held)))
     lines += [
         "",
-        "The six scene entries do not determine the point (the fit is as poor on the scenes it",
-        "was fitted to): the plan also depends on the parked cars' size, which the range",
-        "sensors see only in part. With the size the error falls about fivefold.",
+        f"On the scenes it was fitted to, the fit from the scene entries alone errs by "
+        f"{fitted_medians[0]:.3f} L (median), about as much as on the others "
+        f"({held_medians[0]:.3f} L): those entries do not determine the point. The plan also "
+        "depends on the parked cars' size, which the range sensors see only in part; with it "
+        f"the held-out median error is {held_medians[0] / held_medians[1]:.1f} times smaller.",
         "",
     ]
     return "\n".join(lines)
