@@ -4,7 +4,8 @@
 
 Writes :func:`agents.reversing_point_fit.markdown`'s report (a network fitted to the reversing
 point from the six scene entries, and from those and the parked cars' size; errors on scenes it
-was not fitted to) to ``--out`` and prints it. About 2–3.5 min on this 2-core machine under load 2–3.
+was not fitted to) to ``--out`` and prints it. About 2–3.5 min on this 2-core machine under
+load 2–3.
 """
 
 from __future__ import annotations

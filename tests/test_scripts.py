@@ -49,6 +49,7 @@ def test_a_script_starts(name: str) -> None:
         ("multi_move_digests", ["--compare", "missing.json"], "missing.json"),
         ("bench_make_vec", ["--calls", "0"], "--calls"),
         ("bench_planner", ["--repeats", "0"], "--repeats"),
+        ("bench_ray_scaling", ["--episodes", "5"], "--episodes"),
         ("bench_make_vec", ["--sizes", "8", "0"], "--sizes"),
         ("baselines_table", ["--spec", "missing.yaml"], "missing.yaml"),
     ],
