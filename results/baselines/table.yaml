@@ -148,3 +148,8 @@
   level: start
   policies: [results/baselines/sweeps/free_bc_clone_ppo_parked_backplay/free_bc_clone_ppo_parked_backplay_seed0.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_backplay/free_bc_clone_ppo_parked_backplay_seed1.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_backplay/free_bc_clone_ppo_parked_backplay_seed2.zip]
   records: [results/baselines/sweeps/free_bc_clone_ppo_parked_backplay/free_bc_clone_ppo_parked_backplay_seed0.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_backplay/free_bc_clone_ppo_parked_backplay_seed1.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_backplay/free_bc_clone_ppo_parked_backplay_seed2.run.json]
+- algorithm: the one-run free recipe, then 2 M steps from the start pose with learning rate 1e-4 and a training collision penalty of 30 (3 seeds; seed 2 shipped)
+  task: free
+  level: start
+  policies: [results/baselines/sweeps/free_bc_clone_ppo_parked_continued/free_bc_clone_ppo_parked_continued_seed0.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_continued/free_bc_clone_ppo_parked_continued_seed1.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_continued/free_bc_clone_ppo_parked_continued_seed2.zip]
+  records: [results/baselines/sweeps/free_bc_clone_ppo_parked_continued/free_bc_clone_ppo_parked_continued_seed0.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_continued/free_bc_clone_ppo_parked_continued_seed1.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_continued/free_bc_clone_ppo_parked_continued_seed2.run.json]
