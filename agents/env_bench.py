@@ -31,6 +31,7 @@ import numpy as np
 
 import park_env
 from agents.provenance import git_sha
+from park_env.analysis.text import processor_name
 from park_env.envs.parallel_parking import ParallelParkingEnv
 
 SEED = 2008
@@ -163,7 +164,7 @@ def report(items: list[Bench], seconds: float, rounds: int) -> str:
             f"The slowest park_env env runs at {worst:.1f}× `parking-v0`: it {verdict} the",
             f"target of {TARGET_RATIO:g}× in one process.",
             "",
-            f"Machine: {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, "
+            f"Machine: {processor_name()}, {os.cpu_count()} CPUs, "
             f"Python {platform.python_version()}, numpy {np.__version__}, gymnasium "
             f"{gym.__version__}, highway-env {highway_env.__version__}; commit {commit}.",
             "",

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import csv
 import os
-import platform
 import statistics
 import time
 from collections.abc import Sequence
@@ -29,6 +28,7 @@ from typing import Any
 
 from agents.evaluate import evaluate
 from agents.sweep import sweep
+from park_env.analysis.text import processor_name
 
 SETUPS = (("local", 1), ("local", 2), ("ray", 1), ("ray", 2))
 CONFIG = Path("configs/residual_ppo.yaml")
@@ -147,7 +147,7 @@ def time_sweeps(
 
 
 def machine() -> str:
-    return f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores"
+    return f"{processor_name()}, {os.cpu_count()} cores"
 
 
 def report(

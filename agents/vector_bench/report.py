@@ -25,6 +25,7 @@ from agents.vector_bench.targets import (
     TARGET_PPO_RATIO,
 )
 from agents.vector_bench.turnover import TurnoverBench, turnover_section, turnover_verdicts
+from park_env.analysis.text import processor_name
 from park_env.plan_bank import PlanBank
 
 # Where the gym.make_vec section that scripts/bench_make_vec.py appends to the report starts.
@@ -142,7 +143,7 @@ def report(
     lines += [
         "## Machine",
         "",
-        f"{platform.processor() or platform.machine()}, {os.cpu_count()} CPUs ({cores} usable "
+        f"{processor_name()}, {os.cpu_count()} CPUs ({cores} usable "
         f"by this process), shared with other jobs: load average (1, 5, 15 min) "
         f"{', '.join(f'{x:.1f}' for x in load[0])} at the start and "
         f"{', '.join(f'{x:.1f}' for x in load[1])} at the end. Python "

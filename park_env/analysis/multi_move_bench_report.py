@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import platform
 from typing import Any
 
 import numpy as np
@@ -14,6 +13,7 @@ from park_env.analysis.multi_move_bench import (
     STREETS,
     TARGET_SLOT,
 )
+from park_env.analysis.text import processor_name
 from park_env.core.multi_move import MultiMovePlan
 
 
@@ -32,7 +32,7 @@ def markdown(
         "# Multi-move plans below the one-shot limit",
         "",
         "Regenerate: `python scripts/bench_multi_move.py` (from the repository root).",
-        f"Machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, shared "
+        f"Machine: {processor_name()}, {os.cpu_count()} cores, shared "
         f"with other jobs (1-min load average {loads[0][0]:.1f} at the start, "
         f"{loads[1][0]:.1f} at the end). Time per plan: median of {repeats} runs of "
         "`plan_multi_move` per scene, wall clock. Planned speed: v_thr (the default).",

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from park_env.analysis.text import processor_name
 from park_env.core.planner import Plan, PlannerConfig, plan_parking
 from park_env.core.scene import Scene, build_scene
 from park_env.core.vehicle import vehicle_preset
@@ -121,7 +122,7 @@ def report(scenes: int, repeats: int) -> str:
         f"phase columns are medians of `Plan.timings`, *rest* is the median of the remainder "
         f"(path assembly, bookkeeping). Target: a median under "
         f"{TARGET_MS:g} ms per one-shot plan. Machine: "
-        f"{platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, shared: load "
+        f"{processor_name()}, {os.cpu_count()} CPUs, shared: load "
         f"average {os.getloadavg()[0]:.1f} at the start; Python {platform.python_version()}, "
         f"NumPy {np.__version__}. Multi-move plans: `multi_move.md`.",
         "",
