@@ -421,21 +421,24 @@ def warm_start(
     gamma: float,
     rng: np.random.Generator,
     validation_scene_seed: int | None = None,
+    validation_env_config: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Clone the expert into ``model.policy`` (see the module docstring); the round record.
 
-    ``scene_seed``: scene i of the collection env is seeded with ``scene_seed + i``, once (its
-    episodes then follow from its own generator across the rounds). With
-    ``config.validation_episodes``, every round is scored on the validation scenes
-    ``validation_scene_seed + i`` and the best round's policy is kept.
+    ``scene_seed``: scene i of the collection env (config ``env_config``: the training
+    episodes') is seeded with ``scene_seed + i``, once (its episodes then follow from its own
+    generator across the rounds). With ``config.validation_episodes``, every round is scored
+    on the validation scenes ``validation_scene_seed + i`` (config ``validation_env_config``,
+    default ``env_config``: the task's) and the best round's policy is kept.
     """
     if config.validation_episodes and validation_scene_seed is None:
         raise ValueError("bc.validation_episodes needs the validation scenes' seed")
     env = ParkingVecEnv(env_id, config.n_envs, env_config)
     env.seed(scene_seed)
     stopped = env.scenes.batch.task.success.stopped_speed
+    task_config = env_config if validation_env_config is None else validation_env_config
     validation_env = (
-        ParkingVecEnv(env_id, config.validation_episodes, env_config)
+        ParkingVecEnv(env_id, config.validation_episodes, task_config)
         if config.validation_episodes
         else None
     )

@@ -858,11 +858,12 @@ def warm_start_model(
             model,
             config.bc,
             config.env_id,
-            config.task_env_config(),
+            config.training_env_config(),
             scene_seed_base(config.seed, BC_SEED_OFFSET),
             gamma,
             np.random.default_rng(config.seed),
             validation_seed(0),
+            config.task_env_config(),
         )
     bc_time = time.monotonic() - t0 if config.bc is not None else 0.0
     start_from = config.init_policy_path()

@@ -571,6 +571,12 @@ class TrainConfig:
             raise ValueError(
                 f"plan_bank_episodes needs vectorised: batched, got {self.vectorised!r}"
             )
+        oversampled = self.training_env_config().get("oversample_share", 0)
+        if self.plan_bank_episodes and oversampled:
+            raise ValueError(
+                "plan_bank_episodes: a plan bank holds the suite's episodes as drawn, not "
+                f"those of oversample_share {oversampled!r}; drop one of the two"
+            )
         expected = HYPERPARAMS[self.algo]
         if not isinstance(self.hyperparams, expected):
             raise ValueError(
@@ -666,8 +672,16 @@ class TrainConfig:
     def training_env_config(self) -> dict[str, Any]:
         """The env overrides of the training episodes: :meth:`task_env_config`, then
         ``train_env_config`` (training aids such as ``track_error_limit``; validation, the
-        shipped sidecar and every evaluation use the task's config alone)."""
-        return {**self.task_env_config(), **_plain(self.train_env_config)}
+        shipped sidecar and every evaluation use the task's config alone), nested entries
+        (``reward``, ``success``) merged key by key: ``reward: {collision_penalty: 30}`` keeps
+        the task's other reward weights."""
+        merged = self.task_env_config()
+        for key, value in _plain(self.train_env_config).items():
+            base = merged.get(key)
+            if isinstance(base, Mapping) and isinstance(value, Mapping):
+                value = {**base, **value}
+            merged[key] = value
+        return merged
 
     def to_dict(self) -> dict[str, Any]:
         """Plain-dict form, the same keys as the YAML file (for run records)."""

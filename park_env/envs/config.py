@@ -34,7 +34,7 @@ from park_env.core.geometry import FloatArray
 from park_env.core.path import MAX_SAMPLE_SPACING
 from park_env.core.vehicle import VehicleParams, vehicle_preset
 from park_env.task.success import SuccessTolerance
-from park_env.task.suites import get_suite
+from park_env.task.suites import PLAN_OUTCOMES, get_suite
 
 LONGITUDINAL_MODES = ("speed",)
 
@@ -190,6 +190,12 @@ class EnvConfig:
       shares of the whole path) or ``"reversing_point"`` (shares of the path after its last
       gear change; with (0, 0) every episode starts stopped at the reversing point, the
       start of the final reverse manoeuvre).
+    * ``oversample_outcome``, ``oversample_share``: a training aid: each episode is drawn,
+      with probability ``oversample_share`` (in [0, 1)), from the suite's scenes whose expert
+      plan has the outcome ``oversample_outcome`` (one of ``PLAN_OUTCOMES``, e.g.
+      ``"discontinuous"``: the stop-and-steer plans, 9 % of ``standard``), and otherwise from
+      the suite as it is. 0 (the default): the suite's episodes, no extra draw. Episodes
+      drawn so are planned at their reset (a plan bank does not hold them).
     * ``reward``: :class:`RewardWeights`.
     * ``success``: :class:`SuccessTolerance`; ``None``: the suite's tolerance.
     * ``render_width``, ``render_height``: px, size of rendered frames.
@@ -221,6 +227,8 @@ class EnvConfig:
     goal_reward: Literal["distance", "progress"] = "distance"
     start_share: tuple[float, float] = (0.0, 0.0)
     start_from: Literal["start_pose", "reversing_point"] = "start_pose"
+    oversample_outcome: str | None = None
+    oversample_share: float = 0.0
     reward: RewardWeights = field(default_factory=RewardWeights)
     success: SuccessTolerance | None = None
     render_width: int = 600
@@ -264,6 +272,21 @@ class EnvConfig:
         require(
             "EnvConfig", "start_share", self.start_share, 0 <= low <= high < 1, "0 <= lo <= hi < 1"
         )
+        require(
+            "EnvConfig",
+            "oversample_share",
+            self.oversample_share,
+            0 <= self.oversample_share < 1,
+            "in [0, 1)",
+        )
+        if self.oversample_outcome is not None or self.oversample_share > 0:
+            require(
+                "EnvConfig",
+                "oversample_outcome",
+                self.oversample_outcome,
+                self.oversample_outcome in PLAN_OUTCOMES,
+                f"one of {list(PLAN_OUTCOMES)} (with oversample_share > 0)",
+            )
         require(
             "EnvConfig",
             "residual_bound",

@@ -135,17 +135,23 @@ def draw_episode(
     bank: PlanBank | None = None,
 ) -> EpisodeSpec:
     """The next episode: ``options["episode"]`` if given (as it is), else one sampled from the
-    suite (read from ``bank`` where it holds the generator's state: the same episode) and, with
-    a curriculum's ``config.start_share``, started along its plan."""
+    suite (read from ``bank`` where it holds the generator's state: the same episode; with
+    ``config.oversample_share``, from the scenes of ``config.oversample_outcome`` that often)
+    and, with a curriculum's ``config.start_share``, started along its plan."""
     options = options or {}
     unknown = sorted(set(options) - set(RESET_OPTIONS))
     if unknown:
         raise ValueError(f"unknown reset option(s) {unknown}; known: {list(RESET_OPTIONS)}")
     episode = options.get("episode")
     if episode is None:
-        episode = bank.draw(rng) if bank is not None else None
-        if episode is None:
-            episode = sample_episode(rng, config.vehicle, config.suite)
+        # No extra draw without oversampling: the benchmark's episodes stay as they were.
+        focused = config.oversample_share > 0 and rng.uniform() < config.oversample_share
+        if focused:
+            episode = sample_episode(rng, config.vehicle, config.suite, config.oversample_outcome)
+        else:
+            episode = bank.draw(rng) if bank is not None else None
+            if episode is None:
+                episode = sample_episode(rng, config.vehicle, config.suite)
         low, high = config.start_share
         from_reversing_point = config.start_from == "reversing_point"
         if high > 0:  # no draw otherwise: the benchmark's episodes stay as they were

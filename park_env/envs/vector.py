@@ -199,13 +199,14 @@ class BatchedScenes:
 
     def _reads_bank_tables(self, index: np.ndarray) -> bool:
         """Whether the episodes of scenes ``index`` start from the bank's tables: scenes of a
-        started batch, the suite's episodes as drawn (no curriculum start)."""
+        started batch, the suite's episodes as drawn (no curriculum start, no oversampling)."""
         c = self.config
         return (
             self.plan_bank is not None
             and self.batch.state.reference is not None
             and c.start_share[1] == 0
             and c.start_from == "start_pose"
+            and c.oversample_share == 0
         )
 
     def _start_from_bank(self, index: np.ndarray, rngs: list[np.random.Generator]) -> None:

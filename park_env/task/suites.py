@@ -554,16 +554,22 @@ def started_along_plan(
 
 
 MAX_SCENE_DRAWS = 20  # suites are tuned so that nearly every scene has a plan
+OUTCOME_SCENE_DRAWS = 1000  # a plan outcome of a few per cent of a suite's scenes is found
 MAX_POSE_DRAWS = 100  # a collision-free noisy start pose is expected on the first draw
 
 
 def sample_episode(
-    rng: np.random.Generator, vehicle: VehicleParams | str, suite: Suite | str
+    rng: np.random.Generator,
+    vehicle: VehicleParams | str,
+    suite: Suite | str,
+    plan_outcome: str | None = None,
 ) -> EpisodeSpec:
     """Draw an episode of ``suite`` for ``vehicle``, using only ``rng``.
 
-    Scenes are redrawn while the planner finds no feasible plan, the start-pose noise while
-    the noisy pose overlaps an obstacle; ``ValueError`` if either keeps failing.
+    Scenes are redrawn while the planner finds no feasible plan (or, with ``plan_outcome``,
+    one of another outcome than that: up to :data:`OUTCOME_SCENE_DRAWS` draws), the
+    start-pose noise while the noisy pose overlaps an obstacle; ``ValueError`` if either keeps
+    failing.
     """
     from park_env.core.planner import plan_parking  # the planner is heavy; load it on demand
 
@@ -572,6 +578,13 @@ def sample_episode(
     v = vehicle_preset(vehicle) if isinstance(vehicle, str) else vehicle
     s = get_suite(suite) if isinstance(suite, str) else suite
     draws = 1 if s.scene.is_fixed else MAX_SCENE_DRAWS
+    if plan_outcome is not None:
+        if s.plan_outcome not in (None, plan_outcome):
+            raise ValueError(
+                f"suite {s.name!r} holds only {s.plan_outcome} plans, not {plan_outcome!r}"
+            )
+        s = replace(s, plan_outcome=plan_outcome)
+        draws = 1 if s.scene.is_fixed else OUTCOME_SCENE_DRAWS
     for _ in range(draws):
         scene = build_scene(v, s.scene.sample(rng, v))
         plan = plan_parking(scene)
