@@ -1,4 +1,4 @@
-"""Oversampled plan outcomes (``oversample_outcome`` / ``oversample_share``, a training aid):
+"""Oversampled plan outcomes (``oversample_outcomes`` / ``oversample_share``, a training aid):
 that share of the episodes comes from the suite's scenes of that outcome, the others are the
 suite's own draws, the benchmark's episodes are unchanged when it is off, bad values are named,
 and a training config routes it to the training episodes only."""
@@ -17,7 +17,7 @@ from park_env.envs.config import EnvConfig
 from park_env.envs.vector import ParkingVecEnv
 from park_env.task.suites import sample_episode
 
-FOCUS = {"oversample_outcome": "discontinuous", "oversample_share": 0.5}
+FOCUS = {"oversample_outcomes": ["discontinuous"], "oversample_share": 0.5}
 
 
 def outcomes(config: dict, n: int = 48, seed: int = 3) -> Counter:
@@ -38,8 +38,15 @@ def test_the_outcome_is_drawn_as_often_as_asked():
 def test_an_oversampled_episode_has_the_outcome_and_a_feasible_plan():
     rng = np.random.default_rng(11)
     for _ in range(3):
-        episode = sample_episode(rng, "romeo-4r", "standard", "discontinuous")
+        episode = sample_episode(rng, "romeo-4r", "standard", ("discontinuous",))
         assert episode.plan.feasible and episode.plan.outcome.value == "discontinuous"
+    drawn = {
+        sample_episode(
+            rng, "romeo-4r", "standard", ("discontinuous", "reduced_speed")
+        ).plan.outcome.value
+        for _ in range(12)
+    }
+    assert drawn == {"discontinuous", "reduced_speed"}
 
 
 def test_off_by_default_the_episodes_are_the_suites_own():
@@ -47,7 +54,7 @@ def test_off_by_default_the_episodes_are_the_suites_own():
         plain = gym.make("park_env/ParallelParking-v0")
         zero = gym.make(
             "park_env/ParallelParking-v0",
-            config={"oversample_outcome": "discontinuous", "oversample_share": 0.0},
+            config={"oversample_outcomes": ["discontinuous"], "oversample_share": 0.0},
         )
         a, _ = plain.reset(seed=seed)
         b, _ = zero.reset(seed=seed)
@@ -65,10 +72,12 @@ def test_reset_is_reproducible_from_its_seed():
 @pytest.mark.parametrize(
     "bad, named",
     [
-        ({"oversample_share": 0.3}, "oversample_outcome.*None"),
-        ({"oversample_outcome": "nope", "oversample_share": 0.3}, "oversample_outcome.*'nope'"),
-        ({"oversample_outcome": "discontinuous", "oversample_share": 1.0}, "share.*1.0"),
-        ({"oversample_outcome": "discontinuous", "oversample_share": -0.1}, "share.*-0.1"),
+        ({"oversample_share": 0.3}, r"oversample_outcomes must be given, got \(\)"),
+        ({"oversample_outcomes": ["nope"], "oversample_share": 0.3}, r"outcomes.*\('nope',\)"),
+        ({"oversample_outcomes": "discontinuous"}, "oversample_outcomes.*'discontinuous'"),
+        ({"oversample_outcomes": ["continuous", "continuous"]}, "distinct"),
+        ({"oversample_outcomes": ["discontinuous"], "oversample_share": 1.0}, "share.*1.0"),
+        ({"oversample_outcomes": ["discontinuous"], "oversample_share": -0.1}, "share.*-0.1"),
     ],
 )
 def test_bad_values_are_named(bad, named):
@@ -77,8 +86,8 @@ def test_bad_values_are_named(bad, named):
 
 
 def test_an_outcome_a_suite_cannot_hold_is_named():
-    with pytest.raises(ValueError, match="holds only multi_move plans, not 'continuous'"):
-        sample_episode(np.random.default_rng(0), "car", "narrow", "continuous")
+    with pytest.raises(ValueError, match=r"holds only multi_move plans, none of \('continuous',\)"):
+        sample_episode(np.random.default_rng(0), "car", "narrow", ("continuous",))
 
 
 def test_a_training_config_oversamples_the_training_episodes_only(tmp_path):
@@ -88,7 +97,8 @@ def test_a_training_config_oversamples_the_training_episodes_only(tmp_path):
     )
     assert "oversample_share" not in config.task_env_config()  # validation: the task's
     train = config.training_env_config()
-    assert train["oversample_share"] == 0.3 and train["oversample_outcome"] == "discontinuous"
+    assert train["oversample_share"] == 0.3
+    assert train["oversample_outcomes"] == ["discontinuous", "reduced_speed"]
     with pytest.raises(ValueError, match=r"plan bank.*oversample_share 0\.3"):
         load_config(
             "configs/baselines/free_bc_clone_ppo_parked_focus.yaml",

@@ -1,10 +1,10 @@
-# Free parking with demonstrations, one run, the stop-and-steer scenes oversampled: the recipe
-# of free_bc_clone_ppo_parked.yaml with 30 % of the training episodes (DAgger's collection and
-# PPO's, not validation's) drawn from the scenes whose expert plan stops to steer
-# (train_env_config.oversample_outcome: discontinuous; 9 % of standard's scenes, and on the
-# validation scenes the one-run recipe's policies fail nearly all of them while parking every
-# continuous one), and validation on 256 scenes instead of 64 (a 64-scene best overstated the
-# held-out success by 5-7 points).
+# Free parking with demonstrations, one run, the scenes whose plans stop to steer or slow down
+# oversampled: the recipe of free_bc_clone_ppo_parked.yaml with 30 % of the training episodes
+# (DAgger's collection and PPO's, not validation's) drawn from the scenes whose expert plan is
+# discontinuous (stop-and-steer) or reduced_speed (train_env_config.oversample_outcomes; 23 %
+# of standard's scenes, and on the validation scenes nearly all of the one-run recipe's
+# failures: it parks 96-98 % of the continuous ones), and validation on 256 scenes instead of
+# 64 (a best of 64 scenes overstated the held-out success by 5-7 points).
 #   park-bench sweep --config configs/baselines/free_bc_clone_ppo_parked_focus.yaml --seeds 0-2
 name: free_bc_clone_ppo_parked_focus
 algo: ppo
@@ -55,5 +55,5 @@ clone_regulariser:
   weight: 1.0
   epochs: 1
 train_env_config:
-  oversample_outcome: discontinuous
+  oversample_outcomes: [discontinuous, reduced_speed]
   oversample_share: 0.3

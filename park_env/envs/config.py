@@ -190,12 +190,13 @@ class EnvConfig:
       shares of the whole path) or ``"reversing_point"`` (shares of the path after its last
       gear change; with (0, 0) every episode starts stopped at the reversing point, the
       start of the final reverse manoeuvre).
-    * ``oversample_outcome``, ``oversample_share``: a training aid: each episode is drawn,
+    * ``oversample_outcomes``, ``oversample_share``: a training aid: each episode is drawn,
       with probability ``oversample_share`` (in [0, 1)), from the suite's scenes whose expert
-      plan has the outcome ``oversample_outcome`` (one of ``PLAN_OUTCOMES``, e.g.
-      ``"discontinuous"``: the stop-and-steer plans, 9 % of ``standard``), and otherwise from
-      the suite as it is. 0 (the default): the suite's episodes, no extra draw. Episodes
-      drawn so are planned at their reset (a plan bank does not hold them).
+      plan has one of the outcomes ``oversample_outcomes`` (names of ``PLAN_OUTCOMES``, e.g.
+      ``["discontinuous", "reduced_speed"]``: the plans that stop to steer or slow down, 23 %
+      of ``standard``), and otherwise from the suite as it is. 0 (the default): the suite's
+      episodes, no extra draw. Episodes drawn so are planned at their reset (a plan bank does
+      not hold them).
     * ``reward``: :class:`RewardWeights`.
     * ``success``: :class:`SuccessTolerance`; ``None``: the suite's tolerance.
     * ``render_width``, ``render_height``: px, size of rendered frames.
@@ -227,7 +228,7 @@ class EnvConfig:
     goal_reward: Literal["distance", "progress"] = "distance"
     start_share: tuple[float, float] = (0.0, 0.0)
     start_from: Literal["start_pose", "reversing_point"] = "start_pose"
-    oversample_outcome: str | None = None
+    oversample_outcomes: tuple[str, ...] = ()
     oversample_share: float = 0.0
     reward: RewardWeights = field(default_factory=RewardWeights)
     success: SuccessTolerance | None = None
@@ -279,14 +280,16 @@ class EnvConfig:
             0 <= self.oversample_share < 1,
             "in [0, 1)",
         )
-        if self.oversample_outcome is not None or self.oversample_share > 0:
-            require(
-                "EnvConfig",
-                "oversample_outcome",
-                self.oversample_outcome,
-                self.oversample_outcome in PLAN_OUTCOMES,
-                f"one of {list(PLAN_OUTCOMES)} (with oversample_share > 0)",
-            )
+        outcomes = self.oversample_outcomes
+        require(
+            "EnvConfig",
+            "oversample_outcomes",
+            outcomes,
+            set(outcomes) <= set(PLAN_OUTCOMES) and len(set(outcomes)) == len(outcomes),
+            f"distinct names of {list(PLAN_OUTCOMES)}",
+        )
+        if self.oversample_share > 0:
+            require("EnvConfig", "oversample_outcomes", outcomes, bool(outcomes), "given")
         require(
             "EnvConfig",
             "residual_bound",

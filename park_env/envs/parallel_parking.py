@@ -136,7 +136,7 @@ def draw_episode(
 ) -> EpisodeSpec:
     """The next episode: ``options["episode"]`` if given (as it is), else one sampled from the
     suite (read from ``bank`` where it holds the generator's state: the same episode; with
-    ``config.oversample_share``, from the scenes of ``config.oversample_outcome`` that often)
+    ``config.oversample_share``, from the scenes of ``config.oversample_outcomes`` that often)
     and, with a curriculum's ``config.start_share``, started along its plan."""
     options = options or {}
     unknown = sorted(set(options) - set(RESET_OPTIONS))
@@ -147,7 +147,7 @@ def draw_episode(
         # No extra draw without oversampling: the benchmark's episodes stay as they were.
         focused = config.oversample_share > 0 and rng.uniform() < config.oversample_share
         if focused:
-            episode = sample_episode(rng, config.vehicle, config.suite, config.oversample_outcome)
+            episode = sample_episode(rng, config.vehicle, config.suite, config.oversample_outcomes)
         else:
             episode = bank.draw(rng) if bank is not None else None
             if episode is None:

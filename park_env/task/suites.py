@@ -562,12 +562,12 @@ def sample_episode(
     rng: np.random.Generator,
     vehicle: VehicleParams | str,
     suite: Suite | str,
-    plan_outcome: str | None = None,
+    plan_outcomes: tuple[str, ...] = (),
 ) -> EpisodeSpec:
     """Draw an episode of ``suite`` for ``vehicle``, using only ``rng``.
 
-    Scenes are redrawn while the planner finds no feasible plan (or, with ``plan_outcome``,
-    one of another outcome than that: up to :data:`OUTCOME_SCENE_DRAWS` draws), the
+    Scenes are redrawn while the planner finds no feasible plan (or, with ``plan_outcomes``,
+    one of an outcome not among them: up to :data:`OUTCOME_SCENE_DRAWS` draws), the
     start-pose noise while the noisy pose overlaps an obstacle; ``ValueError`` if either keeps
     failing.
     """
@@ -578,20 +578,21 @@ def sample_episode(
     v = vehicle_preset(vehicle) if isinstance(vehicle, str) else vehicle
     s = get_suite(suite) if isinstance(suite, str) else suite
     draws = 1 if s.scene.is_fixed else MAX_SCENE_DRAWS
-    if plan_outcome is not None:
-        if s.plan_outcome not in (None, plan_outcome):
+    wanted: tuple[str, ...] = (s.plan_outcome,) if s.plan_outcome else ()
+    if plan_outcomes:
+        if wanted and s.plan_outcome not in plan_outcomes:
             raise ValueError(
-                f"suite {s.name!r} holds only {s.plan_outcome} plans, not {plan_outcome!r}"
+                f"suite {s.name!r} holds only {s.plan_outcome} plans, none of {plan_outcomes!r}"
             )
-        s = replace(s, plan_outcome=plan_outcome)
+        wanted = wanted or tuple(plan_outcomes)
         draws = 1 if s.scene.is_fixed else OUTCOME_SCENE_DRAWS
     for _ in range(draws):
         scene = build_scene(v, s.scene.sample(rng, v))
         plan = plan_parking(scene)
-        if plan.feasible and s.plan_outcome in (None, plan.outcome and plan.outcome.value):
+        if plan.feasible and (not wanted or (plan.outcome and plan.outcome.value) in wanted):
             break
     else:
-        kind = f" {s.plan_outcome}" if s.plan_outcome else ""
+        kind = f" {' or '.join(wanted)}" if wanted else ""
         raise ValueError(
             f"suite {s.name!r}: no scene with a feasible{kind} plan for {v.name!r} in "
             f"{draws} draw(s); "
