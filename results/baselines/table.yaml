@@ -153,3 +153,13 @@
   level: start
   policies: [results/baselines/sweeps/free_bc_clone_ppo_parked_continued/free_bc_clone_ppo_parked_continued_seed0.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_continued/free_bc_clone_ppo_parked_continued_seed1.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_continued/free_bc_clone_ppo_parked_continued_seed2.zip]
   records: [results/baselines/sweeps/free_bc_clone_ppo_parked_continued/free_bc_clone_ppo_parked_continued_seed0.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_continued/free_bc_clone_ppo_parked_continued_seed1.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_continued/free_bc_clone_ppo_parked_continued_seed2.run.json]
+- algorithm: the one-run free recipe with 30 % of the training episodes from the stop-and-steer and reduced-speed scenes, validated on 256 scenes (3 seeds; demonstrations)
+  task: free
+  level: start
+  policies: [results/baselines/sweeps/free_bc_clone_ppo_parked_focus/free_bc_clone_ppo_parked_focus_seed0.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_focus/free_bc_clone_ppo_parked_focus_seed1.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_focus/free_bc_clone_ppo_parked_focus_seed2.zip]
+  records: [results/baselines/sweeps/free_bc_clone_ppo_parked_focus/free_bc_clone_ppo_parked_focus_seed0.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_focus/free_bc_clone_ppo_parked_focus_seed1.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_focus/free_bc_clone_ppo_parked_focus_seed2.run.json]
+- algorithm: the same, then the second stage (2 M steps from the start pose, learning rate 1e-4, training collision penalty 30, the same scenes oversampled; 3 seeds)
+  task: free
+  level: start
+  policies: [results/baselines/sweeps/free_bc_clone_ppo_parked_focus_continued/free_bc_clone_ppo_parked_focus_continued_seed0.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_focus_continued/free_bc_clone_ppo_parked_focus_continued_seed1.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_focus_continued/free_bc_clone_ppo_parked_focus_continued_seed2.zip]
+  records: [results/baselines/sweeps/free_bc_clone_ppo_parked_focus_continued/free_bc_clone_ppo_parked_focus_continued_seed0.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_focus_continued/free_bc_clone_ppo_parked_focus_continued_seed1.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_focus_continued/free_bc_clone_ppo_parked_focus_continued_seed2.run.json]
