@@ -19,6 +19,13 @@ over the rollout's observations that pull down up to two terms:
   exploration noise reset to σ = 1 it tries a forward step once in a hundred (P(N(−2.5, 1) > 0)).
   Pulled back to the bound, its noise reaches the other gear again (for that task it did not
   make the gear change seed-robust: results/baselines/README.md).
+* **consecutive actions close** (``action_smoothness``,
+  :class:`agents.train_config.ActionSmoothnessConfig`): the squared distance between the
+  policy's deterministic actions at consecutive steps of one episode in the rollout (the
+  temporal term of CAPS, Mysore et al. 2021). A deterministic free-task policy whose speed
+  command mirrors the measured speed near rest (a[0] ≈ −v / v_max) alternates ±0.05 v_max on
+  the spot for the rest of an episode; sampled actions break that cycle, so PPO's own loss
+  hardly sees it, while this term charges every sign flip of the mean between two steps.
 
 Its files are PPO files (``PPO.load`` reads them).
 
@@ -59,6 +66,7 @@ class RegularisedPPO(PPO):
     clone_weight: float = 0.0
     bound_weight: float = 0.0
     bound_limit: float = 1.0
+    smoothness_weight: float = 0.0
     regulariser_epochs: int = 0
 
     def hold_to_clone(self, weight: float, epochs: int) -> None:
@@ -79,13 +87,48 @@ class RegularisedPPO(PPO):
         self.bound_limit = limit
         self.regulariser_epochs = max(self.regulariser_epochs, epochs)
 
+    def smooth_actions(self, weight: float, epochs: int) -> None:
+        """Hold the deterministic actions of consecutive steps close after every update."""
+        self.smoothness_weight = weight
+        self.regulariser_epochs = max(self.regulariser_epochs, epochs)
+
+    def consecutive_pairs(self) -> torch.Tensor:
+        """Rows ``i`` of the flattened rollout whose row ``i + 1`` is the next step of the same
+        episode. SB3 flattens the ``(steps, envs)`` rollout env by env, so row ``e · steps + t``
+        is step ``t`` of env ``e``."""
+        buffer = self.rollout_buffer
+        steps = buffer.buffer_size
+        starts = torch.as_tensor(buffer.episode_starts.reshape(-1))  # flattened by the update
+        rows = torch.arange(len(starts) - 1)
+        same_episode = ((rows + 1) % steps != 0) & (starts[1:] == 0)
+        return rows[same_episode]
+
+    def smoothness_loss(self, rows: torch.Tensor) -> torch.Tensor:
+        """``smoothness_weight`` × mean over ``rows`` of ``|μ(s_{i+1}) − μ(s_i)|²``."""
+        obs = torch.as_tensor(self.rollout_buffer.observations, device=self.device)
+        now = self.policy._predict(obs[rows], deterministic=True)
+        then = self.policy._predict(obs[rows + 1], deterministic=True)
+        return self.smoothness_weight * ((then - now) ** 2).sum(dim=-1).mean()
+
     def train(self) -> None:
         super().train()
         if self.regulariser_epochs == 0:
             return
         self.policy.set_training_mode(True)
-        clone_losses, bound_losses = [], []
+        clone_losses, bound_losses, smooth_losses = [], [], []
+        pairs = self.consecutive_pairs() if self.smoothness_weight > 0 else None
         for _ in range(self.regulariser_epochs):
+            if pairs is not None:
+                shuffled = pairs[torch.randperm(len(pairs))]
+                for chunk in torch.split(shuffled, self.batch_size):
+                    smooth_loss = self.smoothness_loss(chunk)
+                    smooth_losses.append(float(smooth_loss.detach()))
+                    self.policy.optimizer.zero_grad()
+                    smooth_loss.backward()
+                    torch.nn.utils.clip_grad_norm_(self.policy.parameters(), self.max_grad_norm)
+                    self.policy.optimizer.step()
+            if self.clone is None and self.bound_weight == 0:
+                continue
             for batch in self.rollout_buffer.get(self.batch_size):
                 obs = batch.observations
                 mean = self.policy._predict(obs, deterministic=True)  # the unclipped mean
@@ -109,6 +152,8 @@ class RegularisedPPO(PPO):
             self.logger.record("train/clone_loss", sum(clone_losses) / len(clone_losses))
         if bound_losses:
             self.logger.record("train/action_bound_loss", sum(bound_losses) / len(bound_losses))
+        if smooth_losses:
+            self.logger.record("train/smoothness_loss", sum(smooth_losses) / len(smooth_losses))
 
     def _excluded_save_params(self) -> list[str]:
         return [*super()._excluded_save_params(), "clone"]

@@ -182,7 +182,8 @@ def build_model(config: TrainConfig, env: VecEnv, tensorboard_dir: Path | None) 
         }
     dict_obs = isinstance(env.observation_space, gym.spaces.Dict)
     cls = ALGORITHM_CLASSES[config.algo]
-    if config.clone_regulariser is not None or config.action_bound is not None:
+    regularised = (config.clone_regulariser, config.action_bound, config.action_smoothness)
+    if any(r is not None for r in regularised):
         cls = RegularisedPPO
     policy: str | type = "MultiInputPolicy" if dict_obs else "MlpPolicy"
     if p.clipped_log_prob:
@@ -201,6 +202,10 @@ def build_model(config: TrainConfig, env: VecEnv, tensorboard_dir: Path | None) 
         assert isinstance(model, RegularisedPPO)
         b = config.action_bound
         model.bound_action_mean(b.weight, b.limit, b.epochs)
+    if config.action_smoothness is not None:
+        assert isinstance(model, RegularisedPPO)
+        sm = config.action_smoothness
+        model.smooth_actions(sm.weight, sm.epochs)
     initialise_actor(model, config)
     return model
 

@@ -25,6 +25,8 @@ A config file holds one mapping::
     clone_regulariser: null            # PPO after bc: steps back towards the clone
     action_bound: null                 # PPO: pull the Gaussian's mean back inside the action
                                        # box, see ActionBoundConfig
+    action_smoothness: null            # PPO: hold consecutive actions close, see
+                                       # ActionSmoothnessConfig
     init_policy: null                  # start from this model file's policy (instead of bc);
                                        # "{seed}" in it stands for the run's seed (a sweep's
                                        # second stage starts each seed from its own first)
@@ -389,6 +391,24 @@ class ActionBoundConfig:
 
 
 @dataclass(frozen=True)
+class ActionSmoothnessConfig:
+    """PPO with the deterministic actions of consecutive steps held close (CAPS' temporal term).
+
+    After each PPO update, ``epochs`` passes over the rollout's pairs of consecutive steps of
+    one episode, in minibatches of PPO's ``batch_size``, take Adam steps on ``weight`` × the
+    mean over the batch of ``|μ(s_{t+1}) − μ(s_t)|²`` (μ: the policy's unclipped mean action;
+    :mod:`agents.algorithms`).
+    """
+
+    weight: float = 1.0
+    epochs: int = 1
+
+    def __post_init__(self) -> None:
+        _check_fields(self, "action_smoothness")
+        _positive(self, "action_smoothness", ("weight", "epochs"))
+
+
+@dataclass(frozen=True)
 class CurriculumConfig:
     """A reverse curriculum along the expert's path, for the batched envs.
 
@@ -529,6 +549,7 @@ class TrainConfig:
     bc: BCConfig | None = None
     clone_regulariser: CloneRegulariserConfig | None = None
     action_bound: ActionBoundConfig | None = None
+    action_smoothness: ActionSmoothnessConfig | None = None
     init_policy: str | None = None
     init_log_std: tuple[float, ...] | None = None
     curriculum: CurriculumConfig | None = None
@@ -635,6 +656,8 @@ class TrainConfig:
             )
         if self.action_bound is not None and self.algo != "ppo":
             raise ValueError(f"action_bound needs algo: ppo, got algo {self.algo!r}")
+        if self.action_smoothness is not None and self.algo != "ppo":
+            raise ValueError(f"action_smoothness needs algo: ppo, got algo {self.algo!r}")
         if self.init_policy is not None and self.bc is not None:
             raise ValueError("init_policy and bc both set the starting policy; keep one")
         if self.init_policy is not None:
@@ -731,6 +754,7 @@ def config_from_dict(values: Any, where: str = "config") -> TrainConfig:
         ("bc", BCConfig),
         ("clone_regulariser", CloneRegulariserConfig),
         ("action_bound", ActionBoundConfig),
+        ("action_smoothness", ActionSmoothnessConfig),
         ("curriculum", CurriculumConfig),
         ("reward_curriculum", RewardCurriculumConfig),
     )
