@@ -163,3 +163,8 @@
   level: start
   policies: [results/baselines/sweeps/free_bc_clone_ppo_parked_focus_continued/free_bc_clone_ppo_parked_focus_continued_seed0.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_focus_continued/free_bc_clone_ppo_parked_focus_continued_seed1.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_focus_continued/free_bc_clone_ppo_parked_focus_continued_seed2.zip]
   records: [results/baselines/sweeps/free_bc_clone_ppo_parked_focus_continued/free_bc_clone_ppo_parked_focus_continued_seed0.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_focus_continued/free_bc_clone_ppo_parked_focus_continued_seed1.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_focus_continued/free_bc_clone_ppo_parked_focus_continued_seed2.run.json]
+- algorithm: the one-run free recipe, then its second stage with consecutive actions held close (action_smoothness 5, CAPS' temporal term), validated on 256 scenes (3 seeds)
+  task: free
+  level: start
+  policies: [results/baselines/sweeps/free_bc_clone_ppo_parked_smooth/free_bc_clone_ppo_parked_smooth_seed0.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_smooth/free_bc_clone_ppo_parked_smooth_seed1.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_smooth/free_bc_clone_ppo_parked_smooth_seed2.zip]
+  records: [results/baselines/sweeps/free_bc_clone_ppo_parked_smooth/free_bc_clone_ppo_parked_smooth_seed0.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_smooth/free_bc_clone_ppo_parked_smooth_seed1.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_smooth/free_bc_clone_ppo_parked_smooth_seed2.run.json]
