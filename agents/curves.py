@@ -14,12 +14,17 @@ from agents.baselines import curve_points
 TIME_LABEL = "wall time (min, 2-core machine shared with other jobs)"
 
 
+def check_chain_length(records: int, chain_length: int) -> None:
+    """``ValueError`` unless ``chain_length`` is 0 (no chains) or divides ``records``."""
+    if chain_length < 0 or (chain_length and records % chain_length):
+        raise ValueError(f"chain_length must divide the {records} records, got {chain_length}")
+
+
 def chain_offsets(records: Sequence[Path], chain_length: int) -> list[tuple[float, float]]:
     """Per record, the env steps and wall time (s) it is drawn after: 0 for the first of each
     chain of ``chain_length`` consecutive records (0: no chains), the sum of the earlier
     records' last validation step and total wall time for the others."""
-    if chain_length < 0 or (chain_length and len(records) % chain_length):
-        raise ValueError(f"chain_length must divide the {len(records)} records, got {chain_length}")
+    check_chain_length(len(records), chain_length)
     offsets = []
     steps = seconds = 0.0
     for i, record in enumerate(records):

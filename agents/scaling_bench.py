@@ -53,6 +53,11 @@ class BenchSettings:
     repeats: int
     sweep_steps: int
 
+    @property
+    def sizes(self) -> tuple[int, int]:
+        """The two episode counts the evaluation is timed at: ``episodes`` / 5 and ``episodes``."""
+        return (self.episodes // 5, self.episodes)
+
 
 def ray_start_stop() -> float:
     """Seconds to start and stop an empty local Ray."""
@@ -153,11 +158,11 @@ def machine() -> str:
 def report(
     rows: list[dict[str, Any]],
     settings: BenchSettings,
-    sizes: tuple[int, int],
     loads: list[float],
     startup: float,
 ) -> str:
     """``scaling.md``."""
+    sizes = settings.sizes
     lines = [
         "# Scaling with workers: the local pool against Ray",
         "",

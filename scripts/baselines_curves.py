@@ -14,7 +14,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from agents.curves import save_curves
+from agents.curves import check_chain_length, save_curves
 
 
 def main() -> None:
@@ -34,8 +34,10 @@ def main() -> None:
         help="K: each K consecutive records form one chain (e.g. 2 stages of each seed)",
     )
     args = parser.parse_args()
-    if args.chain_length < 0 or (args.chain_length and len(args.records) % args.chain_length):
-        parser.error(f"--chain-length must divide the {len(args.records)} records")
+    try:
+        check_chain_length(len(args.records), args.chain_length)
+    except ValueError as e:
+        parser.error(f"--chain-length: {e}")
     out = args.out or Path(f"results/baselines/curves_{args.task}.png")
     title = f"{args.task}: validation success (64 validation scenes, deterministic policy)"
     save_curves(args.records, out, title, chain=args.chain, chain_length=args.chain_length)

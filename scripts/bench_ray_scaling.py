@@ -42,14 +42,14 @@ def main(argv: list[str] | None = None) -> int:
             f"--repeats and --sweep-steps must be >= 1, got {args.repeats}, {args.sweep_steps}"
         )
     settings = BenchSettings(args.episodes, args.repeats, args.sweep_steps)
-    sizes = (args.episodes // 5, args.episodes)
+    sizes = settings.sizes
     loads: list[float] = []
     with tempfile.TemporaryDirectory() as tmp:
         times = time_evaluations(sizes, args.repeats, Path(tmp), SETUPS, loads)
         rows = evaluation_rows(times, sizes, SETUPS)
         rows += time_sweeps(args.sweep_steps, Path(tmp), SETUPS, loads)
     startup = round(min(ray_start_stop() for _ in range(2)), 1)
-    text = report(rows, settings, sizes, loads, startup)
+    text = report(rows, settings, loads, startup)
     write_outputs(OUT, rows, text, loads)
     print(text)
     return 0

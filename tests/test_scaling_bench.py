@@ -29,7 +29,7 @@ def test_a_tiny_local_timing_writes_the_three_outputs(tmp_path):
     times = time_evaluations((1, 2), 1, tmp_path / "runs", [("local", 1)], loads)
     assert set(times) == {("local", 1, 1), ("local", 1, 2)} and len(loads) == 2
     rows = evaluation_rows(times, (1, 2), [("local", 1)])
-    text = report(rows, BenchSettings(2, 1, 64), (1, 2), loads, startup=1.5)
+    text = report(rows, BenchSettings(2, 1, 64), loads, startup=1.5)
     assert "--episodes 2 --repeats 1 --sweep-steps 64" in text and "1.5 s" in text
     assert "| evaluate 2 expert episodes | local | 1 |" in text
     out = tmp_path / "scaling"
