@@ -1,16 +1,11 @@
 """Behaviour-cloning warm start of an SB3 policy from the expert tracker (with DAgger rounds).
 
-The expert is the path tracker of :mod:`park_env.task.tracking` following the episode's plan, the
-same controller that drives the residual env and :class:`agents.expert.ExpertAgent`. Here it
-runs beside a batched env of the training task (:class:`park_env.envs.vector.ParkingVecEnv`)
-with its own tracker progress, so it can label any state with its action: the states of its
-own rollouts (round 0) and, in the DAgger rounds, the states that the cloned policy visits when
-it drives.
-
-In the residual env the expert already drives, and the teacher is *privileged*
-(:class:`PlantWheelbaseTeacher`): the residual that turns the expert's steering command into
-the one the same tracker gives when it knows the plant's true wheelbase — information the
-policy does not observe (it may observe an estimate, ``observe_curvature_gain``).
+A teacher (:mod:`agents.teachers`, chosen by ``BCConfig.teacher``) runs beside a batched env
+of the training task (:class:`park_env.envs.vector.ParkingVecEnv`) and labels every state with
+its action: the states of the expert's own rollouts (round 0) and, in the DAgger rounds, the
+states that the cloned policy visits when it drives. The expert tracker follows the episode's
+plan; in the free env the re-planning teacher also shows the way back from where the clone
+left the plan; in the residual env the teacher is the privileged plant-wheelbase residual.
 
 After each round the policy's deterministic action is fitted to the expert's by mean squared
 error on everything collected so far (a short supervised loop with Adam; the states where the
@@ -35,113 +30,10 @@ import numpy as np
 import torch
 from stable_baselines3.common.vec_env import VecEnv
 
+from agents.teachers import ReplanLabeller, labeller_for
 from agents.train_config import BCConfig
-from park_env.envs.batch import track_expert
 from park_env.envs.vector import ParkingVecEnv
 from park_env.sim.kinematics import SPEED
-from park_env.task.tracking import TrackerParams, TrackerState, track
-
-
-class ExpertLabeller:
-    """The expert tracker's normalised action for every scene of a batched env."""
-
-    def __init__(self, env: ParkingVecEnv, params: TrackerParams | None = None) -> None:
-        self.env = env
-        self.params = params or TrackerParams()
-        self.tracker = TrackerState.start(env.num_envs)
-
-    def restart(self, index: np.ndarray) -> None:
-        """New episodes in the scenes ``index``: their trackers start at the path's beginning."""
-        self.tracker.index[index] = 0
-        self.tracker.piece[index] = 0
-        self.tracker.done[index] = False
-
-    def _synced(self, env_progress: TrackerState, direction: np.ndarray) -> TrackerState:
-        """The expert's progress, moved on to the env's piece where the vehicle has already
-        changed gear into it (the env follows a driver onto the next piece once it moves in
-        that piece's direction). Without this, a policy that reversed a few millimetres short
-        of the expert's 5 mm arrival tolerance gets "creep forward" labels on observations
-        that show the reverse piece, and the clone learns to stall at the gear change."""
-        own = self.tracker
-        rows = np.arange(len(own.index))
-        own_direction = direction[rows, own.index]
-        env_direction = direction[rows, env_progress.index]
-        adopt = (env_progress.piece > own.piece) & (env_direction != own_direction)
-        return TrackerState(
-            np.where(adopt, env_progress.index, own.index),
-            np.where(adopt, env_progress.piece, own.piece),
-            own.done,
-        )
-
-    def actions(self) -> np.ndarray:
-        """``(N, 2)`` expert actions in [−1, 1] for the current states (advances the trackers)."""
-        batch = self.env.scenes.batch
-        state, task = batch.state, batch.task
-        assert state.reference is not None, "reset the env first"
-        v = task.vehicle
-        accel = np.array([a.max_accel for a in state.actuators])
-        speed, rate, self.tracker, _ = track(
-            state.kin,
-            state.reference,
-            self._synced(state.tracker, state.reference.direction),
-            v.wheelbase,
-            v.max_steer,
-            v.max_steer_rate,
-            accel,
-            self.params,
-        )
-        action = np.stack([speed / task.max_speed, rate / v.max_steer_rate], axis=1)
-        return np.clip(action, -1.0, 1.0)
-
-
-class PlantWheelbaseTeacher:
-    """Residual env: the residual toward the expert tracker that knows the plant's wheelbase.
-
-    While the vehicle moves, the steering entry is the difference between the tracker's
-    steering-rate command with each scene's plant wheelbase and with the model's (the
-    expert's), both from the expert's own progress, in units of the residual bound (clipped to
-    [−1, 1]). At rest it is 0: there the expert waits until the steering matches its own
-    target curvature before it sets off, and a correction held against that target would keep
-    it waiting. The speed entry is always 0 (the expert keeps the speed).
-
-    ``estimated``: use the odometry's wheelbase estimate ``l / ĝ`` (the env's
-    ``observe_curvature_gain``) instead of the true one — an adaptive tracker, not privileged.
-    """
-
-    def __init__(self, env: ParkingVecEnv, estimated: bool = False) -> None:
-        if estimated and env.scenes.batch.state.curvature_gain is None:
-            raise ValueError("estimated=True needs the env's observe_curvature_gain")
-        self.env = env
-        self.estimated = estimated  # the odometry's estimate l / ĝ instead of the true wheelbase
-
-    def restart(self, index: np.ndarray) -> None:
-        """Nothing to restart: the teacher reads the env's expert progress."""
-
-    def actions(self) -> np.ndarray:
-        """``(N, 2)`` residual labels in [−1, 1] for the current states."""
-        batch = self.env.scenes.batch
-        state, task = batch.state, batch.task
-        if state.reference is None or any(ep is None for ep in state.episodes):
-            raise RuntimeError("reset the env first")
-        v = task.vehicle
-        if self.estimated:
-            assert state.curvature_gain is not None
-            plant = v.wheelbase / state.curvature_gain.gain
-        else:
-            plant = np.array([ep.plant_vehicle.wheelbase for ep in state.episodes if ep])
-        knowing = track_expert(state, task, plant)[1]
-        expert = track_expert(state, task)[1]
-        moving = np.abs(state.kin[:, SPEED]) >= task.tracker.rest_speed
-        bound = batch.config.residual_bound * v.max_steer_rate
-        steer = np.where(moving, np.clip((knowing - expert) / bound, -1.0, 1.0), 0.0)
-        return np.stack([np.zeros(len(steer)), steer], axis=1)
-
-
-def labeller_for(env: ParkingVecEnv) -> ExpertLabeller | PlantWheelbaseTeacher:
-    """The residual env's privileged teacher, or the expert for the free and tracking envs."""
-    if env.scenes.batch.variant.expert_drives:
-        return PlantWheelbaseTeacher(env)
-    return ExpertLabeller(env)
 
 
 @dataclass
@@ -155,6 +47,7 @@ class Rollouts:
     episodes: int
     success_rate: float
     collision_rate: float
+    teacher_replans: int = 0  # the re-planning teacher's re-plans in these episodes
 
 
 def collect(
@@ -165,12 +58,14 @@ def collect(
     expert_share: float = 1.0,
     rng: np.random.Generator | None = None,
     speed_scale_min: float = 1.0,
+    teacher: str = "tracker",
 ) -> Rollouts:
     """Run complete episodes in every scene until ``episodes`` have ended.
 
     Each step, each scene applies the expert's action with probability ``expert_share`` and
     otherwise the policy's deterministic one (the expert alone when ``policy`` is None); the
-    expert labels every state either way. Episodes still running at the end are dropped.
+    expert (``teacher``, :func:`labeller_for`) labels every state either way. Episodes still
+    running at the end are dropped.
 
     With ``speed_scale_min`` < 1 the applied speed command is multiplied by a factor drawn
     uniformly from [``speed_scale_min``, 1] for each episode (the labels stay the expert's):
@@ -181,7 +76,7 @@ def collect(
         raise ValueError(f"speed_scale_min must be in (0, 1], got {speed_scale_min!r}")
     if rng is None and (policy is not None or speed_scale_min < 1):
         raise ValueError("a mixed or speed-scaled collection needs a random generator")
-    labeller = labeller_for(env)
+    labeller = labeller_for(env, teacher)
     obs = env.reset()
     n = env.num_envs
     speed_scale = np.ones(n)
@@ -240,6 +135,7 @@ def collect(
         ended,
         successes / ended,
         collisions / ended,
+        labeller.replans if isinstance(labeller, ReplanLabeller) else 0,
     )
 
 
@@ -452,7 +348,16 @@ def warm_start(
         for r in range(config.dagger_rounds + 1):
             driver = None if r == 0 else model.policy
             share = config.expert_share_decay**r
-            data = collect(env, config.episodes, gamma, driver, share, rng, config.speed_scale_min)
+            data = collect(
+                env,
+                config.episodes,
+                gamma,
+                driver,
+                share,
+                rng,
+                config.speed_scale_min,
+                config.teacher,
+            )
             observations.append(data.observations)
             actions.append(data.expert_actions)
             speeds.append(data.speeds)
@@ -469,6 +374,7 @@ def warm_start(
                     "samples": len(data.observations),
                     "driver_success_rate": data.success_rate,
                     "driver_collision_rate": data.collision_rate,
+                    "teacher_replans": data.teacher_replans,
                     "dataset_size": len(obs_all),
                     "action_mse": action_losses,
                 }

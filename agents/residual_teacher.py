@@ -8,7 +8,7 @@ Drives one episode in each of the first N evaluation scenes (``eval_seed(i)``, t
   longer, so that the plan stays within both vehicles' turning radii (privileged); or one
   planned for the longest wheelbase of the suite's range in every scene (a margin: no
   knowledge of the scene's plant);
-* a steering correction: none (the expert), :class:`agents.bc.PlantWheelbaseTeacher` (the
+* a steering correction: none (the expert), :class:`agents.teachers.PlantWheelbaseTeacher` (the
   privileged teacher the shipped residual policy learns from: the tracker told the plant's
   wheelbase), or the same tracker with the odometry's wheelbase estimate (not privileged).
 
@@ -31,7 +31,8 @@ from typing import Any
 import numpy as np
 
 from agents.adaptive import plan_for_wheelbase
-from agents.bc import PlantWheelbaseTeacher, episode_ends
+from agents.bc import episode_ends
+from agents.teachers import PlantWheelbaseTeacher
 from park_env.envs.vector import ParkingVecEnv
 from park_env.task.suites import EpisodeSpec, eval_seed, get_suite, sample_episode
 

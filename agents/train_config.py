@@ -69,7 +69,7 @@ import yaml
 from agents.base import check_env_id
 from park_env.core.fields import check_value
 from park_env.envs.config import EnvConfig
-from park_env.registration import BATCHED_IDS, GOAL_IDS
+from park_env.registration import BATCHED_IDS, FREE_ID, GOAL_IDS
 from park_env.task.ladder import get_level, level_overrides
 
 ALGORITHMS = ("ppo", "sac", "td3", "tqc")
@@ -307,6 +307,9 @@ class BCConfig:
       collision rate; 0: keep the last round.
     * ``prefer``: among rounds of equal validation score, keep the ``latest`` or the
       ``smoothest`` (the lowest mean ``max_curv_rate`` of its validation episodes).
+    * ``teacher``: who labels the states: the expert ``tracker`` on the episode's plan, or, in
+      the free env only, the closed-loop expert that ``replan``-s from where the vehicle
+      stands where the vehicle leaves the plan (:mod:`agents.teachers`).
     """
 
     n_envs: int = 64
@@ -323,6 +326,7 @@ class BCConfig:
     value_epochs: int = 5
     validation_episodes: int = 0
     prefer: Literal["latest", "smoothest"] = "latest"
+    teacher: Literal["tracker", "replan"] = "tracker"
 
     def __post_init__(self) -> None:
         _check_fields(self, "bc")
@@ -622,6 +626,8 @@ class TrainConfig:
             raise ValueError(
                 f"bc warm start needs the free, tracking or residual env, got {self.env_id!r}"
             )
+        if self.bc is not None and self.bc.teacher == "replan" and self.env_id != FREE_ID:
+            raise ValueError(f"bc.teacher: replan labels the free env only, got {self.env_id!r}")
         if self.curriculum is not None:
             if self.vectorised != "batched":
                 raise ValueError(f"curriculum needs vectorised: batched, got {self.vectorised!r}")

@@ -1,5 +1,5 @@
 """The curvature-gain observation (``observe_curvature_gain``) and the residual env's
-privileged teacher (:class:`agents.bc.PlantWheelbaseTeacher`), on the real envs."""
+privileged teacher (:class:`agents.teachers.PlantWheelbaseTeacher`), on the real envs."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import park_env  # noqa: F401  (registers the ids)
-from agents.bc import PlantWheelbaseTeacher, labeller_for
+from agents.teachers import PlantWheelbaseTeacher, labeller_for
 from park_env.envs.batch import CURVATURE_GAIN_SCALE
 from park_env.envs.vector import ParkingVecEnv
 from park_env.task.suites import eval_seed
