@@ -183,7 +183,7 @@ class ReplanLabeller:
         if batch.variant.expert_drives or batch.variant.reference_observation:
             # The tracking and residual envs observe the episode's plan, which a re-plan leaves.
             raise ValueError(
-                f"the re-planning teacher labels the free task only, not {batch.variant.name!r}"
+                f"teacher 'replan' labels the free task only, not {batch.variant.name!r}"
             )
         self.env = env
         self.rules = rules or ReplanRules()
@@ -265,7 +265,9 @@ def labeller_for(env: ParkingVecEnv, teacher: str = "tracker") -> Labeller:
         raise ValueError(f"unknown teacher {teacher!r}; choose one of {TEACHERS}")
     if env.scenes.batch.variant.expert_drives:
         if teacher != "tracker":
-            raise ValueError(f"the residual env has its own teacher, not {teacher!r}")
+            raise ValueError(
+                f"teacher {teacher!r} labels the free task only; the residual env has its own"
+            )
         return PlantWheelbaseTeacher(env)
     if teacher == "replan":
         return ReplanLabeller(env)

@@ -24,6 +24,8 @@ direction (±1; on the last piece: its final curvature and 0); and for K preview
 along the reference (never behind the progress) the curvature ``κ · Rmin`` and direction (±1).
 ``parked size`` (2 entries, with ``observe_parked_size``): the parked cars' ``parked_width / W``
 and ``parked_length / L``.
+``slow time`` (1 entry, with ``observe_slow_time``): the seconds since the speed was last at
+least :data:`SLOW_SPEED_SHARE` × ``max_speed``, over :data:`SLOW_TIME_SCALE`, at most 1.
 ``curvature gain`` (1 entry, with ``observe_curvature_gain``): ``10 (ĝ − 1)``, the odometry's
 estimate of the plant's curvature gain (:mod:`park_env.sim.odometry`). The residual task ends
 with the expert's normalised action (2 entries).
@@ -80,6 +82,8 @@ SCENE_FEATURES = 6
 BASE_FEATURES = 6 + SCENE_FEATURES  # + sensors
 REFERENCE_FEATURES = 8  # + 2 per preview point
 PARKED_SIZE_FEATURES = 2  # with observe_parked_size
+SLOW_SPEED_SHARE = 0.15  # × max_speed: below it the slow time runs (a ±10 % speed cycle too)
+SLOW_TIME_SCALE = 10.0  # s: the slow-time entry reaches 1 (the expert stands ≤ about 3 s)
 CURVATURE_GAIN_SCALE = 10.0  # observation entry 10 (ĝ − 1): order 1 for gains 0.9–1.1
 
 
@@ -102,6 +106,7 @@ class TaskParams:
     track_error_along: bool
     observe_curvature_gain: bool
     observe_parked_size: bool
+    observe_slow_time: bool
     goal_needs_stop: bool
     goal_reward: str
     tracker: TrackerParams
@@ -130,6 +135,7 @@ class TaskParams:
             track_error_along=c.track_error_along,
             observe_curvature_gain=c.observe_curvature_gain,
             observe_parked_size=c.observe_parked_size,
+            observe_slow_time=c.observe_slow_time,
             goal_needs_stop=c.goal_needs_stop,
             goal_reward=c.goal_reward,
             tracker=TrackerParams(),
@@ -227,6 +233,8 @@ class BatchState:
         self.curvature_gain = (
             CurvatureGainEstimate(n, v.wheelbase) if task.observe_curvature_gain else None
         )
+        # s since the speed was last at least SLOW_SPEED_SHARE × max_speed (observe_slow_time)
+        self.slow_time = np.zeros(n) if task.observe_slow_time else None
 
     @property
     def poses(self) -> FloatArray:
@@ -345,8 +353,15 @@ def _start_tracking(
     state.goal_measure[index] = goal_measure(poses, task.vehicle.length)
     state.progress[index] = start_progress
     state.metrics.reset(index, poses, 0.0, state.kin[index, kinematics.STEER], False)
+    _restart_estimates(state, index)
+
+
+def _restart_estimates(state: BatchState, index: NDArray[np.int64]) -> None:
+    """The odometry's estimate and the slow time of the scenes ``index``, at their start."""
     if state.curvature_gain is not None:
         state.curvature_gain.restart(index)
+    if state.slow_time is not None:
+        state.slow_time[index] = 0.0
 
 
 def reset_banked_scenes(
@@ -408,8 +423,7 @@ def reset_banked_scenes(
         (errors.lateral, errors.heading, errors.along),
         state.metrics.state_arrays(),
     )
-    if state.curvature_gain is not None:
-        state.curvature_gain.restart(index)
+    _restart_estimates(state, index)
 
 
 _START_VALUE_COLUMNS = np.array([VALUE_COLUMNS[name] for name in step_kernel.START_VALUES])
@@ -588,6 +602,9 @@ def advance(
     if state.curvature_gain is not None:
         assert before is not None
         state.curvature_gain.update(before, state.kin)
+    if state.slow_time is not None:
+        slow = np.abs(state.kin[:, kinematics.SPEED]) < SLOW_SPEED_SHARE * task.max_speed
+        state.slow_time = np.where(slow, state.slow_time + task.dt, 0.0)
     state.tracker = TrackerState(new_index, new_piece, state.tracker.done)
     state.errors = TrackingErrors(errors[0], errors[1], errors[2])
     terminated, truncated, success, hit = outcome
@@ -747,6 +764,8 @@ class ParkingBatch:
             size += self.task.reference_size
         if self.task.observe_parked_size:
             size += PARKED_SIZE_FEATURES
+        if self.task.observe_slow_time:
+            size += 1
         if self.task.observe_curvature_gain:
             size += 1
         return size + (2 if self.variant.expert_drives else 0)
@@ -756,8 +775,9 @@ class ParkingBatch:
         sines, speed and steering over their limits, curvatures × Rmin, directions and the
         expert's steering rate; ± cruise speed / ``max_speed`` (at least 1) for the reference
         speed and the expert's speed, which follow the plan's speed; [0, 1] for the range
-        readings; [0, ∞) for the scene's lengths; unbounded where the state is (position,
-        tracking errors, lengths along the reference, the curvature-gain estimate)."""
+        readings and the slow time; [0, ∞) for the scene's lengths; unbounded where the state
+        is (position, tracking errors, lengths along the reference, the curvature-gain
+        estimate)."""
         task, inf = self.task, np.inf
         plan_speed = max(1.0, task.vehicle.cruise_speed / task.max_speed)
         low: list[float] = [-inf, -inf, -1, -1, -1, -1] + [0.0] * SCENE_FEATURES
@@ -772,6 +792,9 @@ class ParkingBatch:
         if task.observe_parked_size:
             low += [0.0] * PARKED_SIZE_FEATURES
             high += [inf] * PARKED_SIZE_FEATURES
+        if task.observe_slow_time:
+            low.append(0.0)
+            high.append(1.0)
         if task.observe_curvature_gain:
             low.append(-inf)
             high.append(inf)
@@ -836,15 +859,20 @@ class ParkingBatch:
         n = self.n if rows is None else len(rows)
         out = np.empty((n, self.observation_size), np.float32)
         observe_into(self.state, self.task, self.variant.reference_observation, out, rows)
+        column = self.task.base_size
+        if self.variant.reference_observation:
+            column += self.task.reference_size
         if self.task.observe_parked_size:
-            column = self.task.base_size
-            if self.variant.reference_observation:
-                column += self.task.reference_size
             boxes = self.state.boxes if rows is None else self.state.boxes[rows]
             v = self.task.vehicle
             # Both parked cars have the scene's size (core.scene.fill_obstacle_boxes).
             out[:, column] = (boxes[:, 0, 3] - boxes[:, 0, 2]) / v.width
             out[:, column + 1] = (boxes[:, 0, 1] - boxes[:, 0, 0]) / v.length
+            column += PARKED_SIZE_FEATURES
+        slow_time = self.state.slow_time
+        if slow_time is not None:
+            values = slow_time if rows is None else slow_time[rows]
+            out[:, column] = np.minimum(values / SLOW_TIME_SCALE, 1.0)
         gain = self.state.curvature_gain
         if gain is not None:
             column = out.shape[1] - 1 - (2 if self.variant.expert_drives else 0)

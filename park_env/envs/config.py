@@ -168,6 +168,11 @@ class EnvConfig:
       ``parked_length / L`` (two entries, after the reference features and before the
       curvature gain): scene geometry like the slot length, which the expert's plan depends
       on (where it reverses) and the range sensors see only in part.
+    * ``observe_slow_time``: append how long the vehicle has been slow, one entry after the
+      parked size: the seconds since its speed was last at least 15 % of ``max_speed``, over
+      10 s, at most 1 (0 while it drives). The expert stands at most about 3 s (its steering
+      at rest, a full swing); a memoryless policy that stands still with the same
+      observation every step cannot tell a halt from that pause.
     * ``goal_needs_stop``: goal envs only (others ignore it): the goal bonus of
       ``compute_reward`` is paid only where the vehicle is also stopped (``info["stopped"]``,
       |v| < the tolerance's ``stopped_speed``), that is once, at the success that ends the
@@ -224,6 +229,7 @@ class EnvConfig:
     progress_along_reference: bool = False
     observe_curvature_gain: bool = False
     observe_parked_size: bool = False
+    observe_slow_time: bool = False
     goal_needs_stop: bool = False
     goal_reward: Literal["distance", "progress"] = "distance"
     start_share: tuple[float, float] = (0.0, 0.0)

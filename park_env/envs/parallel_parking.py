@@ -39,6 +39,8 @@ index      observation                                                 bounds
 12 … 11+S  range sensor i: ``range / max_range`` (1: nothing in range)  [0, 1]
 next 2     with ``config["observe_parked_size"]``: the parked cars'      [0, ∞)
            ``parked_width / W`` and ``parked_length / L``
+next       with ``config["observe_slow_time"]``: seconds since the speed   [0, 1]
+           was last ≥ 15 % of ``v_max``, ``/ 10 s``, at most 1
 next       with ``config["observe_curvature_gain"]``: ``10 (ĝ − 1)``,  (−∞, ∞)
            the odometry's estimate of the plant's curvature gain
            (:mod:`park_env.sim.odometry`; 0 until the vehicle turns)
@@ -91,6 +93,9 @@ Version history
   observation is unchanged). The expert's reversing point depends on the parked cars' size,
   which the other entries do not give (from them alone a network predicts it to 0.13 L,
   median; with the size to 0.03 L: results/baselines/reversing_point.md).
+* v0, later: the opt-in ``observe_slow_time`` entry (off by default: the default observation
+  is unchanged): how long the vehicle has been slow, so that a policy at a standstill need not
+  see the same observation every step (docs/envs.md).
 * v0, later: the observation space declares finite bounds where they are known
   (:meth:`park_env.envs.batch.ParkingBatch.observation_bounds`); the observations are unchanged,
   so the id keeps its version (docs/reliability.md#observation-bounds).

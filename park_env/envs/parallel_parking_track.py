@@ -31,6 +31,8 @@ index           observation                                                  bou
 21+S+2k         progress): reference curvature ``κ · Rmin`` and direction
 next 2          with ``config["observe_parked_size"]``: ``parked_width / W``,  [0, ∞)
                 ``parked_length / L``
+next            with ``config["observe_slow_time"]``: the slow time, as in   [0, 1]
+                ``park_env/ParallelParking-v0``
 last            with ``config["observe_curvature_gain"]``: ``10 (ĝ − 1)``    (−∞, ∞)
 ==============  ===========================================================  ============
 

@@ -82,6 +82,7 @@ def fuzzed_config(rng: np.random.Generator) -> dict[str, Any]:
         "track_error_limit": lambda: float(rng.uniform(0.1, 3.0)),
         "observe_curvature_gain": lambda: bool(rng.integers(2)),
         "observe_parked_size": lambda: bool(rng.integers(2)),
+        "observe_slow_time": lambda: bool(rng.integers(2)),
         "start_share": lambda: (float(low), float(high)),
         "start_from": lambda: str(rng.choice(["start_pose", "reversing_point"])),
         "reward": lambda: {
