@@ -191,50 +191,52 @@ def start_rows(
 @kernel
 def advance_rows(
     kin: FloatArray,
-    steer_command: FloatArray,
-    speed_cmd: FloatArray,
-    rate_cmd: FloatArray,
-    lagged: bool,
-    act: FloatArray,
-    dt: float,
-    substeps: int,
-    boxes: FloatArray,
-    kerb_y: FloatArray,
-    far_y: FloatArray,
-    vehicle: FloatArray,
+    commands: tuple[FloatArray, FloatArray],
+    actuator: tuple[FloatArray, bool, FloatArray],
+    scene: tuple[FloatArray, FloatArray, FloatArray, FloatArray],
     ref: tuple[Any, ...],
-    index: IntArray,
-    piece: IntArray,
+    tracker: tuple[IntArray, IntArray],
     acc: tuple[Any, ...],
-    steps: IntArray,
-    collided: BoolArray,
-    progress: FloatArray,
-    goal_measure: FloatArray,
-    weights: FloatArray,
-    progress_along_reference: bool,
-    reference_shaping: bool,
-    terminate_on_collision: bool,
-    track_error_limit: float,
-    track_error_along: bool,
-    max_episode_steps: int,
-    poses: FloatArray,
-    flags: BoolArray,
-    steer_rate: FloatArray,
-    new_index: IntArray,
-    new_piece: IntArray,
-    errors: FloatArray,
-    reward: FloatArray,
-    outcome: BoolArray,
+    episode: tuple[IntArray, BoolArray, FloatArray, FloatArray],
+    task: tuple[Any, ...],
+    scratch: tuple[FloatArray, BoolArray, FloatArray],
+    out: tuple[IntArray, IntArray, FloatArray, FloatArray, BoolArray],
 ) -> bool:
     """One policy step of every scene, in place (see :func:`park_env.envs.batch.advance`).
 
-    ``vehicle``: the planner's model ``[length, width, rear_overhang, wheelbase]``; ``ref``:
-    the reference arrays ``(x, y, heading, s, direction, piece_start, piece_end,
-    piece_count)``; ``acc``: :meth:`park_env.task.metrics.MetricsAccumulator.state_arrays`.
-    Writes ``errors`` (4, N: lateral, heading, along, |lateral|), ``reward`` and ``outcome``
-    (4, N: terminated, truncated, success, collided during the step). False at an input that is not
-    finite (then nothing is valid).
+    Bundles (tuples, in this order):
+
+    * ``commands``: the speed (m/s) and steering-rate (rad/s) commands ``(N,)``;
+    * ``actuator``: the commanded steering angles ``(N,)`` (updated), whether the rows carry
+      lags, and the actuator rows (:attr:`park_env.sim.kinematics.Actuator.kernel_rows`);
+    * ``scene``: the obstacle boxes, kerb and far-side lines, and the planner's model
+      ``[length, width, rear_overhang, wheelbase]``;
+    * ``ref``: the reference arrays ``(x, y, heading, s, direction, piece_start, piece_end,
+      piece_count)``; ``tracker``: the progress ``(index, piece)`` before the step;
+    * ``acc``: :meth:`park_env.task.metrics.MetricsAccumulator.state_arrays`;
+    * ``episode``: the steps, collided flags, reference progress (m) and goal measure (m) of
+      each episode (updated);
+    * ``task``: ``(dt, substeps, weights, progress_along_reference, reference_shaping,
+      terminate_on_collision, track_error_limit, track_error_along, max_episode_steps)``
+      (``weights`` in :data:`WEIGHT_NAMES` order);
+    * ``scratch``: the substep poses ``(substeps, N, 3)``, flags ``(N, 3)`` and steering rates
+      ``(N,)`` of the plant step;
+    * ``out`` (written): the progress ``(index, piece)`` after the step, ``errors`` (4, N:
+      lateral, heading, along, |lateral|), ``reward`` and ``outcome`` (4, N: terminated,
+      truncated, success, collided during the step).
+
+    False at an input that is not finite (then nothing is valid).
     """
+    speed_cmd, rate_cmd = commands
+    steer_command, lagged, act = actuator
+    boxes, kerb_y, far_y, vehicle = scene
+    index, piece = tracker
+    steps, collided, progress, goal_measure = episode
+    dt, substeps, weights = task[0], task[1], task[2]
+    progress_along_reference, reference_shaping, terminate_on_collision = task[3], task[4], task[5]
+    track_error_limit, track_error_along, max_episode_steps = task[6], task[7], task[8]
+    poses, flags, steer_rate = scratch
+    new_index, new_piece, errors, reward, outcome = out
     length, width, rear_overhang, wheelbase = vehicle[0], vehicle[1], vehicle[2], vehicle[3]
     rx, ry, rh, rs, rdir, piece_start, piece_end, piece_count = ref
     tolerance = acc[2]

@@ -8,6 +8,8 @@ switching, the control law) are documented there. Reference arrays are the field
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -166,34 +168,25 @@ def error_rows(
 @kernel
 def track_rows(
     state: FloatArray,
-    x: FloatArray,
-    y: FloatArray,
-    heading: FloatArray,
-    curvature: FloatArray,
-    s: FloatArray,
-    direction: FloatArray,
-    piece_start: IntArray,
-    piece_end: IntArray,
-    piece_count: IntArray,
-    plan_speed: FloatArray,
-    index: IntArray,
-    piece: IntArray,
-    done: BoolArray,
-    wheelbase: FloatArray,
-    max_steer: FloatArray,
-    max_steer_rate: FloatArray,
-    max_accel: FloatArray,
+    ref: tuple[Any, ...],
+    tracker: tuple[IntArray, IntArray, BoolArray],
+    model: tuple[FloatArray, FloatArray, FloatArray, FloatArray],
     gains: FloatArray,
-    speed_command: FloatArray,
-    rate_command: FloatArray,
-    new_index: IntArray,
-    new_piece: IntArray,
-    new_done: BoolArray,
-    errors: FloatArray,
+    out: tuple[FloatArray, FloatArray, IntArray, IntArray, BoolArray, FloatArray],
 ) -> None:
-    """:func:`park_env.task.tracking.track` of every row. Vehicle arrays of one entry apply to all
-    rows; ``gains`` holds the :class:`~park_env.task.tracking.TrackerParams` fields in order;
-    ``errors`` (N, 3) receives (lateral, heading, along)."""
+    """:func:`park_env.task.tracking.track` of every row.
+
+    Bundles (tuples, in this order): ``ref``, the reference arrays ``(x, y, heading, curvature,
+    s, direction, piece_start, piece_end, piece_count, speed)``; ``tracker``, the progress
+    ``(index, piece, done)``; ``model``, the controller's ``(wheelbase, max_steer,
+    max_steer_rate, max_accel)`` (arrays of one entry apply to all rows); ``gains``, the
+    :class:`~park_env.task.tracking.TrackerParams` fields in order; ``out`` (written), the
+    ``(speed_command, rate_command, new_index, new_piece, new_done, errors)``, ``errors``
+    (N, 3) receiving (lateral, heading, along)."""
+    x, y, heading, curvature, s, direction, piece_start, piece_end, piece_count, plan_speed = ref
+    index, piece, done = tracker
+    wheelbase, max_steer, max_steer_rate, max_accel = model
+    speed_command, rate_command, new_index, new_piece, new_done, errors = out
     omega_wheelbases, damping, steer_gain, brake_fraction = gains[0], gains[1], gains[2], gains[3]
     creep_fraction, arrive_tolerance, rest_speed, steer_tolerance = (
         gains[4],
