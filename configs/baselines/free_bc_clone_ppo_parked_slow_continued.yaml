@@ -3,7 +3,8 @@
 # PPO from the start pose at learning rate 1e-4, a training collision penalty of 30, held near
 # the policy it starts from) with the slow-time entry in the observation. Unlike the shipped
 # stage it keeps the task's excess-curvature-rate term (train_env_config's reward now merges
-# with the task's).
+# with the task's) and validates on 256 scenes (with 64 the first stage's 0.94-0.98 was never
+# beaten, and every seed kept the policy it started from).
 #   park-bench sweep --config configs/baselines/free_bc_clone_ppo_parked_slow_continued.yaml --seeds 0-2
 name: free_bc_clone_ppo_parked_slow_continued
 algo: ppo
@@ -36,7 +37,7 @@ hyperparams:
   max_grad_norm: 0.5
   target_kl: 0.02
 eval_freq: 250000
-eval_episodes: 64
+eval_episodes: 256
 eval_envs: 64
 select_by: success
 init_policy: results/baselines/sweeps/free_bc_clone_ppo_parked_slow/free_bc_clone_ppo_parked_slow_seed{seed}.zip
