@@ -42,7 +42,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             writer.writerows({"policy": name, **asdict(e)} for e in endings)
     table = endings_table(named)
     command = "python scripts/failure_modes.py " + " ".join(
-        [str(p) for p in args.policies] + ["--episodes", str(args.episodes)]
+        [str(p) for p in args.policies] + ["--episodes", str(args.episodes), "--out", str(args.out)]
     )
     args.out.with_suffix(".md").write_text(
         "# How the episodes end\n\n"

@@ -168,3 +168,18 @@
   level: start
   policies: [results/baselines/sweeps/free_bc_clone_ppo_parked_smooth/free_bc_clone_ppo_parked_smooth_seed0.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_smooth/free_bc_clone_ppo_parked_smooth_seed1.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_smooth/free_bc_clone_ppo_parked_smooth_seed2.zip]
   records: [results/baselines/sweeps/free_bc_clone_ppo_parked_smooth/free_bc_clone_ppo_parked_smooth_seed0.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_smooth/free_bc_clone_ppo_parked_smooth_seed1.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_smooth/free_bc_clone_ppo_parked_smooth_seed2.run.json]
+- algorithm: the one-run free recipe with the re-planning teacher (bc.teacher replan; 3 seeds; demonstrations)
+  task: free
+  level: start
+  policies: [results/baselines/sweeps/free_bc_clone_ppo_parked_replan/free_bc_clone_ppo_parked_replan_seed0.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_replan/free_bc_clone_ppo_parked_replan_seed1.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_replan/free_bc_clone_ppo_parked_replan_seed2.zip]
+  records: [results/baselines/sweeps/free_bc_clone_ppo_parked_replan/free_bc_clone_ppo_parked_replan_seed0.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_replan/free_bc_clone_ppo_parked_replan_seed1.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_replan/free_bc_clone_ppo_parked_replan_seed2.run.json]
+- algorithm: the one-run free recipe with the slow-time entry observed (observe_slow_time; 3 seeds; demonstrations)
+  task: free
+  level: start
+  policies: [results/baselines/sweeps/free_bc_clone_ppo_parked_slow/free_bc_clone_ppo_parked_slow_seed0.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_slow/free_bc_clone_ppo_parked_slow_seed1.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_slow/free_bc_clone_ppo_parked_slow_seed2.zip]
+  records: [results/baselines/sweeps/free_bc_clone_ppo_parked_slow/free_bc_clone_ppo_parked_slow_seed0.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_slow/free_bc_clone_ppo_parked_slow_seed1.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_slow/free_bc_clone_ppo_parked_slow_seed2.run.json]
+- algorithm: the same, then the second stage (2 M steps from the start pose, learning rate 1e-4, training collision penalty 30, validated on 256 scenes; 3 seeds)
+  task: free
+  level: start
+  policies: [results/baselines/sweeps/free_bc_clone_ppo_parked_slow_continued/free_bc_clone_ppo_parked_slow_continued_seed0.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_slow_continued/free_bc_clone_ppo_parked_slow_continued_seed1.zip, results/baselines/sweeps/free_bc_clone_ppo_parked_slow_continued/free_bc_clone_ppo_parked_slow_continued_seed2.zip]
+  records: [results/baselines/sweeps/free_bc_clone_ppo_parked_slow_continued/free_bc_clone_ppo_parked_slow_continued_seed0.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_slow_continued/free_bc_clone_ppo_parked_slow_continued_seed1.run.json, results/baselines/sweeps/free_bc_clone_ppo_parked_slow_continued/free_bc_clone_ppo_parked_slow_continued_seed2.run.json]
