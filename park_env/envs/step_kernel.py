@@ -99,42 +99,34 @@ START_WHERE = ("path_byte", "samples", "piece_first", "piece_count")
 def start_rows(
     index: IntArray,
     episodes: IntArray,
-    values: FloatArray,
-    value_columns: IntArray,
-    where: IntArray,
-    where_columns: IntArray,
-    words: FloatArray,
-    bounds: IntArray,
-    scene_vehicle: FloatArray,
-    goal_length: float,
-    ref: tuple[Any, ...],
-    ref_piece_start: IntArray,
-    ref_piece_end: IntArray,
-    ref_piece_count: IntArray,
-    ref_speed: FloatArray,
-    kin: FloatArray,
-    steer_command: FloatArray,
-    steps: IntArray,
-    boxes: FloatArray,
-    kerb_y: FloatArray,
-    far_y: FloatArray,
-    features: FloatArray,
-    collided: BoolArray,
-    progress: FloatArray,
-    goal_measure: FloatArray,
+    bank: tuple[FloatArray, IntArray, IntArray, IntArray, FloatArray, IntArray],
+    vehicle: tuple[FloatArray, float],
+    reference: tuple[Any, ...],
+    scenes: tuple[Any, ...],
     trackers: tuple[Any, ...],
     errors: tuple[Any, ...],
     acc: tuple[Any, ...],
 ) -> None:
     """Start the plan bank's episodes ``episodes`` in the scenes ``index``, in place (see
     :func:`park_env.envs.batch.reset_banked_scenes`): at rest, steering 0, at the start of
-    their paths. Reads the bank's tables (``values`` and ``where``, their columns
-    :data:`START_VALUES` and :data:`START_WHERE` at ``value_columns`` and ``where_columns``;
-    paths in ``words``, pieces in ``bounds``) and writes the scene's obstacles and features
-    (``scene_vehicle``: the scene's ``[length, width, rear_overhang]``), its reference row
-    (``ref``: the path fields; :func:`park_env.task.tracking_kernels.fill_stored_row`), both
-    trackers (``trackers``: index, piece and done of each) and the errors at the path's start,
-    the goal measure (vehicle length ``goal_length``) and the metrics (``acc``)."""
+    their paths.
+
+    Bundles (tuples, in this order): ``bank``, the bank's tables ``(values, value_columns,
+    where, where_columns, words, bounds)`` (columns :data:`START_VALUES` and
+    :data:`START_WHERE` of ``values`` and ``where`` at ``value_columns`` and ``where_columns``;
+    paths in ``words``, pieces in ``bounds``); ``vehicle``, the scene's ``[length, width,
+    rear_overhang]`` and the vehicle length of the goal measure; ``reference``, the path fields
+    (:func:`park_env.task.tracking_kernels.fill_stored_row`), then ``piece_start, piece_end,
+    piece_count, speed``; ``scenes`` (written), ``(kin, steer_command, steps, boxes, kerb_y,
+    far_y, features, collided, progress, goal_measure)``; ``trackers`` (written), index, piece
+    and done of both trackers; ``errors`` (written) at the path's start; ``acc``, the
+    metrics."""
+    values, value_columns, where, where_columns, words, bounds = bank
+    scene_vehicle, goal_length = vehicle
+    ref = reference[:6]
+    ref_piece_start, ref_piece_end, ref_piece_count, ref_speed = reference[6:]
+    kin, steer_command, steps, boxes, kerb_y, far_y = scenes[:6]
+    features, collided, progress, goal_measure = scenes[6:]
     length, width, rear_overhang = scene_vehicle[0], scene_vehicle[1], scene_vehicle[2]
     rs = ref[4]
     lateral, heading_error, along = errors
@@ -398,33 +390,28 @@ def observe_rows(
 
 @kernel
 def reference_rows(
-    s: FloatArray,
-    curvature: FloatArray,
-    direction: FloatArray,
-    piece_start: IntArray,
-    piece_end: IntArray,
-    piece_count: IntArray,
-    speed: FloatArray,
-    index: IntArray,
-    piece: IntArray,
-    lateral: FloatArray,
-    heading_error: FloatArray,
-    along: FloatArray,
-    scale: FloatArray,
-    preview_spacing: float,
-    preview_points: int,
-    column: int,
+    reference: tuple[FloatArray, FloatArray, FloatArray, IntArray, IntArray, IntArray, FloatArray],
+    progress: tuple[IntArray, IntArray],
+    errors: tuple[FloatArray, FloatArray, FloatArray],
+    layout: tuple[FloatArray, float, int, int],
     rows: IntArray,
     out: NDArray[np.float32],
 ) -> None:
     """The reference observation (see :mod:`park_env.envs.batch`) of scene ``rows[j]`` into
     ``out[j, column : column + 8 + 2K]``.
 
-    ``scale``: ``[width, max_speed, length, min_radius]``. Preview point k is the first
+    Bundles: ``reference``, ``(s, curvature, direction, piece_start, piece_end, piece_count,
+    speed)``; ``progress``, ``(index, piece)``; ``errors``, ``(lateral, heading, along)``;
+    ``layout``, ``(scale, preview_spacing, preview_points, column)`` with ``scale`` ``[width,
+    max_speed, length, min_radius]``. Preview point k is the first
     reference sample at or after the progress whose arc length reaches ``s + k · spacing``
     (the last sample where none does): never behind the progress, so at a curvature jump (two
     samples at one arc length) it is the new piece's sample, not the end of the piece left.
     """
+    s, curvature, direction, piece_start, piece_end, piece_count, speed = reference
+    index, piece = progress
+    lateral, heading_error, along = errors
+    scale, preview_spacing, preview_points, column = layout
     width, max_speed, length, min_radius = scale[0], scale[1], scale[2], scale[3]
     m = s.shape[1]
     for j in range(rows.shape[0]):
