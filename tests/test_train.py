@@ -627,6 +627,10 @@ def test_policy_for_another_envs_spaces_is_refused_naming_it(tmp_path):
 @pytest.mark.parametrize("path", CONFIGS, ids=lambda p: p.stem)
 def test_config_trains_saves_reloads_and_evaluates(tmp_path, path):
     config = tiny_config(path)
+    start = config.init_policy
+    if start is not None and str(start).startswith("runs/"):
+        if not Path(str(start).format(seed=config.seed)).exists():
+            pytest.skip(f"init_policy {start} is a training run's output, not in the repository")
     result = train(config, tmp_path, command=["test"], progress=False)
     record = json.loads(result.record.read_text())
     assert record["env_steps"] >= config.total_timesteps

@@ -45,4 +45,4 @@ eval_freq: 500000
 eval_episodes: 64
 eval_envs: 64
 select_by: success
-init_policy: runs/sweep_tracking_ppo_uniform/tracking_ppo_uniform_seed{seed}.zip
+init_policy: results/baselines/sweeps/tracking_ppo_uniform/tracking_ppo_uniform_seed{seed}.zip
