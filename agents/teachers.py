@@ -31,11 +31,11 @@ import numpy as np
 
 from agents.base import state_from_observation
 from agents.replan import ReplanAgent, ReplanRules
-from park_env.core.geometry import wrap_angle
 from park_env.envs.batch import track_expert
 from park_env.envs.config import EnvConfig, ResolvedEnvConfig
 from park_env.envs.vector import ParkingVecEnv
 from park_env.sim.kinematics import SPEED
+from park_env.task.metrics import tolerance_array, within_pose_tolerance
 from park_env.task.tracking import TrackerParams, TrackerState, TrackingErrors, track
 
 TEACHERS = ("tracker", "replan")  # BCConfig.teacher
@@ -188,6 +188,7 @@ class ReplanLabeller:
         self.env = env
         self.rules = rules or ReplanRules()
         self.config = batch.config.resolved()
+        self._tolerance = tolerance_array(self.config.success)
         self.tracker = ExpertLabeller(env)
         self.agents: list[LabellingReplanAgent | None] = [None] * env.num_envs
         self.replans = 0  # re-plans made in the episodes labelled to their end
@@ -245,13 +246,9 @@ class ReplanLabeller:
         return out
 
     def _parked(self, observation: np.ndarray) -> bool:
+        """Whether the pose is within the success tolerance of the goal (speed aside)."""
         x, y, heading = state_from_observation(observation, self.config)[:3]
-        tol = self.config.success
-        return bool(
-            abs(x) <= tol.longitudinal
-            and abs(y) <= tol.lateral
-            and abs(float(wrap_angle(heading))) <= tol.heading
-        )
+        return bool(within_pose_tolerance(x, y, heading, self._tolerance))
 
 
 Labeller = ExpertLabeller | PlantWheelbaseTeacher | ReplanLabeller
