@@ -239,7 +239,7 @@ def draw_multi_move_profiles(ax: Axes, plan: Plan | MultiMovePlan) -> None:
     for sign in (1, -1):
         ax.axhline(sign / v.min_radius, color="grey", ls=":", lw=1.0)
     for i in path.direction_changes():
-        ax.axvline(path.s[i], color="black", lw=0.5, ls="-.")
+        ax.axvline(float(path.s[i]), color="black", lw=0.5, ls="-.")
     ax.set_xlabel("arc length s from the start (m)")
     ax.set_ylabel("curvature ρ (1/m); dotted: ±1/Rmin")
     ax.grid(alpha=0.3)
