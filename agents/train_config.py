@@ -308,8 +308,9 @@ class BCConfig:
     * ``prefer``: among rounds of equal validation score, keep the ``latest`` or the
       ``smoothest`` (the lowest mean ``max_curv_rate`` of its validation episodes).
     * ``teacher``: who labels the states: the expert ``tracker`` on the episode's plan, or, in
-      the free env only, the closed-loop expert that ``replan``-s from where the vehicle
-      stands where the vehicle leaves the plan (:mod:`agents.teachers`).
+      the free env only, ``replan``: the tracker while the vehicle keeps to the plan, and the
+      closed-loop expert, re-planning from where the vehicle stands, once it leaves the plan
+      or stands beside the goal outside the tolerance (:mod:`agents.teachers`).
     """
 
     n_envs: int = 64
