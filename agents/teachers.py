@@ -12,8 +12,9 @@
   :mod:`agents.replan` takes that scene over for the rest of the episode and re-plans from where
   the vehicle stands: a direct S-curve to the goal, one shot from the driving line or several
   moves. The tracker alone labels such states "back to the plan" or "stand": a clone that
-  stops 6 cm beside the goal learns to stay there. The re-planner labels them with a way to the
-  goal from there, the corrections that no demonstration of the plan shows.
+  stops 6 cm beside the goal is taught to stay there. The re-planner labels them with a way to the
+  goal from there, the corrections that no demonstration of the plan shows (in the free recipe
+  this made the clones worse: results/baselines/README.md).
 * :class:`PlantWheelbaseTeacher` (residual env, where the expert already drives): the
   *privileged* residual that turns the expert's steering command into the one the same tracker
   gives when it knows the plant's true wheelbase — information the policy does not observe (it
