@@ -69,7 +69,6 @@ from park_env.task.metrics import MetricsAccumulator
 from park_env.task.success import SuccessTolerance
 from park_env.task.suites import EpisodeSpec
 from park_env.task.tracking import (
-    PATH_FIELDS,
     ReferenceBatch,
     TrackerParams,
     TrackerState,
@@ -398,13 +397,7 @@ def reset_banked_scenes(
         episodes,
         (t.values, _START_VALUE_COLUMNS, t.where, _START_WHERE_COLUMNS, t.words, t.piece_bounds),
         (np.array([vehicle.length, vehicle.width, vehicle.rear_overhang]), task.vehicle.length),
-        (
-            *(getattr(ref, name) for name in PATH_FIELDS),
-            ref.piece_start,
-            ref.piece_end,
-            ref.piece_count,
-            ref.speed,
-        ),
+        ref.kernel_arrays(),
         (
             state.kin,
             state.steer_command,
@@ -551,16 +544,7 @@ def advance(
         (speed_cmd, rate_cmd),
         (state.steer_command, lagged, act.reshape(-1, act.shape[-1])),
         (state.boxes, state.kerb_y, state.far_y, task.kernel_vehicle),
-        (
-            ref.x,
-            ref.y,
-            ref.heading,
-            ref.s,
-            ref.direction,
-            ref.piece_start,
-            ref.piece_end,
-            ref.piece_count,
-        ),
+        ref.kernel_arrays(),
         (state.tracker.index, state.tracker.piece),
         state.metrics.state_arrays(),
         (state.steps, state.collided, state.progress, state.goal_measure),
@@ -681,15 +665,7 @@ def observe_into(
         ref, err = state.reference, state.errors
         assert ref is not None
         step_kernel.reference_rows(
-            (
-                ref.s,
-                ref.curvature,
-                ref.direction,
-                ref.piece_start,
-                ref.piece_end,
-                ref.piece_count,
-                ref.speed,
-            ),
+            ref.kernel_arrays(),
             (state.tracker.index, state.tracker.piece),
             (err.lateral, err.heading, err.along),
             (task.reference_scale, task.preview_spacing, task.preview_points, task.base_size),
@@ -853,9 +829,9 @@ class ParkingBatch:
         if slow_time is not None:
             values = slow_time if rows is None else slow_time[rows]
             out[:, column] = np.minimum(values / SLOW_TIME_SCALE, 1.0)
+            column += 1
         gain = self.state.curvature_gain
         if gain is not None:
-            column = out.shape[1] - 1 - (2 if self.variant.expert_drives else 0)
             values = gain.gain if rows is None else gain.gain[rows]
             out[:, column] = CURVATURE_GAIN_SCALE * (values - 1.0)
         if self.variant.expert_drives:

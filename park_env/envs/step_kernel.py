@@ -115,15 +115,16 @@ def start_rows(
     where, where_columns, words, bounds)`` (columns :data:`START_VALUES` and
     :data:`START_WHERE` of ``values`` and ``where`` at ``value_columns`` and ``where_columns``;
     paths in ``words``, pieces in ``bounds``); ``vehicle``, the scene's ``[length, width,
-    rear_overhang]`` and the vehicle length of the goal measure; ``reference``, the path fields
-    (:func:`park_env.task.tracking_kernels.fill_stored_row`), then ``piece_start, piece_end,
-    piece_count, speed``; ``scenes`` (written), ``(kin, steer_command, steps, boxes, kerb_y,
-    far_y, features, collided, progress, goal_measure)``; ``trackers`` (written), index, piece
+    rear_overhang]`` and the vehicle length of the goal measure; ``reference``,
+    :meth:`park_env.task.tracking.ReferenceBatch.kernel_arrays` (its first six, the path
+    fields, are written by :func:`park_env.task.tracking_kernels.fill_stored_row`);
+    ``scenes`` (written), ``(kin, steer_command, steps, boxes, kerb_y, far_y, features,
+    collided, progress, goal_measure)``; ``trackers`` (written), index, piece
     and done of both trackers; ``errors`` (written) at the path's start; ``acc``, the
     metrics."""
     values, value_columns, where, where_columns, words, bounds = bank
     scene_vehicle, goal_length = vehicle
-    ref = reference[:6]
+    ref = reference[:6]  # the path fields (PATH_FIELDS)
     ref_piece_start, ref_piece_end, ref_piece_count, ref_speed = reference[6:]
     kin, steer_command, steps, boxes, kerb_y, far_y = scenes[:6]
     features, collided, progress, goal_measure = scenes[6:]
@@ -203,8 +204,9 @@ def advance_rows(
       lags, and the actuator rows (:attr:`park_env.sim.kinematics.Actuator.kernel_rows`);
     * ``scene``: the obstacle boxes, kerb and far-side lines, and the planner's model
       ``[length, width, rear_overhang, wheelbase]``;
-    * ``ref``: the reference arrays ``(x, y, heading, s, direction, piece_start, piece_end,
-      piece_count)``; ``tracker``: the progress ``(index, piece)`` before the step;
+    * ``ref``: the reference arrays
+      (:meth:`park_env.task.tracking.ReferenceBatch.kernel_arrays`); ``tracker``: the progress
+      ``(index, piece)`` before the step;
     * ``acc``: :meth:`park_env.task.metrics.MetricsAccumulator.state_arrays`;
     * ``episode``: the steps, collided flags, reference progress (m) and goal measure (m) of
       each episode (updated);
@@ -230,7 +232,7 @@ def advance_rows(
     poses, flags, steer_rate = scratch
     new_index, new_piece, errors, reward, outcome = out
     length, width, rear_overhang, wheelbase = vehicle[0], vehicle[1], vehicle[2], vehicle[3]
-    rx, ry, rh, rs, rdir, piece_start, piece_end, piece_count = ref
+    rx, ry, rh, _, rs, rdir, piece_start, piece_end, piece_count, _ = ref
     tolerance = acc[2]
     rest_speed = tolerance[3]
     time_penalty, w_progress, curvature_change = weights[0], weights[1], weights[2]
@@ -390,7 +392,7 @@ def observe_rows(
 
 @kernel
 def reference_rows(
-    reference: tuple[FloatArray, FloatArray, FloatArray, IntArray, IntArray, IntArray, FloatArray],
+    reference: tuple[Any, ...],
     progress: tuple[IntArray, IntArray],
     errors: tuple[FloatArray, FloatArray, FloatArray],
     layout: tuple[FloatArray, float, int, int],
@@ -400,15 +402,15 @@ def reference_rows(
     """The reference observation (see :mod:`park_env.envs.batch`) of scene ``rows[j]`` into
     ``out[j, column : column + 8 + 2K]``.
 
-    Bundles: ``reference``, ``(s, curvature, direction, piece_start, piece_end, piece_count,
-    speed)``; ``progress``, ``(index, piece)``; ``errors``, ``(lateral, heading, along)``;
-    ``layout``, ``(scale, preview_spacing, preview_points, column)`` with ``scale`` ``[width,
+    Bundles: ``reference``, :meth:`park_env.task.tracking.ReferenceBatch.kernel_arrays`;
+    ``progress``, ``(index, piece)``; ``errors``, ``(lateral, heading, along)``; ``layout``,
+    ``(scale, preview_spacing, preview_points, column)`` with ``scale`` ``[width,
     max_speed, length, min_radius]``. Preview point k is the first
     reference sample at or after the progress whose arc length reaches ``s + k · spacing``
     (the last sample where none does): never behind the progress, so at a curvature jump (two
     samples at one arc length) it is the new piece's sample, not the end of the piece left.
     """
-    s, curvature, direction, piece_start, piece_end, piece_count, speed = reference
+    _, _, _, curvature, s, direction, piece_start, piece_end, piece_count, speed = reference
     index, piece = progress
     lateral, heading_error, along = errors
     scale, preview_spacing, preview_points, column = layout

@@ -171,6 +171,11 @@ class ReferenceBatch:
         repeats the last sample, which no kernel reads past."""
         return _grown(self, *_with_room(self.x.shape[1], self.piece_start.shape[1]))
 
+    def kernel_arrays(self) -> tuple[NDArray[Any], ...]:
+        """The arrays in field order ``(x, y, heading, curvature, s, direction, piece_start,
+        piece_end, piece_count, speed)``: the ``reference`` bundle of every kernel."""
+        return tuple(getattr(self, f.name) for f in fields(self))
+
     def rows(self, index: IntArray) -> ReferenceBatch:
         """The rows ``index`` as a batch of their own (copies)."""
         return ReferenceBatch(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
@@ -307,18 +312,7 @@ def track(
     errors = np.empty((n, 3))
     track_rows(
         state,
-        (
-            ref.x,
-            ref.y,
-            ref.heading,
-            ref.curvature,
-            ref.s,
-            ref.direction,
-            ref.piece_start,
-            ref.piece_end,
-            ref.piece_count,
-            ref.speed,
-        ),
+        ref.kernel_arrays(),
         (tstate.index, tstate.piece, tstate.done),
         (
             _per_row(wheelbase, n),

@@ -176,8 +176,8 @@ def track_rows(
 ) -> None:
     """:func:`park_env.task.tracking.track` of every row.
 
-    Bundles (tuples, in this order): ``ref``, the reference arrays ``(x, y, heading, curvature,
-    s, direction, piece_start, piece_end, piece_count, speed)``; ``tracker``, the progress
+    Bundles (tuples, in this order): ``ref``, the reference arrays
+    (:meth:`park_env.task.tracking.ReferenceBatch.kernel_arrays`); ``tracker``, the progress
     ``(index, piece, done)``; ``model``, the controller's ``(wheelbase, max_steer,
     max_steer_rate, max_accel)`` (arrays of one entry apply to all rows); ``gains``, the
     :class:`~park_env.task.tracking.TrackerParams` fields in order; ``out`` (written), the
