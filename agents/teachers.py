@@ -26,12 +26,14 @@ Every teacher has ``restart(index)`` (new episodes in those scenes) and ``action
 
 from __future__ import annotations
 
+import typing
 from typing import Any
 
 import numpy as np
 
 from agents.base import state_from_observation
 from agents.replan import ReplanAgent, ReplanRules
+from agents.train_config import BCConfig
 from park_env.envs.batch import track_expert
 from park_env.envs.config import EnvConfig, ResolvedEnvConfig
 from park_env.envs.vector import ParkingVecEnv
@@ -39,7 +41,7 @@ from park_env.sim.kinematics import SPEED
 from park_env.task.metrics import tolerance_array, within_pose_tolerance
 from park_env.task.tracking import TrackerParams, TrackerState, TrackingErrors, track
 
-TEACHERS = ("tracker", "replan")  # BCConfig.teacher
+TEACHERS: tuple[str, ...] = typing.get_args(typing.get_type_hints(BCConfig)["teacher"])
 # × L: the re-planning teacher corrects a vehicle at rest this near the goal and not parked
 # (a one-shot plan stops nowhere else this near it; the clones stop 5–12 cm beside it).
 CORRECTION_RADIUS = 0.15
